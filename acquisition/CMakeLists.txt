@@ -1,0 +1,2 @@
+# Recordings and devices -> marker frames.
+aspace_module(acquisition DEPS aspace_analysis aspace_proto PkgConfig::LIBUSB Threads::Threads)

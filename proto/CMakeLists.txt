@@ -1,0 +1,10 @@
+# Wire and file contracts. Generated code lands in the build tree as a library.
+file(GLOB protos CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/aspace/*.proto)
+add_library(aspace_proto STATIC ${protos})
+target_link_libraries(aspace_proto PUBLIC protobuf::libprotobuf)
+target_include_directories(aspace_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+protobuf_generate(TARGET aspace_proto LANGUAGE cpp IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+                  PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+# Python bindings for the example subscribers and for tests written in Python.
+protobuf_generate(TARGET aspace_proto LANGUAGE python IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+                  PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/python)

@@ -1,0 +1,2 @@
+# ZeroMQ transport and the online stage.
+aspace_module(stream DEPS aspace_analysis aspace_acquisition aspace_proto PkgConfig::ZMQ Threads::Threads)
