@@ -1,0 +1,392 @@
+#include "aspace/acquisition/C3dReader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <map>
+
+#include "aspace/acquisition/C3dHeader.h"
+#include "aspace/acquisition/C3dNumberDecoder.h"
+#include "aspace/acquisition/C3dParameters.h"
+#include "aspace/acquisition/ReadError.h"
+
+namespace aspace::acquisition {
+
+namespace {
+
+constexpr double nan_value = std::numeric_limits<double>::quiet_NaN();
+
+std::string hexByte(unsigned v) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "0x%02X", v & 0xFFu);
+  return buf;
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// Metres per stored unit; 0 when the unit is not recognised.
+double metresPerUnit(const std::string& units) {
+  const std::string u = lower(units);
+  if (u == "mm" || u == "millimeters" || u == "millimetres") return 0.001;
+  if (u == "cm" || u == "centimeters" || u == "centimetres") return 0.01;
+  if (u == "m" || u == "meters" || u == "metres") return 1.0;
+  if (u == "in" || u == "inch" || u == "inches") return 0.0254;
+  if (u == "ft" || u == "feet") return 0.3048;
+  return 0.0;
+}
+
+struct PointLayout {
+  const std::uint8_t* data = nullptr;
+  std::size_t frame_bytes = 0;
+  int frames = 0;
+  int points = 0;
+  double coordinate_scale = 1.0;  // stored value -> metres (int: |SCALE| * unit; float: unit)
+  double residual_scale = 1.0;    // residual byte -> metres (|SCALE| * unit)
+};
+
+// Decodes the whole point section in one pass over the buffer, specialised per processor and storage.
+// Word 4: a negative value means invalid; otherwise bits 8-14 are the camera mask and the low byte
+// the residual in units of |SCALE|. In float files word 4 is a float holding that integer.
+// A sample stored as exactly (0,0,0) with word 4 == 0 (no camera, no residual) is also missing:
+// sample23 (Vicon) writes its gaps that way, and a real marker cannot sit exactly on the origin
+// unseen by every camera.
+template <C3dProcessor P, bool Float>
+std::int64_t decodePoints(const PointLayout& in, analysis::MarkerSequence& out) {
+  using D = C3dDecode<P>;
+  std::int64_t zero_gaps = 0;
+  double* pos = out.positions.data();
+  std::uint8_t* missing = out.missing.data();
+  float* residual = out.residual.data();
+  const int points = in.points;
+  for (int f = 0; f < in.frames; ++f) {
+    const std::uint8_t* p = in.data + static_cast<std::size_t>(f) * in.frame_bytes;
+    for (int m = 0; m < points; ++m) {
+      double x, y, z;
+      std::int32_t word4;
+      bool valid;
+      if constexpr (Float) {
+        const float fx = D::float32(p), fy = D::float32(p + 4), fz = D::float32(p + 8), fw = D::float32(p + 12);
+        p += 16;
+        x = fx;
+        y = fy;
+        z = fz;
+        // Float -> integer first, then split into bytes (c3d.org programmer's notes). Writers store
+        // the 16-bit word: Vicon writes invalid as 65535.0 (0xFFFF, i.e. -1 as int16), others -1.0.
+        // Values outside 16 bits (e.g. Motion Analysis' 9999999-style occlusion codes) cannot be a
+        // camera mask + residual word and are read as invalid.
+        valid = std::isfinite(fw) && fw > -32768.5f && fw < 65535.5f && std::isfinite(fx) && std::isfinite(fy) &&
+                std::isfinite(fz);
+        word4 = valid ? static_cast<std::int16_t>(static_cast<std::uint16_t>(std::lround(fw) & 0xFFFF)) : -1;
+        valid = word4 >= 0;
+      } else {
+        x = D::int16(p);
+        y = D::int16(p + 2);
+        z = D::int16(p + 4);
+        word4 = D::int16(p + 6);
+        p += 8;
+        valid = word4 >= 0;
+      }
+      if (valid && word4 == 0 && x == 0.0 && y == 0.0 && z == 0.0) {
+        valid = false;
+        ++zero_gaps;
+      }
+      if (valid) {
+        pos[0] = x * in.coordinate_scale;
+        pos[1] = y * in.coordinate_scale;
+        pos[2] = z * in.coordinate_scale;
+        *missing = 0;
+        *residual = static_cast<float>((word4 & 0xFF) * in.residual_scale);
+      } else {
+        pos[0] = pos[1] = pos[2] = nan_value;
+        *missing = 1;
+        *residual = -1.0f;
+      }
+      pos += 3;
+      ++missing;
+      ++residual;
+    }
+  }
+  return zero_gaps;
+}
+
+template <C3dProcessor P>
+std::int64_t decodePointsFor(bool float_storage, const PointLayout& in, analysis::MarkerSequence& out) {
+  return float_storage ? decodePoints<P, true>(in, out) : decodePoints<P, false>(in, out);
+}
+
+// Labels from POINT:LABELS, LABELS2, LABELS3... (more than 255 points spill into the later ones).
+std::vector<std::string> pointLabels(const C3dParameters& params) {
+  std::vector<std::string> labels = params.strings("POINT", "LABELS");
+  for (int k = 2;; ++k) {
+    const C3dParameter* more = params.find("POINT", "LABELS" + std::to_string(k));
+    if (!more) break;
+    labels.insert(labels.end(), more->strings.begin(), more->strings.end());
+  }
+  return labels;
+}
+
+// Frame count parameters written when the 16-bit header words overflow.
+double frameCountParameter(const C3dParameters& params, const C3dParameter* p) {
+  if (!p || p->numbers.empty()) return -1;
+  return p->type == C3dParameter::integer ? p->unsignedNumber(0) : p->numbers[0];
+}
+
+std::int64_t twoWordField(const C3dParameter* p) {
+  if (!p || p->numbers.size() < 2 || p->type != C3dParameter::integer) return -1;
+  return static_cast<std::int64_t>(p->unsignedNumber(0)) + 65536 * static_cast<std::int64_t>(p->unsignedNumber(1));
+}
+
+}  // namespace
+
+Recording C3dReader::read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) throw ReadError(path, "cannot open file");
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw ReadError(path, "cannot determine file size");
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
+  in.seekg(0);
+  if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), size))
+    throw ReadError(path, "read failed after " + std::to_string(in.gcount()) + " of " + std::to_string(size) + " bytes");
+  return read(std::span<const std::uint8_t>(bytes), path);
+}
+
+Recording C3dReader::read(std::span<const std::uint8_t> bytes, const std::string& name) {
+  Recording rec;
+  rec.file = name;
+  rec.format = "c3d";
+  const std::size_t size = bytes.size();
+  constexpr std::size_t block = C3dHeader::block_size;
+  if (size == 0) throw ReadError(name, "file is empty (expected a 512-byte C3D header)");
+  if (size < block)
+    throw ReadError(name, "expected a 512-byte C3D header, found only " + std::to_string(size) + " bytes");
+  if (bytes[1] != 0x50)
+    throw ReadError(name, "not a C3D file: expected key 0x50 in byte 2, found " + hexByte(bytes[1]));
+  const std::size_t param_block = bytes[0];
+  if (param_block == 0) throw ReadError(name, "header points to parameter block 0 (blocks start at 1)");
+  const std::size_t param_offset = (param_block - 1) * block;
+  if (param_offset + 4 > size)
+    throw ReadError(name, "parameter section at block " + std::to_string(param_block) + " lies beyond the end of the file (" +
+                              std::to_string(size) + " bytes)");
+  const unsigned proc_byte = bytes[param_offset + 3];
+  if (proc_byte < 84 || proc_byte > 86)
+    throw ReadError(name, "unknown processor type: expected byte 84 (Intel), 85 (DEC) or 86 (MIPS) at parameter byte 4, found " +
+                              std::to_string(proc_byte));
+  const auto processor = static_cast<C3dProcessor>(proc_byte);
+  const C3dNumberDecoder decoder(processor);
+  rec.processor = C3dNumberDecoder::name(processor);
+
+  const C3dHeader header = C3dHeader::parse(bytes.first(block), decoder);
+
+  // Parameters: bounded by the data section when it follows them, else by the file.
+  std::size_t param_end = size;
+  if (header.data_start_block > static_cast<int>(param_block))
+    param_end = std::min(size, static_cast<std::size_t>(header.data_start_block - 1) * block);
+  const std::size_t declared_param_bytes = static_cast<std::size_t>(bytes[param_offset + 2]) * block;
+  C3dParameters params;
+  params.parse(bytes.subspan(param_offset, param_end - param_offset), declared_param_bytes, decoder, name, rec.warnings);
+
+  // --- layout: points, analog, storage, scale, rate -------------------------------------------
+  const int points = header.point_count;
+  const double used = params.number("POINT", "USED", -1);
+  if (used >= 0 && static_cast<int>(params.find("POINT", "USED")->unsignedNumber(0)) != points)
+    rec.warnings.push_back("POINT:USED is " + std::to_string(static_cast<int>(used)) + " but the header says " +
+                           std::to_string(points) + " points; using the header (it defines the frame layout)");
+  double scale = params.number("POINT", "SCALE", std::numeric_limits<double>::quiet_NaN());
+  if (!std::isfinite(scale)) {
+    scale = header.scale;
+    if (!params.find("POINT", "SCALE")) rec.warnings.push_back("POINT:SCALE missing; using the header scale");
+  }
+  if (!std::isfinite(scale)) throw ReadError(name, "point scale is not a finite number");
+  bool float_storage = scale < 0;
+  double rate = params.number("POINT", "RATE", std::numeric_limits<double>::quiet_NaN());
+  if (!std::isfinite(rate) || rate <= 0) {
+    if (!params.find("POINT", "RATE")) rec.warnings.push_back("POINT:RATE missing; using the header rate");
+    rate = header.rate_hz;
+  }
+  const int analog_per_frame = header.analog_per_frame;
+
+  // --- frame range ------------------------------------------------------------------------------
+  std::int64_t first = header.first_frame;
+  std::int64_t count = static_cast<std::int64_t>(header.last_frame) - header.first_frame + 1;
+  const std::int64_t actual_start = twoWordField(params.find("TRIAL", "ACTUAL_START_FIELD"));
+  const std::int64_t actual_end = twoWordField(params.find("TRIAL", "ACTUAL_END_FIELD"));
+  const double long_frames = frameCountParameter(params, params.find("POINT", "LONG_FRAMES"));
+  const double point_frames = frameCountParameter(params, params.find("POINT", "FRAMES"));
+  if (actual_start >= 1 && actual_end >= actual_start) {
+    if (actual_start != first || actual_end - actual_start + 1 != count) {
+      if (header.last_frame != 65535 && count > 0)
+        rec.warnings.push_back("TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD (" + std::to_string(actual_start) + "-" +
+                               std::to_string(actual_end) + ") differ from the header frames; using TRIAL");
+      first = actual_start;
+      count = actual_end - actual_start + 1;
+    }
+  } else if (long_frames > 0 && std::llround(long_frames) != count) {
+    count = std::llround(long_frames);
+  } else if (point_frames > 0 && std::llround(point_frames) != count) {
+    if (count > 0 && header.last_frame != 65535)
+      rec.warnings.push_back("POINT:FRAMES is " + std::to_string(std::llround(point_frames)) + " but the header spans " +
+                             std::to_string(count) + " frames; using POINT:FRAMES");
+    count = std::llround(point_frames);
+  }
+  if (count < 0) {
+    rec.warnings.push_back("header last frame " + std::to_string(header.last_frame) + " precedes first frame " +
+                           std::to_string(header.first_frame) + "; no frames read");
+    count = 0;
+  }
+  if (first > std::numeric_limits<int>::max()) throw ReadError(name, "first frame " + std::to_string(first) + " out of range");
+  rec.first_frame = static_cast<int>(first);
+
+  // --- data section -----------------------------------------------------------------------------
+  std::size_t data_block = static_cast<std::size_t>(header.data_start_block);
+  const C3dParameter* data_start = params.find("POINT", "DATA_START");
+  if (data_block == 0 && data_start && !data_start->numbers.empty())
+    data_block = static_cast<std::size_t>(data_start->unsignedNumber(0));
+  else if (data_start && !data_start->numbers.empty() && data_start->unsignedNumber(0) != data_block)
+    rec.warnings.push_back("POINT:DATA_START is " + std::to_string(static_cast<long>(data_start->unsignedNumber(0))) +
+                           " but the header says block " + std::to_string(data_block) + "; using the header");
+  auto frameBytes = [&](bool is_float) {
+    return (static_cast<std::size_t>(points) * 4 + static_cast<std::size_t>(analog_per_frame)) * (is_float ? 4 : 2);
+  };
+  std::size_t frame_bytes = frameBytes(float_storage);
+  std::int64_t frames = 0;
+  if (count > 0 && frame_bytes > 0) {
+    if (data_block == 0) throw ReadError(name, "data start block is 0 (blocks start at 1)");
+    const std::size_t data_offset = (data_block - 1) * block;
+    if (data_offset >= size)
+      throw ReadError(name, "data section at block " + std::to_string(data_block) + " lies beyond the end of the file (" +
+                                std::to_string(size) + " bytes)");
+    const std::size_t available_bytes = size - data_offset;
+    // A file whose SCALE sign names the wrong storage: the data size tells which one was written.
+    if (static_cast<std::size_t>(count) * frame_bytes > available_bytes &&
+        static_cast<std::size_t>(count) * frameBytes(!float_storage) <= available_bytes &&
+        static_cast<std::size_t>(count) * frameBytes(!float_storage) + block > available_bytes) {
+      rec.warnings.push_back(std::string("POINT:SCALE sign says ") + (float_storage ? "float" : "int16") +
+                             " storage but the data section holds exactly the declared frames as " +
+                             (float_storage ? "int16" : "float") + "; reading it as such");
+      float_storage = !float_storage;
+      frame_bytes = frameBytes(float_storage);
+    }
+    frames = std::min<std::int64_t>(count, static_cast<std::int64_t>(available_bytes / frame_bytes));
+    if (frames < count)
+      rec.warnings.push_back("file truncated: " + std::to_string(count) + " frames declared, " + std::to_string(frames) +
+                             " complete frames present; reading those");
+    if (!(std::isfinite(rate) && rate > 0))
+      throw ReadError(name, "point rate: expected a positive number of Hz, found " + std::to_string(rate));
+    if (!float_storage && scale == 0) throw ReadError(name, "POINT:SCALE is 0 for int16 storage (all coordinates would be 0)");
+    if (frames > std::numeric_limits<int>::max()) throw ReadError(name, "more frames than supported");
+    (void)data_offset;
+  }
+  rec.storage = float_storage ? "float" : "int";
+
+  // --- units -------------------------------------------------------------------------------------
+  std::vector<std::string> unit_strings = params.strings("POINT", "UNITS");
+  rec.units = unit_strings.empty() ? std::string() : unit_strings[0];
+  if (unit_strings.size() > 1 && std::any_of(unit_strings.begin(), unit_strings.end(),
+                                             [&](const std::string& u) { return u != unit_strings[0]; }))
+    rec.warnings.push_back("POINT:UNITS holds different units per point; using the first ('" + rec.units + "')");
+  double unit_m = metresPerUnit(rec.units);
+  if (unit_m == 0) {
+    rec.warnings.push_back("POINT:UNITS '" + rec.units + "' " + (rec.units.empty() ? "missing" : "not recognised") +
+                           "; assuming mm");
+    unit_m = 0.001;
+  }
+
+  // --- labels ------------------------------------------------------------------------------------
+  std::vector<std::string> labels = pointLabels(params);
+  if (static_cast<int>(labels.size()) < points)
+    rec.warnings.push_back("POINT:LABELS holds " + std::to_string(labels.size()) + " labels for " + std::to_string(points) +
+                           " points; the rest are named P<n>");
+  labels.resize(static_cast<std::size_t>(points));
+  std::map<std::string, int> seen;
+  std::vector<std::string> duplicates;
+  for (int i = 0; i < points; ++i) {
+    std::string& l = labels[static_cast<std::size_t>(i)];
+    if (l.empty()) l = "P" + std::to_string(i + 1);
+    int& n = seen[l];
+    if (++n > 1) {
+      std::string candidate;
+      int k = n;
+      do candidate = l + "_" + std::to_string(k++);
+      while (seen.count(candidate));
+      duplicates.push_back(l + " -> " + candidate);
+      l = candidate;
+      seen[l] = 1;
+    }
+  }
+  if (!duplicates.empty()) {
+    std::string list;
+    for (auto& d : duplicates) list += (list.empty() ? "" : ", ") + d;
+    rec.warnings.push_back("duplicate point labels renamed: " + list);
+  }
+
+  // --- point data --------------------------------------------------------------------------------
+  analysis::MarkerSequence& seq = rec.markers;
+  seq.labels = std::move(labels);
+  seq.rate_hz = rate;
+  const int nframes = static_cast<int>(frames);
+  seq.positions.resize(nframes, 3 * points);
+  seq.missing.resize(nframes, points);
+  seq.residual.resize(nframes, points);
+  if (nframes > 0 && points > 0) {
+    PointLayout layout;
+    layout.data = bytes.data() + (data_block - 1) * block;
+    layout.frame_bytes = frame_bytes;
+    layout.frames = nframes;
+    layout.points = points;
+    layout.coordinate_scale = float_storage ? unit_m : std::abs(scale) * unit_m;
+    layout.residual_scale = std::abs(scale) * unit_m;
+    std::int64_t zero_gaps = 0;
+    switch (processor) {
+      case C3dProcessor::intel: zero_gaps = decodePointsFor<C3dProcessor::intel>(float_storage, layout, seq); break;
+      case C3dProcessor::dec: zero_gaps = decodePointsFor<C3dProcessor::dec>(float_storage, layout, seq); break;
+      case C3dProcessor::mips: zero_gaps = decodePointsFor<C3dProcessor::mips>(float_storage, layout, seq); break;
+    }
+    if (zero_gaps > 0)
+      rec.warnings.push_back(std::to_string(zero_gaps) + " samples stored as (0,0,0) with word 4 = 0 read as missing");
+  }
+
+  // --- events ------------------------------------------------------------------------------------
+  const C3dParameter* times = params.find("EVENT", "TIMES");
+  if (times && !times->numbers.empty()) {
+    std::vector<std::string> ev_labels = params.strings("EVENT", "LABELS");
+    std::vector<std::string> ev_contexts = params.strings("EVENT", "CONTEXTS");
+    const double used_events = params.number("EVENT", "USED", -1);
+    // TIMES is (2, USED); some writers (BTK-rewritten FunctionalWalk.c3d) store it flat as 2*USED values.
+    const bool two_rows = (times->dims.size() >= 2 && times->dims[0] == 2) ||
+                          (used_events > 0 && times->numbers.size() == 2 * static_cast<std::size_t>(used_events));
+    std::size_t n = two_rows ? times->numbers.size() / 2 : times->numbers.size();
+    if (used_events >= 0 && static_cast<std::size_t>(used_events) < n) n = static_cast<std::size_t>(used_events);
+    for (std::size_t i = 0; i < n; ++i) {
+      RecordingEvent e;
+      // TIMES(1,i) whole minutes, TIMES(2,i) seconds: the time is their sum.
+      e.time_s = two_rows ? times->numbers[2 * i] * 60.0 + times->numbers[2 * i + 1] : times->numbers[i];
+      e.label = i < ev_labels.size() ? ev_labels[i] : std::string();
+      e.context = i < ev_contexts.size() ? ev_contexts[i] : std::string();
+      rec.events.push_back(std::move(e));
+    }
+  } else {
+    for (const auto& he : header.events) rec.events.push_back({he.label, std::string(), he.time_s});
+  }
+
+  // --- metadata ----------------------------------------------------------------------------------
+  auto firstString = [&](const char* g, const char* n) {
+    auto s = params.strings(g, n);
+    return s.empty() ? std::string() : s[0];
+  };
+  rec.subject = firstString("SUBJECTS", "NAMES");
+  if (rec.subject.empty()) rec.subject = firstString("SUBJECT", "NAME");
+  std::string company = firstString("MANUFACTURER", "COMPANY"), software = firstString("MANUFACTURER", "SOFTWARE");
+  rec.manufacturer = company;
+  if (!software.empty()) rec.manufacturer += (company.empty() ? "" : " ") + software;
+  const std::string y_screen = lower(firstString("POINT", "Y_SCREEN"));
+  if (!y_screen.empty() && (y_screen.back() == 'x' || y_screen.back() == 'y' || y_screen.back() == 'z'))
+    rec.declared_up_axis = y_screen.back();
+  return rec;
+}
+
+}  // namespace aspace::acquisition
