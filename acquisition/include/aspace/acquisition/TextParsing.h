@@ -1,0 +1,50 @@
+#pragma once
+// Shared helpers of the text readers (TRC, ASF/AMC, BVH): whole-file loading, line splitting that
+// keeps 1-based line numbers, tokenising and strict number parsing. Every failure is a ReadError
+// naming the file and line, so a reader never has to guess where a bad value came from.
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace aspace::acquisition {
+
+/// A text split into lines ("\n", "\r\n" or "\r" endings), each with its 1-based line number.
+/// Views point into the text given to the constructor, which must outlive the object.
+class TextLines {
+ public:
+  TextLines(std::string_view text, std::string name);
+
+  std::size_t size() const { return lines_.size(); }
+  std::string_view line(std::size_t i) const { return lines_[i]; }
+  int lineNumber(std::size_t i) const { return static_cast<int>(i) + 1; }
+  const std::string& name() const { return name_; }
+
+  /// Throws ReadError("NAME: line N: reason").
+  [[noreturn]] void fail(std::size_t i, const std::string& reason) const;
+  /// ReadError("NAME: reason") for problems not tied to one line (empty file, truncated ...).
+  [[noreturn]] void failFile(const std::string& reason) const;
+
+  /// Parses a whole token as a finite double, else fails naming what was found.
+  double toDouble(std::size_t i, std::string_view token, std::string_view what) const;
+  /// Parses a whole token as an int, else fails.
+  long long toInteger(std::size_t i, std::string_view token, std::string_view what) const;
+
+ private:
+  std::vector<std::string_view> lines_;
+  std::string name_;
+};
+
+/// Reads a whole file; throws ReadError(path, "cannot open ...") when it cannot.
+std::string readTextFile(const std::string& path);
+/// Splits on runs of spaces/tabs (and commas when `commas`); no empty tokens.
+std::vector<std::string_view> splitWhitespace(std::string_view s);
+/// Splits on every tab, keeping empty fields (TRC blanks).
+std::vector<std::string_view> splitTabs(std::string_view s);
+std::string_view trim(std::string_view s);
+/// Case-insensitive ASCII equality.
+bool equalsIgnoreCase(std::string_view a, std::string_view b);
+/// Quotes a token for an error message, shortened to a readable length.
+std::string quoted(std::string_view token);
+
+}  // namespace aspace::acquisition
