@@ -1,0 +1,110 @@
+#pragma once
+// Online gait-phase tracking against a trained reference cycle (METHOD.md §9).
+//
+// Inputs per frame: aSpace coordinates y (or "no usable posture") and the frame's capture time.
+// Outputs per frame: a PhaseEstimate (phase in [0,1), stride frequency, confidence, whitened distance,
+// status) and the events the frame produced (key-frame passed, stride completed, tracking acquired /
+// lost), each with a time interpolated between frames.
+//
+// Method: a discretised belief over (gait phase × stride frequency): a forward-moving transition
+// (each frequency row shifts by f·dt of a cycle, with a little phase diffusion and frequency drift)
+// and a likelihood exp(−½·scale·d) from the whitened distance d to the reference at each phase. It is
+// causal (uses frames up to the current one), costs the same for every frame and allocates nothing
+// after construction. Frame gaps are bridged by prediction alone ("coasting"); gaps longer than
+// max_coast_s reset the belief so the tracker re-acquires.
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <span>
+
+#include "aspace/analysis/PhaseReference.h"
+
+namespace aspace::analysis {
+
+struct PhaseTrackerConfig {
+  double frame_rate_hz = 30.0;
+  int frequency_bins = 25;
+  double min_stride_hz = 0.4;   ///< slowest stride frequency considered (2.5 s strides)
+  double max_stride_hz = 1.6;   ///< fastest (0.625 s strides)
+  double phase_diffusion = 0.04;  ///< share of belief moving one phase bin either way per frame
+  double frequency_drift = 0.02;  ///< share of belief moving one frequency bin either way per frame
+  double likelihood_scale = 1.0;  ///< multiplies d in exp(−½·scale·d); < 1 widens the likelihood
+  double belief_floor = 1e-4;     ///< share of belief spread uniformly each frame, so a wrong lock can recover
+  double acquire_confidence = 0.9;   ///< confidence needed to report Tracking
+  double lost_confidence = 0.6;      ///< below this while Tracking: Lost
+  double max_coast_s = 0.5;          ///< longer gaps reset the belief
+};
+
+enum class TrackingStatus : std::uint8_t { Acquiring = 0, Tracking = 1, Coasting = 2, Lost = 3 };
+
+struct PhaseEstimate {
+  double time_s = 0;
+  double phase = 0;          ///< gait phase in [0, 1), 0 = right foot strike
+  double arc = 0;            ///< arc-length position on the p-action in [0, 1)
+  double stride_hz = 0;      ///< estimated stride frequency (cycles per second)
+  double confidence = 0;     ///< concentration of the phase belief in [0, 1]
+  double distance = -1;      ///< whitened distance of y to the reference at the estimated phase; -1 = no posture
+  TrackingStatus status = TrackingStatus::Acquiring;
+  std::int64_t stride_index = 0;  ///< strides completed since tracking began
+  int frames_coasted = 0;         ///< frames bridged by prediction in this update
+};
+
+struct PhaseTrackerEvent {
+  enum class Kind : std::uint8_t { KeyFrame, StrideCompleted, TrackingAcquired, TrackingLost };
+  Kind kind = Kind::KeyFrame;
+  double time_s = 0;             ///< interpolated between frames where it is a crossing
+  int keyframe = -1;             ///< for KeyFrame
+  std::int64_t stride_index = 0;  ///< stride the event belongs to (completed stride for StrideCompleted)
+  double stride_duration_s = 0;   ///< for StrideCompleted: time since the previous completion (0 if none)
+};
+
+class PhaseTracker {
+ public:
+  static constexpr int kMaxEventsPerUpdate = 32;
+
+  PhaseTracker(const PhaseReference& reference, const PhaseTrackerConfig& config = {});
+
+  /// Forgets everything: uniform belief, status Acquiring, stride count 0.
+  void reset();
+  /// One frame. `y` holds reference.dimensions() values, or is nullptr when the frame has no usable
+  /// posture (the belief is then predicted only). Times must not decrease; a repeated or earlier
+  /// time is ignored (returns the previous estimate).
+  const PhaseEstimate& update(const double* y, double time_s);
+  /// Events produced by the last update.
+  std::span<const PhaseTrackerEvent> events() const { return {events_.data(), static_cast<size_t>(event_count_)}; }
+  const PhaseEstimate& estimate() const { return estimate_; }
+  const PhaseReference& reference() const { return reference_; }
+  const PhaseTrackerConfig& config() const { return config_; }
+  /// Marginal belief over phase bins (for displays and tests).
+  const Eigen::VectorXd& phaseMarginal() const { return phase_marginal_; }
+
+ private:
+  void predict();
+  void applyLikelihood(const double* y);
+  void summarise();
+  void emitCrossings(double previous_time, double time);
+  void push(const PhaseTrackerEvent& e);
+
+  PhaseReference reference_;
+  PhaseTrackerConfig config_;
+  int phase_bins_;
+  Eigen::VectorXd frequencies_;       // stride frequency of each row
+  Eigen::VectorXd shift_bins_;        // phase bins advanced per frame by each row
+  using Belief = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  Belief belief_;                     // frequency_bins x phase_bins
+  Belief scratch_;
+  Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> taps_;  // per row: weights of 4 source bins
+  Eigen::VectorXi tap_offset_;        // per row: offset of the first tap
+  Eigen::VectorXd distance_;          // per phase bin
+  Eigen::VectorXd phase_marginal_;
+  Eigen::VectorXd cos_, sin_;         // of each phase bin centre
+  PhaseEstimate estimate_;
+  bool started_ = false;
+  double last_time_ = 0;
+  double monotone_progress_ = 0;  // unwrapped phase that never decreases (cycles)
+  double last_completion_time_ = -1;
+  std::array<PhaseTrackerEvent, kMaxEventsPerUpdate> events_{};
+  int event_count_ = 0;
+};
+
+}  // namespace aspace::analysis

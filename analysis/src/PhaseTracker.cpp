@@ -1,0 +1,258 @@
+#include "aspace/analysis/PhaseTracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace aspace::analysis {
+
+namespace {
+constexpr double kTwoPi = 6.283185307179586476925286766559;
+double wrap01(double x) { return x - std::floor(x); }
+}  // namespace
+
+PhaseTracker::PhaseTracker(const PhaseReference& reference, const PhaseTrackerConfig& config)
+    : reference_(reference), config_(config), phase_bins_(reference.phaseBins()) {
+  const std::string problem = reference_.validate();
+  if (!problem.empty()) throw std::invalid_argument("PhaseTracker: " + problem);
+  if (config_.frequency_bins < 1 || !(config_.min_stride_hz > 0) || !(config_.max_stride_hz >= config_.min_stride_hz) ||
+      !(config_.frame_rate_hz > 0))
+    throw std::invalid_argument("PhaseTracker: invalid frequency range or frame rate");
+  const int rows = config_.frequency_bins;
+  frequencies_.resize(rows);
+  shift_bins_.resize(rows);
+  taps_.resize(rows, 4);
+  tap_offset_.resize(rows);
+  const double eps = std::clamp(config_.phase_diffusion, 0.0, 0.25);
+  for (int r = 0; r < rows; ++r) {
+    // Geometric spacing: equal relative steps of cadence.
+    const double t = rows == 1 ? 0.5 : static_cast<double>(r) / (rows - 1);
+    frequencies_[r] = config_.min_stride_hz * std::pow(config_.max_stride_hz / config_.min_stride_hz, t);
+    shift_bins_[r] = frequencies_[r] * phase_bins_ / config_.frame_rate_hz;
+    if (shift_bins_[r] >= phase_bins_ - 2)
+      throw std::invalid_argument("PhaseTracker: stride frequency too high for the phase resolution");
+    // Fractional shift by linear interpolation, combined with a 3-tap diffusion: 4 source taps.
+    const int k = static_cast<int>(std::floor(shift_bins_[r]));
+    const double a = shift_bins_[r] - k;
+    tap_offset_[r] = k - 1;
+    taps_(r, 0) = eps * (1 - a);
+    taps_(r, 1) = (1 - a) * (1 - 2 * eps) + eps * a;
+    taps_(r, 2) = a * (1 - 2 * eps) + eps * (1 - a);
+    taps_(r, 3) = eps * a;
+  }
+  belief_.resize(rows, phase_bins_);
+  scratch_.resize(rows, phase_bins_);
+  distance_.resize(phase_bins_);
+  phase_marginal_.resize(phase_bins_);
+  cos_.resize(phase_bins_);
+  sin_.resize(phase_bins_);
+  for (int i = 0; i < phase_bins_; ++i) {
+    cos_[i] = std::cos(kTwoPi * i / phase_bins_);
+    sin_[i] = std::sin(kTwoPi * i / phase_bins_);
+  }
+  reset();
+}
+
+void PhaseTracker::reset() {
+  belief_.setConstant(1.0 / static_cast<double>(belief_.size()));
+  phase_marginal_.setConstant(1.0 / phase_bins_);
+  estimate_ = PhaseEstimate{};
+  started_ = false;
+  last_time_ = 0;
+  monotone_progress_ = 0;
+  last_completion_time_ = -1;
+  event_count_ = 0;
+}
+
+void PhaseTracker::predict() {
+  const int n = phase_bins_;
+  const int rows = belief_.rows();
+  for (int r = 0; r < rows; ++r) {
+    const double* src = belief_.row(r).data();
+    double* dst = scratch_.row(r).data();
+    const int off = tap_offset_[r];
+    const double w0 = taps_(r, 0), w1 = taps_(r, 1), w2 = taps_(r, 2), w3 = taps_(r, 3);
+    for (int i = 0; i < n; ++i) {
+      int j = i - off;  // source of tap 0; taps 1..3 are j-1, j-2, j-3
+      j = j < 0 ? j + n : (j >= n ? j - n : j);
+      const int j1 = j == 0 ? n - 1 : j - 1;
+      const int j2 = j1 == 0 ? n - 1 : j1 - 1;
+      const int j3 = j2 == 0 ? n - 1 : j2 - 1;
+      dst[i] = w0 * src[j] + w1 * src[j1] + w2 * src[j2] + w3 * src[j3];
+    }
+  }
+  // Frequency drift between neighbouring rows (reflecting at the ends).
+  const double mu = std::clamp(config_.frequency_drift, 0.0, 0.25);
+  if (rows == 1 || mu == 0) {
+    belief_.swap(scratch_);
+    return;
+  }
+  for (int r = 0; r < rows; ++r) {
+    const int lo = r == 0 ? 0 : r - 1;
+    const int hi = r == rows - 1 ? rows - 1 : r + 1;
+    belief_.row(r) = (1 - 2 * mu) * scratch_.row(r) + mu * (scratch_.row(lo) + scratch_.row(hi));
+  }
+}
+
+void PhaseTracker::applyLikelihood(const double* y) {
+  const int n = phase_bins_;
+  const int m = reference_.dimensions();
+  const double* w = reference_.weights.data();
+  double dmin = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    double d = 0;
+    for (int k = 0; k < m; ++k) {
+      const double e = y[k] - reference_.samples(i, k);
+      d += w[k] * e * e;
+    }
+    distance_[i] = d;
+    dmin = std::min(dmin, d);
+  }
+  if (!std::isfinite(dmin)) return;  // a non-finite posture carries no information
+  const double half_scale = 0.5 * config_.likelihood_scale;
+  for (int i = 0; i < n; ++i) phase_marginal_[i] = std::exp(-half_scale * (distance_[i] - dmin));
+  belief_.array().rowwise() *= phase_marginal_.transpose().array();
+}
+
+void PhaseTracker::summarise() {
+  double total = belief_.sum();
+  if (!(total > 0) || !std::isfinite(total)) {
+    belief_.setConstant(1.0 / static_cast<double>(belief_.size()));
+    total = 1.0;
+  }
+  const double floor = std::clamp(config_.belief_floor, 0.0, 1.0);
+  belief_ *= (1 - floor) / total;
+  belief_.array() += floor / static_cast<double>(belief_.size());
+  phase_marginal_ = belief_.colwise().sum().transpose();
+  // Concentration of the whole marginal: near 1 for one sharp mode, near 0 for two modes half a cycle apart.
+  const double c = phase_marginal_.dot(cos_), s = phase_marginal_.dot(sin_);
+  estimate_.confidence = std::sqrt(c * c + s * s);
+  // Phase: the mode, refined by the belief-weighted mean offset in a window around it.
+  Eigen::Index mode = 0;
+  phase_marginal_.maxCoeff(&mode);
+  const int half = std::max(1, phase_bins_ * 15 / 100);
+  double mass = 0, offset = 0;
+  for (int j = -half; j <= half; ++j) {
+    int i = static_cast<int>(mode) + j;
+    i = i < 0 ? i + phase_bins_ : (i >= phase_bins_ ? i - phase_bins_ : i);
+    mass += phase_marginal_[i];
+    offset += j * phase_marginal_[i];
+  }
+  estimate_.phase = wrap01((static_cast<double>(mode) + (mass > 0 ? offset / mass : 0.0)) / phase_bins_);
+  estimate_.arc = reference_.arcAtPhase(estimate_.phase);
+  estimate_.stride_hz = belief_.rowwise().sum().dot(frequencies_);
+}
+
+void PhaseTracker::push(const PhaseTrackerEvent& e) {
+  if (event_count_ < kMaxEventsPerUpdate) events_[event_count_++] = e;
+}
+
+void PhaseTracker::emitCrossings(double previous_time, double time) {
+  const double before = monotone_progress_;
+  double delta = estimate_.phase - wrap01(before);
+  if (delta > 0.5) delta -= 1.0;
+  if (delta <= -0.5) delta += 1.0;
+  if (delta <= 0) return;  // the estimate never runs backwards in the event stream
+  const double after = before + delta;
+  monotone_progress_ = after;
+  const double base = std::floor(before);
+  const size_t k = reference_.keyframe_phase.size();
+  // Candidate crossing positions in (before, after], in increasing order: key-frames and cycle starts,
+  // over the (at most two) cycles the step spans.
+  for (double cycle = base; cycle <= std::floor(after) + 1e-12; cycle += 1.0) {
+    for (size_t j = 0; j <= k; ++j) {
+      // j == 0: the cycle start (right foot strike); j >= 1: key-frame j-1.
+      const double x = cycle + (j == 0 ? 0.0 : reference_.keyframe_phase[j - 1]);
+      if (!(x > before && x <= after)) continue;
+      const double t = previous_time + (x - before) / delta * (time - previous_time);
+      PhaseTrackerEvent e;
+      e.time_s = t;
+      if (j == 0) {
+        e.kind = PhaseTrackerEvent::Kind::StrideCompleted;
+        e.stride_index = estimate_.stride_index;
+        e.stride_duration_s = last_completion_time_ >= 0 ? t - last_completion_time_ : 0.0;
+        last_completion_time_ = t;
+        ++estimate_.stride_index;
+      } else {
+        e.kind = PhaseTrackerEvent::Kind::KeyFrame;
+        e.keyframe = static_cast<int>(j - 1);
+        e.stride_index = estimate_.stride_index;
+      }
+      push(e);
+    }
+  }
+}
+
+const PhaseEstimate& PhaseTracker::update(const double* y, double time_s) {
+  event_count_ = 0;
+  if (!std::isfinite(time_s)) return estimate_;
+  const bool was_tracking =
+      estimate_.status == TrackingStatus::Tracking || estimate_.status == TrackingStatus::Coasting;
+  double previous_time = last_time_;
+  int steps = 0;
+  if (started_) {
+    const double dt = time_s - last_time_;
+    if (!(dt > 0)) return estimate_;
+    if (dt > config_.max_coast_s) {
+      // Too long to bridge: start again from a flat belief, keeping the stride count.
+      const std::int64_t strides = estimate_.stride_index;
+      reset();
+      estimate_.stride_index = strides;
+      if (was_tracking) {
+        PhaseTrackerEvent e;
+        e.kind = PhaseTrackerEvent::Kind::TrackingLost;
+        e.time_s = previous_time;
+        e.stride_index = strides;
+        push(e);
+      }
+      estimate_.status = TrackingStatus::Lost;
+    } else {
+      steps = std::max(1, static_cast<int>(std::lround(dt * config_.frame_rate_hz)));
+    }
+  }
+  const bool continuing = started_ && steps > 0;
+  started_ = true;
+  last_time_ = time_s;
+  for (int s = 0; s < steps; ++s) predict();
+  estimate_.frames_coasted = std::max(0, steps - 1);
+  if (y != nullptr) applyLikelihood(y);
+  summarise();
+  estimate_.time_s = time_s;
+  if (y != nullptr) {
+    // Distance at the estimated phase, interpolated between bins.
+    const double x = estimate_.phase * phase_bins_;
+    const int i0 = static_cast<int>(std::floor(x)) % phase_bins_;
+    const int i1 = (i0 + 1) % phase_bins_;
+    const double a = x - std::floor(x);
+    estimate_.distance = (1 - a) * distance_[i0] + a * distance_[i1];
+  } else {
+    estimate_.distance = -1;
+  }
+
+  const bool tracking_now = continuing && was_tracking;
+  if (tracking_now && estimate_.confidence < config_.lost_confidence) {
+    estimate_.status = TrackingStatus::Lost;
+    PhaseTrackerEvent e;
+    e.kind = PhaseTrackerEvent::Kind::TrackingLost;
+    e.time_s = time_s;
+    e.stride_index = estimate_.stride_index;
+    push(e);
+  } else if (tracking_now) {
+    emitCrossings(previous_time, time_s);
+    estimate_.status = y != nullptr ? TrackingStatus::Tracking : TrackingStatus::Coasting;
+  } else if (estimate_.confidence >= config_.acquire_confidence && y != nullptr) {
+    estimate_.status = TrackingStatus::Tracking;
+    monotone_progress_ = estimate_.phase;
+    PhaseTrackerEvent e;
+    e.kind = PhaseTrackerEvent::Kind::TrackingAcquired;
+    e.time_s = time_s;
+    e.stride_index = estimate_.stride_index;
+    push(e);
+  } else if (estimate_.status != TrackingStatus::Lost) {
+    estimate_.status = TrackingStatus::Acquiring;
+  }
+  return estimate_;
+}
+
+}  // namespace aspace::analysis

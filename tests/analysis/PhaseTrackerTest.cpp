@@ -1,0 +1,184 @@
+// Phase tracker on a synthetic reference cycle whose truth is known exactly. Real-data accuracy
+// (leave one walker out) is measured by `aspace evaluate` and its tests.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <random>
+#include <vector>
+
+#include "aspace/analysis/PhaseTracker.h"
+#include "common/AllocationCounter.h"
+
+using namespace aspace::analysis;
+
+
+namespace {
+constexpr double kTwoPi = 6.283185307179586;
+
+Eigen::Vector3d cycle(double phase) {
+  return {std::cos(kTwoPi * phase), std::sin(kTwoPi * phase), 0.5 * std::cos(2 * kTwoPi * phase)};
+}
+
+PhaseReference makeReference(int bins = 100) {
+  PhaseReference ref;
+  ref.samples.resize(bins, 3);
+  for (int i = 0; i < bins; ++i) ref.samples.row(i) = cycle(static_cast<double>(i) / bins).transpose();
+  ref.weights = Eigen::Vector3d::Constant(1.0 / (0.05 * 0.05));
+  ref.keyframe_phase = {0.1, 0.35, 0.6, 0.85};
+  ref.keyframe_arc = {0.12, 0.36, 0.61, 0.86};
+  return ref;
+}
+
+double circularError(double a, double b) {
+  double d = std::fabs(a - b);
+  return std::min(d, 1.0 - d);
+}
+
+struct TrackRun {
+  std::vector<PhaseTrackerEvent> events;
+  std::vector<double> errors;  // after acquisition
+  double acquired_at = -1;
+};
+
+TrackRun track(PhaseTracker& tracker, double stride_hz, double start_phase, double seconds, double noise,
+          unsigned seed = 1, double gap_from = -1, double gap_to = -1) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, noise);
+  TrackRun run;
+  const int frames = static_cast<int>(seconds * 30);
+  for (int f = 0; f < frames; ++f) {
+    const double t = f / 30.0;
+    const double truth = start_phase + stride_hz * t;
+    if (t >= gap_from && t < gap_to) continue;  // frames never arrive
+    Eigen::Vector3d y = cycle(truth) + Eigen::Vector3d(n(rng), n(rng), n(rng));
+    const PhaseEstimate& e = tracker.update(y.data(), t);
+    for (const auto& ev : tracker.events()) run.events.push_back(ev);
+    if (e.status == TrackingStatus::Tracking) {
+      if (run.acquired_at < 0) run.acquired_at = t;
+      run.errors.push_back(circularError(e.phase, truth - std::floor(truth)));
+    }
+  }
+  return run;
+}
+
+double rms(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x * x;
+  return v.empty() ? 1.0 : std::sqrt(s / v.size());
+}
+}  // namespace
+
+TEST(PhaseTracker, RejectsUnusableReference) {
+  PhaseReference ref = makeReference();
+  ref.weights.resize(2);
+  EXPECT_THROW(PhaseTracker{ref}, std::invalid_argument);
+  ref = makeReference();
+  ref.keyframe_phase = {0.5, 0.2, 0.7, 0.9};
+  EXPECT_THROW(PhaseTracker{ref}, std::invalid_argument);
+}
+
+TEST(PhaseTracker, AcquiresFromAnyStartAndTracksWithinTwoPercent) {
+  for (double start : {0.0, 0.27, 0.5, 0.81}) {
+    PhaseTracker tracker(makeReference());
+    TrackRun run = track(tracker, 0.9, start, 12.0, 0.03);
+    ASSERT_GE(run.acquired_at, 0) << "start " << start;
+    EXPECT_LT(run.acquired_at, 1.5) << "start " << start;
+    EXPECT_LT(rms(run.errors), 0.02) << "start " << start;
+  }
+}
+
+TEST(PhaseTracker, FollowsWalkersTwentyPercentFasterAndSlower) {
+  for (double hz : {0.72, 0.9, 1.08}) {
+    PhaseTracker tracker(makeReference());
+    TrackRun run = track(tracker, hz, 0.4, 15.0, 0.03, 7);
+    EXPECT_LT(rms(run.errors), 0.02) << hz << " Hz";
+    EXPECT_NEAR(tracker.estimate().stride_hz, hz, 0.05 * hz);
+  }
+}
+
+TEST(PhaseTracker, StrideCompletionsAreTimedBetweenFramesAndEventsComeInOrder) {
+  PhaseTracker tracker(makeReference());
+  const double hz = 0.9, start = 0.3;
+  TrackRun run = track(tracker, hz, start, 12.0, 0.01, 3);
+  std::vector<double> completions;
+  int expected_keyframe = -1;
+  double last_time = -1;
+  for (const auto& e : run.events) {
+    EXPECT_GE(e.time_s, last_time);
+    last_time = e.time_s;
+    if (e.kind == PhaseTrackerEvent::Kind::StrideCompleted) {
+      completions.push_back(e.time_s);
+      if (completions.size() > 1) {
+        EXPECT_NEAR(e.stride_duration_s, 1.0 / hz, 0.03);
+      }
+      expected_keyframe = 0;
+    } else if (e.kind == PhaseTrackerEvent::Kind::KeyFrame && expected_keyframe >= 0) {
+      EXPECT_EQ(e.keyframe, expected_keyframe);
+      expected_keyframe = (expected_keyframe + 1) % 4;
+    }
+  }
+  // True foot strikes: start + hz t = integer.
+  ASSERT_GE(completions.size(), 9u);
+  for (double t : completions) {
+    const double cycles = start + hz * t;
+    const double truth = (std::round(cycles) - start) / hz;
+    EXPECT_NEAR(t, truth, 0.02) << "a stride completion further than 20 ms from the true strike";
+  }
+  EXPECT_EQ(tracker.estimate().stride_index, static_cast<std::int64_t>(completions.size()));
+}
+
+TEST(PhaseTracker, CoastsThroughShortGapsAndReacquiresAfterLongOnes) {
+  PhaseTracker tracker(makeReference());
+  TrackRun shortGap = track(tracker, 0.9, 0.1, 10.0, 0.02, 5, 4.0, 4.3);
+  bool lost = false;
+  for (const auto& e : shortGap.events) lost |= e.kind == PhaseTrackerEvent::Kind::TrackingLost;
+  EXPECT_FALSE(lost) << "a 0.3 s gap must be bridged";
+  EXPECT_LT(rms(shortGap.errors), 0.02);
+
+  PhaseTracker again(makeReference());
+  TrackRun longGap = track(again, 0.9, 0.1, 12.0, 0.02, 5, 4.0, 6.0);
+  int lostCount = 0, acquiredCount = 0;
+  for (const auto& e : longGap.events) {
+    lostCount += e.kind == PhaseTrackerEvent::Kind::TrackingLost;
+    acquiredCount += e.kind == PhaseTrackerEvent::Kind::TrackingAcquired;
+  }
+  EXPECT_EQ(lostCount, 1);
+  EXPECT_EQ(acquiredCount, 2);
+  EXPECT_LT(rms(longGap.errors), 0.03);
+}
+
+TEST(PhaseTracker, FramesWithoutPostureCoastAndReportNoDistance) {
+  PhaseTracker tracker(makeReference());
+  track(tracker, 0.9, 0.0, 5.0, 0.02);
+  const PhaseEstimate& e = tracker.update(nullptr, 5.0);
+  EXPECT_EQ(e.status, TrackingStatus::Coasting);
+  EXPECT_EQ(e.distance, -1);
+}
+
+TEST(PhaseTracker, AllocatesNothingPerFrame) {
+  PhaseTracker tracker(makeReference());
+  Eigen::Vector3d y = cycle(0.2);
+  tracker.update(y.data(), 0.0);
+  if (!aspace::testing::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting unavailable under ASan";
+  {
+    aspace::testing::AllocationCounter probe;
+    std::vector<double> v(10);  // the counter must see an allocation
+    EXPECT_GE(probe.count(), 1);
+  }
+  aspace::testing::AllocationCounter counter;
+  for (int f = 1; f < 300; ++f) {
+    y = cycle(0.2 + 0.03 * f);
+    tracker.update(y.data(), f / 30.0);
+    tracker.update(nullptr, f / 30.0 + 0.01);
+  }
+  EXPECT_EQ(counter.count(), 0);
+}
+
+TEST(PhaseReference, ArcAtPhaseInterpolatesBetweenKeyFramesCyclically) {
+  PhaseReference ref = makeReference();
+  EXPECT_NEAR(ref.arcAtPhase(0.1), 0.12, 1e-12);
+  EXPECT_NEAR(ref.arcAtPhase(0.225), 0.24, 1e-12);
+  // Segment from 0.85 (arc 0.86) wrapping to 0.1 (arc 0.12): phase 0.975 is half way.
+  EXPECT_NEAR(ref.arcAtPhase(0.975), 0.99, 1e-12);
+}
