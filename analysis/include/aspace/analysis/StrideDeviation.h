@@ -1,0 +1,30 @@
+#pragma once
+// Online style deviation: accumulates, over one stride, the difference between the walker's
+// posture and the reference posture at the tracked phase, per posture dimension. The online stage
+// reads it at each stride completion (per-limb deviation in the stride summary) and starts again.
+// Constant work per frame, no allocation after construction.
+#include <Eigen/Core>
+
+namespace aspace::analysis {
+
+class StrideDeviation {
+ public:
+  /// `reference` is N x n: reference postures at phase i / N (the back-projected mean cycle).
+  explicit StrideDeviation(Eigen::MatrixXd reference);
+
+  /// Adds one frame: posture x (n values, NaN entries are skipped) at gait phase `phase`.
+  void add(const double* x, double phase);
+  /// Writes per-dimension RMS difference (posture units) of the frames added since the last
+  /// finish() into `rms` (size n; NaN where a dimension had no valid frame) and restarts.
+  /// Returns the number of frames that were added.
+  int finish(Eigen::Ref<Eigen::VectorXd> rms);
+  int dimensions() const { return static_cast<int>(reference_.cols()); }
+
+ private:
+  Eigen::MatrixXd reference_;
+  Eigen::VectorXd sum_sq_;
+  Eigen::VectorXi count_;
+  int frames_ = 0;
+};
+
+}  // namespace aspace::analysis
