@@ -1,0 +1,59 @@
+#pragma once
+// Publisher: binds one PUB-type socket (XPUB, so it can also see subscriptions arrive) and sends
+// [topic, payload]. Sending never blocks: at the high-water mark ZeroMQ drops per subscriber, so a
+// slow subscriber cannot slow the pipeline; receivers see such drops as sequence gaps.
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <zmq.hpp>
+
+#include "aspace/stream/Topic.h"
+#include "aspace/stream/WireCodec.h"
+
+namespace aspace::stream {
+
+struct PublisherOptions {
+  int send_hwm = 10000;   ///< messages queued per subscriber before ZeroMQ drops (ZMQ_SNDHWM)
+  int linger_ms = 1000;   ///< how long close() waits to flush queued messages (ZMQ_LINGER)
+};
+
+struct PublisherCounters {
+  std::uint64_t sent = 0;           ///< messages handed to ZeroMQ
+  std::uint64_t send_failures = 0;  ///< messages ZeroMQ refused (counted, never fatal)
+  std::uint64_t subscriptions = 0;  ///< subscribe requests seen
+  std::uint64_t unsubscriptions = 0;
+};
+
+class Publisher {
+ public:
+  /// Binds `endpoint` (normalised by Endpoint: a bare port is loopback). Throws std::runtime_error
+  /// naming the endpoint when it cannot bind.
+  Publisher(zmq::context_t& context, std::string_view endpoint, PublisherOptions options = {});
+
+  /// Stamps the schema version and sends on the message's topic. Returns false (and counts) on failure.
+  template <class M>
+  bool publish(M& message) {
+    WireCodec::stamp(message);
+    topic_buffer_ = Topic::build(WireCodec::kindOf(message), message.session());
+    message.SerializeToString(&payload_buffer_);
+    return sendRaw(topic_buffer_, payload_buffer_);
+  }
+  /// Sends arbitrary frames (tests use it to inject garbage).
+  bool sendRaw(std::string_view topic, std::string_view payload);
+  /// Reads subscription notices for up to timeout_ms; returns how many subscribe notices arrived.
+  int pollSubscriptions(int timeout_ms);
+
+  /// The address actually bound (resolves port 0).
+  const std::string& endpoint() const { return endpoint_; }
+  const PublisherCounters& counters() const { return counters_; }
+  zmq::socket_t& socket() { return socket_; }
+
+ private:
+  zmq::socket_t socket_;
+  std::string endpoint_;
+  PublisherCounters counters_;
+  std::string topic_buffer_;
+  std::string payload_buffer_;
+};
+
+}  // namespace aspace::stream

@@ -1,0 +1,26 @@
+#include "aspace/stream/ShutdownSignal.h"
+
+#include <csignal>
+
+namespace aspace::stream {
+
+std::atomic<bool>& ShutdownSignal::flag() {
+  static std::atomic<bool> requested{false};
+  return requested;
+}
+
+namespace {
+extern "C" void onShutdownSignal(int) { ShutdownSignal::request(); }
+}  // namespace
+
+void ShutdownSignal::install() {
+  flag();  // construct the flag before any signal can arrive
+  struct sigaction action {};
+  action.sa_handler = onShutdownSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = 0;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+}  // namespace aspace::stream

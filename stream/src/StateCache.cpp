@@ -1,0 +1,31 @@
+#include "aspace/stream/StateCache.h"
+
+#include "aspace/stream/Topic.h"
+
+namespace aspace::stream {
+
+void StateCache::update(std::string_view topic, std::string_view payload) {
+  auto it = values_.find(topic);
+  if (it == values_.end()) values_.emplace(std::string(topic), std::string(payload));
+  else it->second.assign(payload.data(), payload.size());  // reuses capacity: no allocation per frame
+}
+
+void StateCache::eraseSession(std::string_view session) {
+  for (auto it = values_.begin(); it != values_.end();) {
+    auto topic = Topic::parse(it->first);
+    if (topic && topic->session == session) it = values_.erase(it);
+    else ++it;
+  }
+}
+
+void StateCache::snapshot(std::string_view session, std::vector<std::pair<std::string, std::string>>& out) const {
+  for (const auto& [topic, payload] : values_) {
+    if (!session.empty()) {
+      const auto slash = topic.find('/');
+      if (std::string_view(topic).substr(slash + 1) != session) continue;
+    }
+    out.emplace_back(topic, payload);
+  }
+}
+
+}  // namespace aspace::stream

@@ -1,0 +1,70 @@
+#include "aspace/stream/WireCodec.h"
+
+namespace aspace::stream {
+
+namespace {
+
+template <class M>
+DecodeStatus parseInto(WireMessage& slot, std::string_view payload, std::string& why) {
+  if (!std::holds_alternative<M>(slot)) slot.emplace<M>();
+  M& message = std::get<M>(slot);
+  if (!message.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
+    why = "payload is not a valid protobuf " + message.GetTypeName();
+    return DecodeStatus::Garbage;
+  }
+  if (!message.has_schema()) {
+    why = message.GetTypeName() + " without schema version (expected major " +
+          std::to_string(WireCodec::kMajor) + ")";
+    return DecodeStatus::WrongSchema;
+  }
+  if (message.schema().major() != WireCodec::kMajor) {
+    why = message.GetTypeName() + " schema major " + std::to_string(message.schema().major()) +
+          ", expected " + std::to_string(WireCodec::kMajor);
+    return DecodeStatus::WrongSchema;
+  }
+  return DecodeStatus::Ok;
+}
+
+}  // namespace
+
+const std::string& sessionOf(const WireMessage& message) {
+  return std::visit([](const auto& m) -> const std::string& { return m.session(); }, message);
+}
+
+DecodeStatus WireCodec::reject(DecodeStatus status, std::string reason) {
+  if (status == DecodeStatus::Garbage) ++counters_.garbage;
+  else ++counters_.wrong_schema;
+  last_error_ = std::move(reason);
+  return status;
+}
+
+void WireCodec::countGarbage(std::string reason) { reject(DecodeStatus::Garbage, std::move(reason)); }
+
+DecodeStatus WireCodec::decode(std::string_view topic, std::string_view payload, Envelope& out) {
+  auto parsed = Topic::parse(topic);
+  if (!parsed) {
+    std::string shown(topic.substr(0, 40));
+    for (char& c : shown)
+      if (c < 32 || c > 126) c = '?';
+    return reject(DecodeStatus::Garbage, "topic '" + shown + "' is not <frames|phase|events|session>/<session>");
+  }
+  std::string why;
+  DecodeStatus status = DecodeStatus::Garbage;
+  switch (parsed->kind) {
+    case TopicKind::Session: status = parseInto<proto::SessionInfo>(out.message, payload, why); break;
+    case TopicKind::Frames: status = parseInto<proto::MarkerFrame>(out.message, payload, why); break;
+    case TopicKind::Phase: status = parseInto<proto::PhaseState>(out.message, payload, why); break;
+    case TopicKind::Events: status = parseInto<proto::PhaseEvent>(out.message, payload, why); break;
+  }
+  if (status != DecodeStatus::Ok) return reject(status, std::string(topic) + ": " + why);
+  // A payload of another type often parses "successfully" as unknown fields; the session field is
+  // then empty or different, which is how such mix-ups are caught.
+  if (sessionOf(out.message) != parsed->session)
+    return reject(DecodeStatus::WrongSchema, std::string(topic) + ": payload session '" +
+                                                 sessionOf(out.message).substr(0, 64) + "' does not match the topic");
+  out.topic = std::move(*parsed);
+  ++counters_.decoded;
+  return DecodeStatus::Ok;
+}
+
+}  // namespace aspace::stream
