@@ -1,0 +1,42 @@
+#pragma once
+// FileFrameSource: the recorded-file replayer's source. Turns a Recording into wire MarkerFrames
+// at a fixed output rate (30 Hz), standing in for a live optical system. Resampling is done once,
+// up front, so producing a frame is a copy into reused message storage.
+#include <string>
+
+#include "aspace/acquisition/Recording.h"
+#include "aspace/analysis/MarkerSequence.h"
+#include "aspace/wire.pb.h"
+
+namespace aspace::acquisition {
+
+class FileFrameSource {
+ public:
+  /// Resamples `recording` to `rate_hz`. Throws std::invalid_argument naming the file when the
+  /// recording has no frames, no markers or no valid rate, or rate_hz is not positive.
+  FileFrameSource(const Recording& recording, double rate_hz = 30.0);
+
+  /// Frames in one pass of the file at the output rate: floor(duration * rate) + 1.
+  int framesPerPass() const { return resampled_.frameCount(); }
+  double rate() const { return resampled_.rate_hz; }
+  /// Output frames at the output rate (positions in metres, NaN + flag where missing).
+  const analysis::MarkerSequence& resampled() const { return resampled_; }
+
+  /// SessionInfo for this source (schema, epoch and published_ns are the publisher's to fill).
+  proto::SessionInfo sessionInfo(const std::string& session, bool looping) const;
+  /// Fills frame k (0 <= k < framesPerPass) of pass `pass`: frame, pass, source_frame, time_s,
+  /// xyz, missing, residual. Session, sequence, epoch and clocks are the publisher's to fill.
+  void fill(int k, std::uint32_t pass, proto::MarkerFrame& out) const;
+
+ private:
+  analysis::MarkerSequence resampled_;
+  std::vector<long long> source_frame_;  // nearest file frame number per output frame
+  double start_time_s_ = 0.0;
+  std::string file_;
+  std::string subject_;
+  std::string format_;
+  char up_axis_ = 0;
+  double source_rate_hz_ = 0.0;
+};
+
+}  // namespace aspace::acquisition
