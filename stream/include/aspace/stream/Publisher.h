@@ -43,6 +43,8 @@ class Publisher {
   /// Reads subscription notices for up to timeout_ms; returns how many subscribe notices arrived.
   int pollSubscriptions(int timeout_ms);
 
+  /// Bytes of the payload last sent by publish() (for a StateCache).
+  const std::string& lastPayload() const { return payload_buffer_; }
   /// The address actually bound (resolves port 0).
   const std::string& endpoint() const { return endpoint_; }
   const PublisherCounters& counters() const { return counters_; }
