@@ -1,0 +1,112 @@
+// FileFrameSource on real TRC recordings: output frame counts, exact copies where the 30 Hz grid
+// meets a source row, linear interpolation between rows elsewhere, missing propagation, and the
+// MarkerFrame it fills.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "aspace/acquisition/FileFrameSource.h"
+#include "aspace/acquisition/TrcReader.h"
+
+using aspace::acquisition::FileFrameSource;
+using aspace::acquisition::TrcReader;
+
+namespace {
+const std::string kTrc = std::string(ASPACE_DATA_DIR) + "/trc/";
+}
+
+TEST(FileFrameSource, Subject01At60HzTakesEveryOtherRow) {
+  const auto recording = TrcReader::read(kTrc + "opensim/subject01_walk1.trc");
+  const FileFrameSource source(recording, 30.0);
+  // 151 rows at 60 Hz span 2.5 s: 2.5 * 30 + 1 = 76 frames.
+  ASSERT_EQ(source.framesPerPass(), 76);
+  EXPECT_EQ(source.rate(), 30.0);
+  const auto& out = source.resampled();
+  // Frame 1 = row 3 of the file (Frame# 3, t 0.033): R.ASIS 620.292240 1051.771240 165.859380 mm.
+  EXPECT_DOUBLE_EQ(out.position(1, 0).x(), 0.620292240);
+  EXPECT_DOUBLE_EQ(out.position(1, 0).y(), 1.051771240);
+  EXPECT_DOUBLE_EQ(out.position(1, 0).z(), 0.165859380);
+  // Frame 75 = row 151 (t 2.5 s): Top.Head 614.139710 1776.270510 mm.
+  EXPECT_DOUBLE_EQ(out.position(75, 40).x(), 0.614139710);
+  EXPECT_DOUBLE_EQ(out.position(75, 40).y(), 1.776270510);
+
+  aspace::proto::MarkerFrame frame;
+  source.fill(75, 2, frame);
+  EXPECT_EQ(frame.frame(), 75u);
+  EXPECT_EQ(frame.pass(), 2u);
+  EXPECT_EQ(frame.source_frame(), 151);
+  EXPECT_DOUBLE_EQ(frame.time_s(), 2.5);
+  ASSERT_EQ(frame.xyz_size(), 3 * 41);
+  ASSERT_EQ(frame.missing_size(), 41);
+  EXPECT_FLOAT_EQ(frame.xyz(3 * 40), 0.614139710f);
+  EXPECT_FALSE(frame.missing(40));
+
+  const auto info = source.sessionInfo("walk", true);
+  EXPECT_EQ(info.session(), "walk");
+  EXPECT_EQ(info.labels_size(), 41);
+  EXPECT_EQ(info.labels(0), "R.ASIS");
+  EXPECT_EQ(info.units(), "m");
+  EXPECT_EQ(info.rate_hz(), 30.0);
+  EXPECT_EQ(info.source_rate_hz(), 60.0);
+  EXPECT_EQ(info.frame_count(), 76u);
+  EXPECT_TRUE(info.looping());
+  EXPECT_EQ(info.source(), aspace::proto::SOURCE_FILE);
+}
+
+TEST(FileFrameSource, MotionCaptureWalkAt100HzInterpolates) {
+  const auto recording = TrcReader::read(kTrc + "opensim/motion_capture_walk.trc");
+  const FileFrameSource source(recording, 30.0);
+  // 238 rows at 100 Hz span 2.37 s: floor(71.1) + 1 = 72 frames.
+  ASSERT_EQ(source.framesPerPass(), 72);
+  // Frame 1 lies at t = 1/30 s, a third of the way from Frame# 4 (-617.499 mm) to Frame# 5 (-605.851 mm).
+  EXPECT_NEAR(source.resampled().position(1, 0).x(), (2.0 * -0.617499 + -0.605851) / 3.0, 1e-12);
+  EXPECT_NEAR(source.resampled().position(1, 0).y(), (2.0 * 1.533806 + 1.534710) / 3.0, 1e-12);
+  aspace::proto::MarkerFrame frame;
+  source.fill(1, 0, frame);
+  EXPECT_EQ(frame.source_frame(), 4);  // nearest row: 3.33 -> row 3 = Frame# 4
+  EXPECT_EQ(frame.residual(0), 0.0f);  // interpolated
+  source.fill(71, 0, frame);
+  EXPECT_NEAR(frame.time_s(), 71.0 / 30.0, 1e-12);
+  EXPECT_EQ(frame.source_frame(), 238);
+}
+
+TEST(FileFrameSource, SampleNextToAMissingOneIsMissing) {
+  const auto recording = TrcReader::read(kTrc + "btk/Gait.trc");
+  const FileFrameSource source(recording, 30.0);
+  const auto& in = recording.markers;
+  const auto& out = source.resampled();
+  ASSERT_EQ(source.framesPerPass(), 146);  // 487 rows at 100 Hz = 4.86 s
+  int one_sided = 0;
+  for (int k = 0; k < out.frameCount(); ++k) {
+    const double u = k * 100.0 / 30.0;
+    const int i = static_cast<int>(std::floor(u + 1e-9));
+    if (u - i < 1e-9 || i + 1 >= in.frameCount()) continue;
+    for (int m = 0; m < in.markerCount(); ++m) {
+      const bool a = in.isMissing(i, m), b = in.isMissing(i + 1, m);
+      if (a != b) {
+        ++one_sided;
+        EXPECT_TRUE(out.isMissing(k, m)) << "frame " << k << " marker " << in.labels[m];
+        EXPECT_TRUE(std::isnan(out.position(k, m).x()));
+      } else if (!a) {
+        EXPECT_FALSE(out.isMissing(k, m));
+      }
+    }
+  }
+  EXPECT_GT(one_sided, 0) << "Gait.trc should have gaps whose edges fall between 30 Hz frames";
+}
+
+TEST(FileFrameSource, RejectsEmptyRecordingAndBadRate) {
+  aspace::acquisition::Recording empty;
+  empty.file = "empty.trc";
+  empty.markers.rate_hz = 100.0;
+  try {
+    FileFrameSource source(empty, 30.0);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("empty.trc: nothing to replay (0 frames"), std::string::npos) << e.what();
+  }
+  const auto recording = TrcReader::read(kTrc + "opensim/subject01_walk1.trc");
+  EXPECT_THROW(FileFrameSource(recording, 0.0), std::invalid_argument);
+  EXPECT_THROW(FileFrameSource(recording, std::nan("")), std::invalid_argument);
+}
