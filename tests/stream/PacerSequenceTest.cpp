@@ -1,0 +1,76 @@
+// Pacer schedule arithmetic (absolute, no drift) and real sleeping; SequenceTracker gap accounting.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "aspace/stream/MonotonicClock.h"
+#include "aspace/stream/Pacer.h"
+#include "aspace/stream/SequenceTracker.h"
+
+using namespace aspace::stream;
+
+TEST(Pacer, AbsoluteScheduleHasNoDriftOverAnHour) {
+  Pacer pacer(30.0);
+  pacer.start(1'000);
+  EXPECT_EQ(pacer.dueNs(0), 1'000);
+  EXPECT_EQ(pacer.dueNs(1), 1'000 + 33'333'333);
+  EXPECT_EQ(pacer.dueNs(2), 1'000 + 66'666'667);
+  EXPECT_EQ(pacer.dueNs(3), 1'000 + 100'000'000);
+  EXPECT_EQ(pacer.dueNs(108'000), 1'000 + 3'600'000'000'000);  // one hour of 30 Hz frames: exact
+  // Adding the rounded period instead would be 108000 * 1/3 ns = 36 us off after an hour.
+  EXPECT_EQ(pacer.dueNs(108'000) - pacer.dueNs(107'999), 33'333'333);
+
+  Pacer fast(30.0, 2.0);
+  fast.start(0);
+  EXPECT_EQ(fast.dueNs(108'000), 1'800'000'000'000);
+  Pacer ntsc(29.97);
+  ntsc.start(0);
+  EXPECT_EQ(ntsc.dueNs(107'892), std::llround(107'892 * 1e9 / 29.97));  // 3600 s
+  EXPECT_EQ(ntsc.remainingNs(1, 0), ntsc.dueNs(1));
+  EXPECT_THROW(Pacer(0.0), std::invalid_argument);
+  EXPECT_THROW(Pacer(30.0, -1.0), std::invalid_argument);
+  EXPECT_THROW(Pacer(30.0, std::nan("")), std::invalid_argument);
+}
+
+TEST(Pacer, SleepsToTheScheduleWithoutAccumulatingLateness) {
+  Pacer pacer(200.0);  // 5 ms period, 60 frames = 295 ms
+  pacer.start(MonotonicClock::nowNs());
+  std::vector<std::int64_t> late;
+  for (std::uint64_t k = 0; k < 60; ++k) {
+    pacer.sleepUntilDue(k);
+    late.push_back(MonotonicClock::nowNs() - pacer.dueNs(k));
+    std::int64_t spin = MonotonicClock::nowNs() + 1'000'000;  // 1 ms of "work" per frame
+    while (MonotonicClock::nowNs() < spin) {}
+  }
+  for (auto l : late) EXPECT_GE(l, 0);
+  // Lateness of the last frames is not the sum of per-frame lateness: the schedule is absolute.
+  EXPECT_LT(late.back(), 4'000'000) << "last frame " << late.back() / 1000 << " us late";
+  EXPECT_NEAR(double(pacer.dueNs(59) - pacer.startNs()), 295e6, 1.0);
+}
+
+TEST(SequenceTracker, CountsGapsStaleAndRestarts) {
+  SequenceTracker t;
+  EXPECT_EQ(t.observe("frames/a", 7, 10).verdict, SequenceVerdict::First);  // late joiner: no gap
+  EXPECT_EQ(t.observe("frames/a", 7, 11).verdict, SequenceVerdict::InOrder);
+  const auto gap = t.observe("frames/a", 7, 15);
+  EXPECT_EQ(gap.verdict, SequenceVerdict::Gap);
+  EXPECT_EQ(gap.lost, 3u);
+  EXPECT_EQ(t.observe("frames/a", 7, 15).verdict, SequenceVerdict::Stale);
+  EXPECT_EQ(t.observe("frames/a", 7, 12).verdict, SequenceVerdict::Stale);
+  EXPECT_EQ(t.observe("frames/a", 8, 0).verdict, SequenceVerdict::Restart);  // publisher restarted
+  EXPECT_EQ(t.observe("frames/a", 8, 1).verdict, SequenceVerdict::InOrder);
+  EXPECT_EQ(t.observe("frames/b", 7, 0).verdict, SequenceVerdict::First);    // streams are independent
+  EXPECT_EQ(t.observe("frames/b", 7, 2).lost, 1u);
+  const SequenceStats* a = t.stats("frames/a");
+  ASSERT_NE(a, nullptr);
+  EXPECT_EQ(a->received, 5u);
+  EXPECT_EQ(a->gaps, 1u);
+  EXPECT_EQ(a->lost, 3u);
+  EXPECT_EQ(a->stale, 2u);
+  EXPECT_EQ(a->restarts, 1u);
+  EXPECT_EQ(a->first_sequence, 0u);
+  EXPECT_EQ(t.total().lost, 4u);
+  EXPECT_EQ(t.total().gaps, 2u);
+  EXPECT_EQ(t.stats("frames/c"), nullptr);
+}
