@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "Command.h"
+#include "UsbCaptureOptions.h"
 #include "aspace/acquisition/C3dReader.h"
 #include "aspace/acquisition/FileFrameSource.h"
 #include "aspace/acquisition/ReadError.h"
@@ -210,7 +211,7 @@ int runCapture(const CaptureOptions& o) {
 
 std::function<int()> configureCapture(CLI::App& sub) {
   auto o = std::make_shared<CaptureOptions>();
-  sub.add_option("files", o->files, "Recordings to replay (.trc, .c3d); one session per file")->required();
+  sub.add_option("files", o->files, "Recordings to replay (.trc, .c3d); one session per file (or --usb)");
   sub.add_option("--publish", o->publish, "Endpoint to bind: PORT (loopback), tcp://ADDR:PORT, ipc://PATH")->required();
   sub.add_option("--state", o->state, "State (snapshot) endpoint to bind; default: publish port + 1");
   sub.add_flag("--no-state", o->no_state, "Do not bind a state endpoint");
@@ -223,7 +224,17 @@ std::function<int()> configureCapture(CLI::App& sub) {
   sub.add_option("--info-interval", o->info_interval_s, "Seconds between SessionInfo messages")->default_val(1.0)->check(CLI::PositiveNumber);
   sub.add_option("--hwm", o->hwm, "Send high-water mark, messages per subscriber")->default_val(10000)->check(CLI::Range(1, 10000000));
   sub.add_flag("--quiet", o->quiet, "No progress lines on stderr");
-  return [o] { return runCapture(*o); };
+  auto usb = std::make_shared<stream::UsbCaptureOptions>();
+  addUsbCaptureOptions(sub, *usb);
+  return [o, usb] {
+    if (!usb->device.empty()) {  // shared options carry over; the USB loop lives in stream/UsbCapture
+      usb->publish = o->publish, usb->state = o->state, usb->no_state = o->no_state;
+      usb->info_interval_s = o->info_interval_s, usb->hwm = o->hwm, usb->quiet = o->quiet;
+      return runUsbCaptureCommand(*usb, o->files, o->sessions);
+    }
+    if (o->files.empty()) throw std::invalid_argument("capture: give recordings to replay (FILE...) or --usb VID:PID");
+    return runCapture(*o);
+  };
 }
 
 }  // namespace
