@@ -99,21 +99,33 @@ TEST(Crc32, CheckValueAndIncremental) {
 }
 
 TEST(DeviceFrameEncoder, WorkedExampleBytes) {
-  // The worked example of docs/usb-device-protocol.md: a frame message, counter 7, 3-byte payload.
+  // The worked example of docs/usb-device-protocol.md, byte for byte: frame message, counter 7,
+  // payload MarkerFrame{schema {major: 1}, frame: 7, xyz: [0.5, 1.0, 0.25], missing: [false]}.
+  aspace::proto::MarkerFrame f;
+  f.mutable_schema()->set_major(1);
+  f.set_frame(7);
+  for (float v : {0.5f, 1.0f, 0.25f}) f.add_xyz(v);
+  f.add_missing(false);
   std::string out;
-  const std::uint8_t payload[] = {0x28, 0x07, 0x00};
-  DeviceFrameEncoder::append(DeviceMessageType::Frame, 7, payload, out);
-  const std::uint8_t header[] = {0x41, 0x53, 0x50, 0x55, 0x01, 0x02, 0x03, 0x00, 0x07, 0x00, 0x00, 0x00};
-  ASSERT_EQ(out.size(), 16u + 3u + 4u);
-  EXPECT_EQ(std::memcmp(out.data(), header, 12), 0);
-  const std::uint32_t header_crc = Crc32::of(header);
-  const std::uint32_t payload_crc = Crc32::of(payload);
-  EXPECT_EQ(header_crc, 0xF0E85F04u);
-  EXPECT_EQ(payload_crc, 0x865E588Du);
-  for (int i = 0; i < 4; ++i) {
-    EXPECT_EQ(std::uint8_t(out[12 + i]), std::uint8_t(header_crc >> (8 * i)));
-    EXPECT_EQ(std::uint8_t(out[19 + i]), std::uint8_t(payload_crc >> (8 * i)));
-  }
+  DeviceFrameEncoder::appendFrame(7, f, out);
+  const std::uint8_t expected[] = {
+      0x41, 0x53, 0x50, 0x55, 0x01, 0x02, 0x17, 0x00, 0x07, 0x00, 0x00, 0x00, 0x89, 0x1f, 0xaf, 0x68,  // header
+      0x0a, 0x02, 0x08, 0x01, 0x28, 0x07, 0x52, 0x0c, 0x00, 0x00, 0x00, 0x3f, 0x00, 0x00, 0x80, 0x3f,  // payload
+      0x00, 0x00, 0x80, 0x3e, 0x5a, 0x01, 0x00,                                                        //
+      0x84, 0xdc, 0x6f, 0x83};                                                                         // payload CRC
+  ASSERT_EQ(out.size(), sizeof expected);
+  EXPECT_EQ(std::memcmp(out.data(), expected, sizeof expected), 0);
+  EXPECT_EQ(Crc32::of({expected, 12}), 0x68AF1F89u);
+  EXPECT_EQ(Crc32::of({expected + 16, 23}), 0x836FDC84u);
+  // And it decodes back to that message.
+  DeviceFrameDecoder d;
+  Collected got;
+  d.feed(expected, got);
+  ASSERT_EQ(got.payloads.size(), 1u);
+  EXPECT_EQ(got.counters[0], 7u);
+  aspace::proto::MarkerFrame back;
+  ASSERT_TRUE(back.ParseFromString(got.payloads[0]));
+  EXPECT_EQ(back.xyz(2), 0.25f);
   std::string too_big(DeviceProtocol::kMaxPayload + 1, 'x');
   EXPECT_THROW(DeviceFrameEncoder::append(DeviceMessageType::Frame, 0, bytes(too_big), out), std::length_error);
 }
