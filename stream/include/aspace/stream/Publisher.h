@@ -34,7 +34,14 @@ class Publisher {
   template <class M>
   bool publish(M& message) {
     WireCodec::stamp(message);
-    topic_buffer_ = Topic::build(WireCodec::kindOf(message), message.session());
+    if (!Topic::isValidSession(message.session())) {
+      ++counters_.send_failures;  // would be unparseable for every receiver
+      return false;
+    }
+    // Built in place: the buffer's capacity is reused, no allocation per message.
+    topic_buffer_.assign(Topic::kindName(WireCodec::kindOf(message)));
+    topic_buffer_ += '/';
+    topic_buffer_ += message.session();
     message.SerializeToString(&payload_buffer_);
     return sendRaw(topic_buffer_, payload_buffer_);
   }
