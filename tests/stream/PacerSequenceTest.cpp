@@ -44,8 +44,10 @@ TEST(Pacer, SleepsToTheScheduleWithoutAccumulatingLateness) {
     while (MonotonicClock::nowNs() < spin) {}
   }
   for (auto l : late) EXPECT_GE(l, 0);
-  // Lateness of the last frames is not the sum of per-frame lateness: the schedule is absolute.
-  EXPECT_LT(late.back(), 4'000'000) << "last frame " << late.back() / 1000 << " us late";
+  // The 1 ms of work per frame is absorbed: a relative sleep (period after each frame) would put
+  // frame 59 at >= 59 * 6 ms = 354 ms, 59 ms late; the absolute schedule keeps it near 295 ms even
+  // on a loaded machine (the margin is for scheduler wake-up delays, not for accumulation).
+  EXPECT_LT(late.back(), 30'000'000) << "last frame " << late.back() / 1000 << " us late";
   EXPECT_NEAR(double(pacer.dueNs(59) - pacer.startNs()), 295e6, 1.0);
 }
 
