@@ -226,3 +226,40 @@ TEST(CaptureListen, ListenerRecoversWhenCaptureRestarts) {
   EXPECT_GT(after_restart, 20);
   EXPECT_EQ(lastStats(listen)["restarts"], 1) << listen.err();
 }
+
+TEST(CaptureListen, BadInputIsAClearErrorNotACrash) {
+  struct Case {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const int port = freePortPair();
+  const std::string ep = std::to_string(port);
+  const std::vector<Case> cases = {
+      {{"capture", "/no/such/walk.trc", "--publish", ep}, "error: /no/such/walk.trc: cannot open file"},
+      {{"capture", std::string(ASPACE_DATA_DIR) + "/amc/cmu/02_01.amc", "--publish", ep},
+       "unsupported recording type '.amc', expected .trc or .c3d"},
+      {{"capture", std::string(ASPACE_DATA_DIR) + "/c3d/btk/Empty.c3d", "--publish", ep}, "Empty.c3d: file is empty"},
+      {{"capture", kWalk1, kWalk1, "--publish", ep}, "session 'subject01_walk1' given twice"},
+      {{"capture", kWalk1, "--session", "a", "--session", "b", "--publish", ep}, "--session given 2 times for 1 files"},
+      {{"capture", kWalk1, "--session", "a b", "--publish", ep}, "session 'a b': expected 1-64 characters"},
+      {{"capture", kWalk1, "--publish", "somewhere"}, "endpoint 'somewhere': expected a port (5555), tcp://HOST:PORT"},
+      {{"listen", "tcp://127.0.0.1:" + ep, "--session", "a/b"}, "--session 'a/b': expected 1-64 characters"},
+  };
+  for (const auto& c : cases) {
+    std::vector<std::string> argv{kBinary};
+    argv.insert(argv.end(), c.args.begin(), c.args.end());
+    ChildProcess p("bad", argv);
+    EXPECT_EQ(p.wait(5000), 1) << c.message;
+    EXPECT_NE(p.err().find(c.message), std::string::npos) << "expected '" << c.message << "' in: " << p.err();
+  }
+  // An endpoint already bound by another capture.
+  ChildProcess first("capture", {kBinary, "capture", kWalk1, "--publish", ep, "--loop"});
+  ASSERT_TRUE(first.waitForErr("publishing", 5000)) << first.err();
+  ChildProcess second("capture", {kBinary, "capture", kWalk1, "--publish", ep});
+  EXPECT_EQ(second.wait(5000), 1);
+  EXPECT_NE(second.err().find("cannot bind publisher to tcp://127.0.0.1:" + ep + ": Address already in use"),
+            std::string::npos)
+      << second.err();
+  first.signal(SIGTERM);
+  EXPECT_EQ(first.wait(1000), 0);
+}
