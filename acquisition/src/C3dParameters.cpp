@@ -150,9 +150,10 @@ void C3dParameters::parse(std::span<const std::uint8_t> section, std::size_t dec
   }
   if (!terminated && pos + 2 > size)
     warnings.push_back("parameter section: no terminating record before the end of the section");
-  for (auto& [gid, index] : param_group_ids) {
-    auto it = std::find_if(groups_.begin(), groups_.end(), [&](auto& g) { return g.first == gid; });
-    parameters_[index].group = it != groups_.end() ? it->second : ("GROUP" + std::to_string(gid));
+  for (const auto& owner : param_group_ids) {
+    const int gid = owner.first;
+    auto it = std::find_if(groups_.begin(), groups_.end(), [gid](auto& g) { return g.first == gid; });
+    parameters_[owner.second].group = it != groups_.end() ? it->second : ("GROUP" + std::to_string(gid));
   }
 }
 
