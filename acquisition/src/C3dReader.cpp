@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -144,10 +145,15 @@ std::int64_t twoWordField(const C3dParameter* p) {
 }  // namespace
 
 Recording C3dReader::read(const std::string& path) {
+  std::error_code ec;
+  // A directory opens as a stream on Linux and reports a nonsense size: refuse it before allocating.
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw ReadError(path, std::filesystem::exists(path, ec) ? "not a regular file" : "cannot open file: no such file");
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw ReadError(path, "cannot open file");
   const std::streamoff size = in.tellg();
-  if (size < 0) throw ReadError(path, "cannot determine file size");
+  if (size < 0 || static_cast<std::uintmax_t>(size) != std::filesystem::file_size(path, ec))
+    throw ReadError(path, "cannot determine file size");
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
   in.seekg(0);
   if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), size))
@@ -271,7 +277,15 @@ Recording C3dReader::read(std::span<const std::uint8_t> bytes, const std::string
       float_storage = !float_storage;
       frame_bytes = frameBytes(float_storage);
     }
-    frames = std::min<std::int64_t>(count, static_cast<std::int64_t>(available_bytes / frame_bytes));
+    const auto complete_frames = static_cast<std::int64_t>(available_bytes / frame_bytes);
+    // Writers that overflow the 16-bit header leave 65535 there (ezc3d #372); with no parameter
+    // giving the real count, the complete frames in the file are the count.
+    if (header.last_frame == 65535 && count == 65535 && complete_frames > count) {
+      rec.warnings.push_back("header last frame is 65535 (16-bit limit) and no parameter gives the real count; reading the " +
+                             std::to_string(complete_frames) + " complete frames the file holds");
+      count = complete_frames;
+    }
+    frames = std::min<std::int64_t>(count, complete_frames);
     if (frames < count)
       rec.warnings.push_back("file truncated: " + std::to_string(count) + " frames declared, " + std::to_string(frames) +
                              " complete frames present; reading those");

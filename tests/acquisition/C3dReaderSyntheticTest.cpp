@@ -112,7 +112,7 @@ class C3dBuilder {
   }
   static std::vector<std::uint8_t> record(const std::string& name, std::int8_t id, const std::vector<std::uint8_t>& body) {
     std::vector<std::uint8_t> r = {static_cast<std::uint8_t>(name.size()), static_cast<std::uint8_t>(id)};
-    r.insert(r.end(), name.begin(), name.end());
+    for (char c : name) r.push_back(static_cast<std::uint8_t>(c));
     const std::size_t offset = 2 + body.size();
     r.push_back(static_cast<std::uint8_t>(offset & 0xFF));
     r.push_back(static_cast<std::uint8_t>(offset >> 8));
@@ -197,6 +197,14 @@ TEST(C3dReaderSynthetic, FramesAbove65535FromLongFramesOrFloatFrames) {
     b.reals(kPoint, "FRAMES", {70000.0f});
     EXPECT_EQ(readBytes(b.build()).frameCount(), 70000);
   }
+}
+
+TEST(C3dReaderSynthetic, Header65535WithoutParametersReadsTheFramesPresent) {
+  C3dBuilder b = basic(1, 66000);  // header last frame saturates at 65535
+  const Recording r = readBytes(b.build());
+  EXPECT_EQ(r.frameCount(), 66000);
+  EXPECT_TRUE(hasWarning(r, "16-bit limit"));
+  EXPECT_DOUBLE_EQ(r.markers.position(65999, 0).x(), 65.999);
 }
 
 TEST(C3dReaderSynthetic, FloatWord4IsConvertedToIntegerThenSplit) {

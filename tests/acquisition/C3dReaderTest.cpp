@@ -264,7 +264,9 @@ TEST(C3dReader, GapsStoredAsZeroWithInvalidWordAreMissing) {
   EXPECT_EQ(missingCount(r), 26851);
   for (int f = 0; f < r.frameCount(); ++f)
     for (int m = 0; m < r.markers.markerCount(); ++m)
-      if (!r.markers.isMissing(f, m)) ASSERT_GT(r.markers.position(f, m).norm(), 0.0);
+      if (!r.markers.isMissing(f, m)) {
+        ASSERT_GT(r.markers.position(f, m).norm(), 0.0);
+      }
 }
 
 TEST(C3dReader, ZeroSamplesWithEmptyWord4AreMissingAndCounted) {
@@ -344,6 +346,12 @@ TEST(C3dReader, EmptyFileIsAClearError) {
     EXPECT_NE(e.reason().find("empty"), std::string::npos);
   }
   EXPECT_THROW(C3dReader::read(dataPath("c3d/does-not-exist.c3d")), ReadError);
+  try {
+    C3dReader::read(dataPath("c3d"));
+    FAIL() << "expected ReadError for a directory";
+  } catch (const ReadError& e) {
+    EXPECT_EQ(e.reason(), "not a regular file");
+  }
 }
 
 // Every C3D file in data/ and what reading it gives.
@@ -425,8 +433,11 @@ TEST(C3dReader, EveryBundledFileReadsOrFailsCleanly) {
     for (int f = 0; f < r.frameCount(); ++f)
       for (int m = 0; m < r.markers.markerCount(); ++m) {
         const Eigen::Vector3d p = r.markers.position(f, m);
-        if (r.markers.isMissing(f, m)) ASSERT_TRUE(p.array().isNaN().all()) << rel;
-        else ASSERT_TRUE(p.allFinite() && p.cwiseAbs().maxCoeff() < 100.0) << rel << " frame " << f << " marker " << m;
+        if (r.markers.isMissing(f, m)) {
+          ASSERT_TRUE(p.array().isNaN().all()) << rel;
+        } else {
+          ASSERT_TRUE(p.allFinite() && p.cwiseAbs().maxCoeff() < 100.0) << rel << " frame " << f << " marker " << m;
+        }
       }
   }
   EXPECT_EQ(seen, static_cast<int>(expected.size()));
