@@ -102,6 +102,7 @@ Recording AmcReader::parse(std::string_view amc_text, const std::string& name, c
     if (isFrameLine(tokensOf(lines.line(k)))) ++frameCount;
   if (frameCount == 0) lines.failFile("truncated: no frames after the AMC header");
 
+  lines.checkSampleBudget(frameCount, skeleton.bones().size() + 1, amc_text.size());
   const auto& bones = skeleton.bones();
   const int markerCount = static_cast<int>(bones.size()) + 1;
   rec.markers.rate_hz = rate;

@@ -58,6 +58,7 @@ Recording BvhReader::parse(std::string_view text, const std::string& name) {
     rec.warnings.push_back("Frames: " + std::to_string(declaredFrames) + " but " + std::to_string(rows) +
                            " frame lines; reading them all");
 
+  lines.checkSampleBudget(rows, hierarchy.joints().size(), text.size());
   const auto& joints = hierarchy.joints();
   const int markerCount = static_cast<int>(joints.size());
   rec.markers.rate_hz = rate;

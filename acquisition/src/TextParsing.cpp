@@ -1,5 +1,6 @@
 #include "aspace/acquisition/TextParsing.h"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -28,6 +29,14 @@ void TextLines::fail(std::size_t i, const std::string& reason) const {
 }
 
 void TextLines::failFile(const std::string& reason) const { throw ReadError(name_, reason); }
+
+void TextLines::checkSampleBudget(std::size_t frames, std::size_t markers, std::size_t textBytes) const {
+  constexpr std::size_t kFloor = 1000000;
+  const std::size_t budget = std::max(kFloor, 4 * textBytes);
+  if (markers != 0 && frames > budget / markers)
+    failFile(std::to_string(frames) + " frames x " + std::to_string(markers) + " markers is more samples than a " +
+             std::to_string(textBytes) + "-byte file can hold; refusing to allocate");
+}
 
 double TextLines::toDouble(std::size_t i, std::string_view token, std::string_view what) const {
   token = trim(token);

@@ -96,6 +96,7 @@ Recording TrcReader::parse(std::string_view text, const std::string& name) {
     rec.warnings.push_back("header NumFrames " + std::to_string(*headerFrames) + " but the file holds " +
                            std::to_string(rowCount) + " data rows; using the rows");
 
+  lines.checkSampleBudget(rowCount, labels.size(), text.size());
   const int markerCount = static_cast<int>(labels.size());
   rec.markers.labels = labels;
   rec.markers.rate_hz = *rate;

@@ -167,3 +167,22 @@ TEST(TrcReader, MissingFileNamesTheFile) {
     EXPECT_THAT(e.what(), HasSubstr("cannot open"));
   }
 }
+
+TEST(TrcReader, ShortRowsCannotInflateStorage) {
+  // 2000 labels but rows holding only Frame# and Time: 2000 x 1000 samples from ~20 kB of text.
+  std::string text = "PathFileType\t4\t(X/Y/Z)\tx.trc\nDataRate\tUnits\n60\tmm\nFrame#\tTime";
+  for (int m = 0; m < 2000; ++m) text += "\tM" + std::to_string(m) + "\t\t";
+  text += "\n\tX1\n";
+  for (int f = 1; f <= 1000; ++f) text += std::to_string(f) + "\t0\n";
+  EXPECT_THAT(errorOf(text, "short.trc"), HasSubstr("short.trc: 1000 frames x 2000 markers is more samples than"));
+  // The same rows with 10 labels are fine: short rows are missing samples.
+  std::string small = "PathFileType\t4\t(X/Y/Z)\tx.trc\nDataRate\tUnits\n60\tmm\nFrame#\tTime";
+  for (int m = 0; m < 10; ++m) small += "\tM" + std::to_string(m) + "\t\t";
+  small += "\n\tX1\n1\t0\n2\t0.0166\t1\t2\t3\n";
+  const Recording r = TrcReader::parse(small, "small.trc");
+  EXPECT_EQ(r.frameCount(), 2);
+  EXPECT_TRUE(r.markers.isMissing(0, 0));
+  EXPECT_FALSE(r.markers.isMissing(1, 0));
+  EXPECT_DOUBLE_EQ(r.markers.position(1, 0).z(), 0.003);
+  EXPECT_TRUE(r.markers.isMissing(1, 1));
+}

@@ -25,6 +25,11 @@ class TextLines {
   /// ReadError("NAME: reason") for problems not tied to one line (empty file, truncated ...).
   [[noreturn]] void failFile(const std::string& reason) const;
 
+  /// Fails unless frames x markers samples fit the text: a real file spends at least a byte per
+  /// sample, so a larger product means short rows or a corrupt count, and is refused rather
+  /// than allocated (a floor of 1e6 samples keeps small legitimate files free of this rule).
+  void checkSampleBudget(std::size_t frames, std::size_t markers, std::size_t textBytes) const;
+
   /// Parses a whole token as a finite double, else fails naming what was found.
   double toDouble(std::size_t i, std::string_view token, std::string_view what) const;
   /// Parses a whole token as an int, else fails.
