@@ -21,12 +21,34 @@ std::vector<double> FootStrikeDetector::detect(const PostureSequence& s, bool ri
   }
   const int col = index(heel_frames >= ankle_frames / 2 && heel_frames > 0 ? heel : ankle);
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> z(static_cast<size_t>(n), nan);
+  std::vector<double> z(static_cast<size_t>(n), nan), y(static_cast<size_t>(n), nan);
   for (int f = 0; f < n; ++f) {
     const JointFrame& j = s.joints[static_cast<size_t>(f)];
-    if (j.isValid(col) && j.isValid(Joint::Pelvis) && std::isfinite(j.position(2, col)))
+    if (j.isValid(col) && j.isValid(Joint::Pelvis) && std::isfinite(j.position(2, col))) {
       z[static_cast<size_t>(f)] = j.position(2, col);  // pelvis is at z = 0 after normalisation
+      y[static_cast<size_t>(f)] = j.position(1, col);
+    }
   }
+  // Contact refinement: the heel is farthest forward slightly before it lands (terminal swing
+  // retraction), so move from the Zeni peak to the first time the heel comes within
+  // contact_height_m of its lowest height over the following contact_window_s.
+  const int window = std::max(1, static_cast<int>(std::lround(options_.contact_window_s * s.rate_hz)));
+  auto refine = [&](double peak) {
+    if (options_.contact_height_m <= 0.0) return peak;
+    const int f0 = static_cast<int>(std::floor(peak));
+    double lowest = std::numeric_limits<double>::infinity();
+    for (int g = f0; g <= std::min(n - 1, f0 + window); ++g)
+      if (!std::isnan(y[static_cast<size_t>(g)])) lowest = std::min(lowest, y[static_cast<size_t>(g)]);
+    if (!std::isfinite(lowest)) return peak;
+    const double level = lowest + options_.contact_height_m;
+    for (int g = f0; g < std::min(n - 1, f0 + window); ++g) {
+      const double a = y[static_cast<size_t>(g)], b = y[static_cast<size_t>(g + 1)];
+      if (std::isnan(a) || std::isnan(b)) return peak;  // a gap: keep the Zeni estimate
+      if (a <= level) return std::max(peak, static_cast<double>(g));
+      if (b <= level) return std::max(peak, g + (a - level) / (a - b));
+    }
+    return peak;
+  };
   const int half = std::max(1, static_cast<int>(std::lround(0.5 * options_.min_interval_s * s.rate_hz)));
   double trough = std::numeric_limits<double>::infinity();
   int last_peak = -1'000'000;
@@ -45,7 +67,7 @@ std::vector<double> FootStrikeDetector::detect(const PostureSequence& s, bool ri
     if (f - last_peak < 2 * half) continue;
     const double denom = vp - 2 * v + vn;
     const double offset = denom < 0 ? std::clamp(0.5 * (vp - vn) / denom, -0.5, 0.5) : 0.0;
-    strikes.push_back(t0 + (f + offset) / s.rate_hz);
+    strikes.push_back(t0 + refine(f + offset) / s.rate_hz);
     last_peak = f;
     trough = v;
   }

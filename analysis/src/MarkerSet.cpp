@@ -30,14 +30,29 @@ std::string MarkerSet::normaliseLabel(std::string_view label) {
   return out;
 }
 
-MarkerSetBinding MarkerSet::bind(const std::vector<std::string>& labels) const {
+std::vector<std::uint8_t> MarkerSet::presentMarkers(const MarkerSequence& markers) {
+  std::vector<std::uint8_t> present(static_cast<size_t>(markers.markerCount()), 0);
+  for (int m = 0; m < markers.markerCount(); ++m)
+    for (int f = 0; f < markers.frameCount(); ++f)
+      if (!markers.isMissing(f, m)) {
+        present[static_cast<size_t>(m)] = 1;
+        break;
+      }
+  return present;
+}
+
+MarkerSetBinding MarkerSet::bind(const std::vector<std::string>& labels,
+                                 const std::vector<std::uint8_t>* present) const {
   std::vector<std::string> normalised;
   normalised.reserve(labels.size());
-  for (const auto& l : labels) normalised.push_back(normaliseLabel(l));
+  for (size_t i = 0; i < labels.size(); ++i) {
+    const bool absent = present && i < present->size() && !(*present)[i];
+    normalised.push_back(absent ? std::string() : normaliseLabel(labels[i]));
+  }
   auto find = [&](const std::string& wanted) {
     const std::string key = normaliseLabel(wanted);
     for (size_t i = 0; i < normalised.size(); ++i)
-      if (normalised[i] == key) return static_cast<int>(i);
+      if (!key.empty() && normalised[i] == key) return static_cast<int>(i);
     return -1;
   };
   std::array<std::vector<MarkerSetBinding::Alternative>, kLandmarkCount> joints;

@@ -76,6 +76,21 @@ MarkerSet helenHayes() {
   s.mean(J::LeftWrist, {"LWRI"});
   s.mean(J::RightWrist, {"RWRI"});
   s.mean(J::Head, {"FHEA", "RHEA", "THEA"});
+  // The same set exported with spelled-out names (BTK's Gait.trc beside Gait.c3d).
+  s.mean(J::Pelvis, {"L.ASIS", "R.ASIS", "V.Sacral"});
+  hipsFromPelvis(s, "L.ASIS", "R.ASIS", {"V.Sacral"});
+  s.mean(J::LeftKnee, {"L.Knee"});
+  s.mean(J::RightKnee, {"R.Knee"});
+  s.mean(J::LeftAnkle, {"L.Ankle"});
+  s.mean(J::RightAnkle, {"R.Ankle"});
+  s.mean(J::LeftHeel, {"L.Heel"});
+  s.mean(J::RightHeel, {"R.Heel"});
+  s.mean(J::LeftShoulder, {"L.Shoulder"});
+  s.mean(J::RightShoulder, {"R.Shoulder"});
+  s.mean(J::LeftElbow, {"L.Elbow"});
+  s.mean(J::RightElbow, {"R.Elbow"});
+  s.mean(J::LeftWrist, {"L.Wrist"});
+  s.mean(J::RightWrist, {"R.Wrist"});
   return s;
 }
 
@@ -289,19 +304,31 @@ const MarkerSet* MarkerSetCatalog::find(std::string_view name) {
   return nullptr;
 }
 
-MarkerSetChoice MarkerSetCatalog::use(const MarkerSet& set, const std::vector<std::string>& labels) {
+MarkerSetChoice MarkerSetCatalog::use(const MarkerSet& set, const MarkerSequence& markers) {
+  const auto present = MarkerSet::presentMarkers(markers);
+  return use(set, markers.labels, &present);
+}
+
+MarkerSetChoice MarkerSetCatalog::choose(const MarkerSequence& markers) {
+  const auto present = MarkerSet::presentMarkers(markers);
+  return choose(markers.labels, &present);
+}
+
+MarkerSetChoice MarkerSetCatalog::use(const MarkerSet& set, const std::vector<std::string>& labels,
+                                      const std::vector<std::uint8_t>* present) {
   MarkerSetChoice c;
   c.set = &set;
-  c.binding = set.bind(labels);
+  c.binding = set.bind(labels, present);
   c.resolved = c.binding.resolvedJointCount();
   return c;
 }
 
-MarkerSetChoice MarkerSetCatalog::choose(const std::vector<std::string>& labels) {
+MarkerSetChoice MarkerSetCatalog::choose(const std::vector<std::string>& labels,
+                                         const std::vector<std::uint8_t>* present) {
   MarkerSetChoice best;
   int best_unresolved = 0;
   for (const auto& s : presets()) {
-    MarkerSetBinding b = s.bind(labels);
+    MarkerSetBinding b = s.bind(labels, present);
     if (!b.resolves(Joint::Pelvis)) continue;
     const int resolved = b.resolvedJointCount();
     const int unresolved = definedButUnresolved(s, b);

@@ -32,7 +32,9 @@ TEST(FootStrikeDetector, SyntheticStrikesWithinOneFrameAt30Hz) {
   MarkerSequence m = w.sequence(30.0, frames);
   MarkerSetChoice c = MarkerSetCatalog::choose(m.labels);
   PostureSequence p = PostureExtractor(c.binding, {}, 30.0).extractAll(m);
-  FootStrikeDetector d;
+  FootStrikeDetector::Options plain;
+  plain.contact_height_m = 0.0;  // plain Zeni: the closed form gives the peak times
+  FootStrikeDetector d(plain);
   for (bool right : {false, true}) {
     const auto truth = trueStrikes(w, right, (frames - 1) / 30.0);
     const auto found = d.detect(p, right, 10.0);  // row 0 at t = 10 s

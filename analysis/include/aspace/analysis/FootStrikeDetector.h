@@ -20,6 +20,10 @@ class FootStrikeDetector {
     double min_interval_s = 0.6;   ///< strikes of one foot are at least this far apart
     double min_forward_m = 0.05;   ///< the heel must be at least this far in front of the pelvis
     double min_prominence_m = 0.1; ///< peak height above the lowest point since the previous strike
+    /// Contact refinement (0 = plain Zeni): strike = first time after the peak when the heel is
+    /// within this height of its lowest point over the next contact_window_s.
+    double contact_height_m = 0.002;
+    double contact_window_s = 0.3;
   };
 
   FootStrikeDetector() = default;

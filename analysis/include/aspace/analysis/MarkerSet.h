@@ -3,11 +3,13 @@
 // markers. A joint is the weighted mean of named markers; a joint may have several alternative
 // definitions (tried in order, per frame), e.g. pelvis from four ASIS/PSIS markers or from
 // two ASIS + sacrum. Labels match after normalisation (see normaliseLabel).
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "aspace/analysis/Joint.h"
+#include "aspace/analysis/MarkerSequence.h"
 #include "aspace/analysis/MarkerSetBinding.h"
 
 namespace aspace::analysis {
@@ -38,8 +40,12 @@ class MarkerSet {
   bool defines(Joint joint) const { return !definitions(joint).empty(); }
 
   /// Resolves labels to marker indices. Subject prefixes ("Subj:LASI"), case, and the
-  /// separators ' ', '.', '_', '-' are ignored; the first matching label wins.
-  MarkerSetBinding bind(const std::vector<std::string>& labels) const;
+  /// separators ' ', '.', '_', '-' are ignored; the first matching label wins. With `present`
+  /// (one flag per label), a label whose marker has no valid sample counts as absent.
+  MarkerSetBinding bind(const std::vector<std::string>& labels,
+                        const std::vector<std::uint8_t>* present = nullptr) const;
+  /// Per label: 1 when the marker has at least one valid sample.
+  static std::vector<std::uint8_t> presentMarkers(const MarkerSequence& markers);
 
   /// "Subj:R.Knee" -> "rknee".
   static std::string normaliseLabel(std::string_view label);

@@ -25,9 +25,14 @@ class MarkerSetCatalog {
   static const MarkerSet* find(std::string_view name);
   /// The preset resolving most joints (ties: fewer defined-but-unresolved joints, then catalogue
   /// order). A preset must resolve at least the pelvis to be chosen.
-  static MarkerSetChoice choose(const std::vector<std::string>& labels);
+  static MarkerSetChoice choose(const std::vector<std::string>& labels,
+                                const std::vector<std::uint8_t>* present = nullptr);
+  /// As above, ignoring markers that have no valid sample in `markers`.
+  static MarkerSetChoice choose(const MarkerSequence& markers);
   /// Binds a given set (preset or user-defined).
-  static MarkerSetChoice use(const MarkerSet& set, const std::vector<std::string>& labels);
+  static MarkerSetChoice use(const MarkerSet& set, const std::vector<std::string>& labels,
+                             const std::vector<std::uint8_t>* present = nullptr);
+  static MarkerSetChoice use(const MarkerSet& set, const MarkerSequence& markers);
 };
 
 }  // namespace aspace::analysis

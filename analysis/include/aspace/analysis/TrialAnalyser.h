@@ -1,0 +1,49 @@
+#pragma once
+// aspace::analysis — the offline path for one recording, end to end: marker set (auto-picked or
+// given), up axis (detected or given), resampling to 30 Hz, posture vectors, foot strikes and
+// strides (from the file's right foot-strike events when there are at least two, else detected).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "aspace/analysis/FootStrikeDetector.h"
+#include "aspace/analysis/MarkerSetCatalog.h"
+#include "aspace/analysis/PostureSequence.h"
+#include "aspace/analysis/StrideSegmenter.h"
+#include "aspace/analysis/UpAxisDetector.h"
+
+namespace aspace::analysis {
+
+struct TrialAnalysis {
+  MarkerSetChoice marker_set;             ///< set == nullptr: no preset fits, nothing below is computed
+  UpAxis up_axis{};
+  bool up_axis_detected = false;          ///< false: given by the caller (or undetectable: y assumed)
+  std::optional<PostureVariant> variant;  ///< none when the joints cover neither variant
+  MarkerSequence resampled;               ///< markers at rate_hz (lab frame)
+  PostureSequence postures;               ///< at rate_hz; row 0 at t0
+  std::vector<FootStrike> detected_strikes;
+  std::vector<StrideSpan> strides;
+};
+
+class TrialAnalyser {
+ public:
+  struct Options {
+    const MarkerSet* marker_set = nullptr;  ///< nullptr: MarkerSetCatalog::choose
+    std::optional<UpAxis> up_axis;          ///< empty: detect
+    double rate_hz = 30.0;
+    double max_gap_s = 0.1;
+  };
+
+  TrialAnalyser() = default;
+  explicit TrialAnalyser(Options o) : options_(o) {}
+
+  /// `t0`: time of row 0 of `markers` on the file clock; `right_strike_events`: the file's right
+  /// foot-strike times on the same clock (may be empty).
+  TrialAnalysis analyse(const MarkerSequence& markers, double t0,
+                        const std::vector<double>& right_strike_events) const;
+
+ private:
+  Options options_{};
+};
+
+}  // namespace aspace::analysis
