@@ -1,0 +1,173 @@
+#include "aspace/analysis/Synchroniser.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace aspace::analysis {
+
+Synchroniser::Synchroniser(Reference reference, Options options)
+    : reference_(std::move(reference)), options_(options) {}
+
+double Synchroniser::ownArc(double phi) const {
+  const double cycles = std::floor(phi);
+  const double t = curve_.start() + (phi - cycles) * (curve_.end() - curve_.start());
+  return cycles * arc_.totalLength() + arc_.lengthAt(t);
+}
+
+double Synchroniser::phaseOfArc(double a) const {
+  const double L = arc_.totalLength();
+  const double cycles = std::floor(a / L);
+  const double t = arc_.parameterAt(a / L - cycles);
+  return cycles + (t - curve_.start()) / (curve_.end() - curve_.start());
+}
+
+Synchroniser& Synchroniser::compute(const CubicSpline& curve) {
+  status_ = Status::NotComputed;
+  const Eigen::Index K = reference_.keyFrames.rows(), m = reference_.keyFrames.cols();
+  bool refOk = K >= 2 && reference_.arcs.size() == K && reference_.weights.size() == m &&
+               reference_.arcs(0) == 0.0 && reference_.keyFrames.allFinite() &&
+               (reference_.weights.array() > 0.0).all();
+  for (Eigen::Index k = 1; refOk && k < K; ++k)
+    refOk = reference_.arcs(k) > reference_.arcs(k - 1) && reference_.arcs(k) < 1.0;
+  if (!refOk) {
+    status_ = Status::InvalidReference;
+    return *this;
+  }
+  if (curve.info() != CubicSpline::Status::Ok) {
+    status_ = Status::InvalidCurve;
+    return *this;
+  }
+  if (curve.dimension() != m) {
+    status_ = Status::DimensionMismatch;
+    return *this;
+  }
+  curve_ = curve;
+  arc_.compute(curve_);
+  if (arc_.info() != ArcLength::Status::Ok) {
+    status_ = Status::InvalidCurve;
+    return *this;
+  }
+  const int S = options_.alignmentSamples > 0 ? options_.alignmentSamples
+                                              : std::max(4 * curve.knotCount(), 120);
+  if (S < 2 * K) {
+    status_ = Status::NoCorrespondence;
+    return *this;
+  }
+  // Cost of matching curve sample i (φ = i / S) to key-frame k.
+  Eigen::MatrixXd cost(S, K);
+  Eigen::VectorXd y(m);
+  const double period = curve.end() - curve.start();
+  for (int i = 0; i < S; ++i) {
+    curve_.evaluate(curve.start() + period * i / S, y);
+    for (Eigen::Index k = 0; k < K; ++k)
+      cost(i, k) = ((y.transpose() - reference_.keyFrames.row(k)).array().square() *
+                    reference_.weights.transpose().array()).sum();
+  }
+  // Cyclic monotone alignment: key-frame 0 at sample i0, the others strictly after it within one
+  // cycle. For each start, DP with a running prefix minimum: O(S² K) in total.
+  const double inf = std::numeric_limits<double>::infinity();
+  double best = inf;
+  std::vector<int> bestPath(K);
+  Eigen::MatrixXd D(S, K);
+  Eigen::MatrixXi from(S, K);
+  for (int i0 = 0; i0 < S; ++i0) {
+    D.setConstant(inf);
+    D(0, 0) = cost(i0, 0);
+    for (Eigen::Index k = 1; k < K; ++k) {
+      double runMin = inf;
+      int runArg = -1;
+      for (int j = 1; j < S; ++j) {  // j: offset from i0 in the unrolled cycle
+        if (D(j - 1, k - 1) < runMin) { runMin = D(j - 1, k - 1); runArg = j - 1; }
+        if (runArg >= 0) {
+          D(j, k) = runMin + cost((i0 + j) % S, k);
+          from(j, k) = runArg;
+        }
+      }
+    }
+    for (int j = 1; j < S; ++j)
+      if (D(j, K - 1) < best) {
+        best = D(j, K - 1);
+        int jj = j;
+        for (Eigen::Index k = K - 1; k >= 1; --k) { bestPath[k] = i0 + jj; jj = from(jj, k); }
+        bestPath[0] = i0;
+      }
+  }
+  if (!std::isfinite(best)) {
+    status_ = Status::NoCorrespondence;
+    return *this;
+  }
+  cost_ = best;
+  // Sub-sample refinement: parabola through the costs around each match, kept monotone.
+  unrolled_.resize(K);
+  for (Eigen::Index k = 0; k < K; ++k) {
+    const int j = bestPath[k];
+    const double a = cost(((j - 1) % S + S) % S, k), b = cost(j % S, k), c = cost((j + 1) % S, k);
+    const double denom = a - 2.0 * b + c;
+    const double offset = denom > 0.0 ? std::clamp(0.5 * (a - c) / denom, -0.5, 0.5) : 0.0;
+    unrolled_(k) = (j + offset) / S;
+  }
+  const double shift = std::floor(unrolled_(0));
+  unrolled_.array() -= shift;
+  for (Eigen::Index k = 1; k < K; ++k)
+    if (!(unrolled_(k) > unrolled_(k - 1)) || !(unrolled_(k) < unrolled_(0) + 1.0)) {
+      status_ = Status::NoCorrespondence;
+      return *this;
+    }
+  phases_ = unrolled_.array() - unrolled_.array().floor();
+  ownArcs_.resize(K + 1);
+  for (Eigen::Index k = 0; k < K; ++k) ownArcs_(k) = ownArc(unrolled_(k));
+  ownArcs_(K) = ownArcs_(0) + arc_.totalLength();
+  // Resample: reference phase u in segment k maps linearly onto the curve's own arc length.
+  const int U = std::max(options_.outputSamples, 1);
+  samples_.resize(U, m);
+  samplePhases_.resize(U);
+  Eigen::Index k = 0;
+  for (int i = 0; i < U; ++i) {
+    const double u = static_cast<double>(i) / U;
+    while (k + 1 < K && u >= reference_.arcs(k + 1)) ++k;
+    const double s0 = reference_.arcs(k), s1 = k + 1 < K ? reference_.arcs(k + 1) : 1.0;
+    const double frac = (u - s0) / (s1 - s0);
+    double phi;
+    if (ownArcs_(k + 1) - ownArcs_(k) > 1e-12 * arc_.totalLength()) {
+      phi = phaseOfArc(ownArcs_(k) + frac * (ownArcs_(k + 1) - ownArcs_(k)));
+    } else {  // the curve does not move in this segment: fall back to linear in phase
+      const double phiEnd = k + 1 < K ? unrolled_(k + 1) : unrolled_(0) + 1.0;
+      phi = unrolled_(k) + frac * (phiEnd - unrolled_(k));
+    }
+    samplePhases_(i) = phi - std::floor(phi);
+    curve_.evaluate(curve.start() + period * samplePhases_(i), y);
+    samples_.row(i) = y.transpose();
+  }
+  status_ = Status::Ok;
+  return *this;
+}
+
+double Synchroniser::warp(double phi) const {
+  if (status_ != Status::Ok) return std::numeric_limits<double>::quiet_NaN();
+  const Eigen::Index K = unrolled_.size();
+  phi -= std::floor(phi);
+  if (phi < unrolled_(0)) phi += 1.0;
+  Eigen::Index k = 0;
+  while (k + 1 < K && phi >= unrolled_(k + 1)) ++k;
+  const double s0 = reference_.arcs(k), s1 = k + 1 < K ? reference_.arcs(k + 1) : 1.0;
+  const double a0 = ownArcs_(k), a1 = ownArcs_(k + 1);
+  double frac;
+  if (a1 - a0 > 1e-12 * arc_.totalLength()) {
+    frac = (ownArc(phi) - a0) / (a1 - a0);
+  } else {
+    const double phiEnd = k + 1 < K ? unrolled_(k + 1) : unrolled_(0) + 1.0;
+    frac = (phi - unrolled_(k)) / (phiEnd - unrolled_(k));
+  }
+  const double s = s0 + std::clamp(frac, 0.0, 1.0) * (s1 - s0);
+  return s - std::floor(s);
+}
+
+Eigen::VectorXd Synchroniser::frameWarp(int frames) const {
+  Eigen::VectorXd out(std::max(frames, 0));
+  for (int f = 0; f < frames; ++f) out(f) = warp(frames > 1 ? static_cast<double>(f) / (frames - 1) : 0.0);
+  return out;
+}
+
+}  // namespace aspace::analysis
