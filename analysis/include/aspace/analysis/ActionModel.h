@@ -1,0 +1,63 @@
+#pragma once
+// aspace::analysis — the action model Γ = (Ω, K, f) of González et al. 2005 as a value type:
+// the aSpace Ω = (E, Λ, x̄, m), the key-frames K, the p-action f (closed spline through K),
+// the mean manifold and its Mahalanobis profile, and the provenance of the training strides.
+// ModelFile (model/) stores it losslessly; ActionModelTrainer builds it.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "aspace/analysis/ASpace.h"
+#include "aspace/analysis/KeyFrameDetector.h"
+#include "aspace/analysis/PAction.h"
+#include "aspace/analysis/Synchroniser.h"
+
+namespace aspace::analysis {
+
+struct ActionModel {
+  struct KeyFrame {
+    double p = 0.0;                  ///< phase on the mean manifold, [0, 1)
+    double arc = 0.0;                ///< s_k on the p-action, [0, 1), s_0 = 0
+    Eigen::VectorXd coords;          ///< m aSpace coordinates
+    double gaitCyclePercent = 0.0;   ///< circular mean over training strides of the matched p, x100
+    double gaitCycleSpreadPercent = 0.0;  ///< circular SD of the same, x100
+  };
+  struct SkippedStride {
+    int index = 0;       ///< position in the trainer's input
+    std::string source;  ///< file name
+    std::string reason;
+  };
+
+  std::string variant;                     ///< posture layout, e.g. "full-body-37", "lower-body-16"
+  std::vector<std::string> dimensionNames; ///< n names (may be empty when the layout is unnamed)
+
+  // Ω
+  Eigen::VectorXd mean;          ///< x̄, n
+  Eigen::MatrixXd eigenvectors;  ///< E, n x n, columns by descending eigenvalue
+  Eigen::VectorXd eigenvalues;   ///< Λ, n, descending
+  int m = 0;
+  double varianceThreshold = 0.95;
+  long long postureCount = 0;
+
+  // K and f
+  std::vector<KeyFrame> keyFrames;
+  KeyFrameDetector::Options keyFrameRule;
+  Eigen::MatrixXd meanManifold;         ///< S x m, row i at p = i / S
+  Eigen::VectorXd mahalanobisProfile;   ///< S
+
+  // provenance
+  std::vector<std::string> files;       ///< distinct sources of the strides used, in input order
+  int stridesUsed = 0;
+  std::vector<SkippedStride> skipped;
+
+  int dimension() const { return static_cast<int>(mean.size()); }
+  int keyFrameCount() const { return static_cast<int>(keyFrames.size()); }
+  ASpace aspace() const;
+  /// k x m control points of the p-action (the key-frame coordinates) and their phases.
+  Eigen::MatrixXd pActionControlPoints() const;
+  Eigen::VectorXd pActionPhases() const;
+  PAction pAction() const;
+  Synchroniser::Reference synchronisationReference() const;
+};
+
+}  // namespace aspace::analysis

@@ -1,0 +1,39 @@
+#include "aspace/analysis/ActionModel.h"
+
+namespace aspace::analysis {
+
+ASpace ActionModel::aspace() const {
+  return ASpace::fromParts(mean, eigenvectors, eigenvalues, m, varianceThreshold, postureCount);
+}
+
+Eigen::MatrixXd ActionModel::pActionControlPoints() const {
+  Eigen::MatrixXd points(keyFrames.size(), m);
+  for (size_t k = 0; k < keyFrames.size(); ++k) {
+    if (keyFrames[k].coords.size() != m) return Eigen::MatrixXd();
+    points.row(k) = keyFrames[k].coords.transpose();
+  }
+  return points;
+}
+
+Eigen::VectorXd ActionModel::pActionPhases() const {
+  Eigen::VectorXd phases(keyFrames.size());
+  for (size_t k = 0; k < keyFrames.size(); ++k) phases(k) = keyFrames[k].p;
+  return phases;
+}
+
+PAction ActionModel::pAction() const {
+  PAction f;
+  f.compute(pActionControlPoints(), pActionPhases());
+  return f;
+}
+
+Synchroniser::Reference ActionModel::synchronisationReference() const {
+  Synchroniser::Reference ref;
+  ref.keyFrames = pActionControlPoints();
+  ref.arcs.resize(keyFrames.size());
+  for (size_t k = 0; k < keyFrames.size(); ++k) ref.arcs(k) = keyFrames[k].arc;
+  ref.weights = eigenvalues.head(m).cwiseInverse();
+  return ref;
+}
+
+}  // namespace aspace::analysis
