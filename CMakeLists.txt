@@ -47,6 +47,7 @@ endfunction()
 
 add_subdirectory(proto)
 add_subdirectory(analysis)
+add_subdirectory(model)
 add_subdirectory(acquisition)
 add_subdirectory(stream)
 add_subdirectory(replay)

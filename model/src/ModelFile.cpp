@@ -1,0 +1,192 @@
+#include "aspace/model/ModelFile.h"
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "aspace/model.pb.h"
+
+namespace aspace::model {
+namespace {
+constexpr std::size_t kHeaderBytes = 16;  // magic + uint64 length
+
+void putMatrix(const Eigen::MatrixXd& m, proto::ModelMatrix* out) {
+  out->set_rows(static_cast<std::uint32_t>(m.rows()));
+  out->set_cols(static_cast<std::uint32_t>(m.cols()));
+  out->mutable_values()->Reserve(static_cast<int>(m.size()));
+  for (Eigen::Index r = 0; r < m.rows(); ++r)
+    for (Eigen::Index c = 0; c < m.cols(); ++c) out->add_values(m(r, c));
+}
+
+template <class Repeated>
+Eigen::VectorXd toVector(const Repeated& values) {
+  Eigen::VectorXd v(values.size());
+  for (int i = 0; i < values.size(); ++i) v(i) = values.Get(i);
+  return v;
+}
+
+template <class Repeated>
+void putVector(const Eigen::VectorXd& v, Repeated* out) {
+  out->Reserve(static_cast<int>(v.size()));
+  for (Eigen::Index i = 0; i < v.size(); ++i) out->Add(v(i));
+}
+
+std::string sizeError(const std::string& field, std::uint64_t expected, std::uint64_t found) {
+  return field + ": expected " + std::to_string(expected) + " values, found " + std::to_string(found);
+}
+
+Eigen::MatrixXd toMatrix(const proto::ModelMatrix& m, const std::string& field, const std::string& name) {
+  // Check the stated shape against the values actually present: no allocation from a corrupt count.
+  const std::uint64_t expected = std::uint64_t(m.rows()) * std::uint64_t(m.cols());
+  if (expected != static_cast<std::uint64_t>(m.values_size()))
+    throw ModelFileError(name, sizeError(field + " (" + std::to_string(m.rows()) + " x " +
+                                             std::to_string(m.cols()) + ")", expected, m.values_size()));
+  Eigen::MatrixXd out(m.rows(), m.cols());
+  int i = 0;
+  for (Eigen::Index r = 0; r < out.rows(); ++r)
+    for (Eigen::Index c = 0; c < out.cols(); ++c) out(r, c) = m.values(i++);
+  return out;
+}
+}  // namespace
+
+std::string ModelFile::encode(const analysis::ActionModel& model) {
+  proto::ActionModelFile file;
+  file.mutable_version()->set_major(kMajorVersion);
+  file.mutable_version()->set_minor(kMinorVersion);
+  file.set_variant(model.variant);
+  for (const auto& n : model.dimensionNames) file.add_dimension_names(n);
+  putVector(model.mean, file.mutable_mean());
+  putMatrix(model.eigenvectors, file.mutable_eigenvectors());
+  putVector(model.eigenvalues, file.mutable_eigenvalues());
+  file.set_m(static_cast<std::uint32_t>(model.m));
+  file.set_variance_threshold(model.varianceThreshold);
+  file.set_posture_count(static_cast<std::uint64_t>(model.postureCount));
+  for (const auto& k : model.keyFrames) {
+    auto* out = file.add_key_frames();
+    out->set_p(k.p);
+    out->set_arc(k.arc);
+    putVector(k.coords, out->mutable_coords());
+    out->set_gait_cycle_percent(k.gaitCyclePercent);
+    out->set_gait_cycle_spread_percent(k.gaitCycleSpreadPercent);
+  }
+  file.mutable_key_frame_rule()->set_min_prominence(model.keyFrameRule.minProminence);
+  file.mutable_key_frame_rule()->set_min_separation(model.keyFrameRule.minSeparation);
+  file.mutable_key_frame_rule()->set_min_key_frames(static_cast<std::uint32_t>(model.keyFrameRule.minKeyFrames));
+  putMatrix(model.meanManifold, file.mutable_mean_manifold());
+  putVector(model.mahalanobisProfile, file.mutable_mahalanobis_profile());
+  for (const auto& f : model.files) file.add_files(f);
+  file.set_strides_used(static_cast<std::uint32_t>(model.stridesUsed));
+  for (const auto& s : model.skipped) {
+    auto* out = file.add_skipped();
+    out->set_index(static_cast<std::uint32_t>(s.index));
+    out->set_source(s.source);
+    out->set_reason(s.reason);
+  }
+  std::string payload;
+  if (!file.SerializeToString(&payload)) throw ModelFileError("(model)", "protobuf serialisation failed");
+  std::string bytes(kMagic, 8);
+  std::uint64_t length = payload.size();
+  for (int b = 0; b < 8; ++b) bytes.push_back(static_cast<char>((length >> (8 * b)) & 0xff));
+  return bytes + payload;
+}
+
+analysis::ActionModel ModelFile::decode(const std::string& bytes, const std::string& name) {
+  if (bytes.size() < 8 || std::memcmp(bytes.data(), kMagic, 8) != 0)
+    throw ModelFileError(name, "not an aspace model file (expected magic \"ASPCMODL\" in the first 8 bytes)");
+  if (bytes.size() < kHeaderBytes)
+    throw ModelFileError(name, "truncated: header needs 16 bytes, file has " + std::to_string(bytes.size()));
+  std::uint64_t length = 0;
+  for (int b = 0; b < 8; ++b) length |= std::uint64_t(static_cast<unsigned char>(bytes[8 + b])) << (8 * b);
+  const std::uint64_t present = bytes.size() - kHeaderBytes;
+  if (present < length)
+    throw ModelFileError(name, "truncated: header announces " + std::to_string(length) +
+                                   " payload bytes, file has " + std::to_string(present));
+  if (present > length)
+    throw ModelFileError(name, "trailing data: header announces " + std::to_string(length) +
+                                   " payload bytes, file has " + std::to_string(present));
+  proto::ActionModelFile file;
+  if (!file.ParseFromArray(bytes.data() + kHeaderBytes, static_cast<int>(length)))
+    throw ModelFileError(name, "payload is not a valid aspace.proto.ActionModelFile message");
+  if (!file.has_version())
+    throw ModelFileError(name, "schema version missing (expected major " + std::to_string(kMajorVersion) + ")");
+  if (file.version().major() != kMajorVersion)
+    throw ModelFileError(name, "schema major version " + std::to_string(file.version().major()) +
+                                   ", this reader understands major " + std::to_string(kMajorVersion));
+
+  analysis::ActionModel model;
+  model.variant = file.variant();
+  model.dimensionNames.assign(file.dimension_names().begin(), file.dimension_names().end());
+  model.mean = toVector(file.mean());
+  const std::uint64_t n = model.mean.size();
+  if (n == 0) throw ModelFileError(name, "mean: expected at least 1 value, found 0");
+  if (!model.dimensionNames.empty() && model.dimensionNames.size() != n)
+    throw ModelFileError(name, "dimension_names: expected " + std::to_string(n) + " names, found " +
+                                   std::to_string(model.dimensionNames.size()));
+  model.eigenvectors = toMatrix(file.eigenvectors(), "eigenvectors", name);
+  if (std::uint64_t(model.eigenvectors.rows()) != n || std::uint64_t(model.eigenvectors.cols()) != n)
+    throw ModelFileError(name, "eigenvectors: expected " + std::to_string(n) + " x " + std::to_string(n) +
+                                   ", found " + std::to_string(model.eigenvectors.rows()) + " x " +
+                                   std::to_string(model.eigenvectors.cols()));
+  model.eigenvalues = toVector(file.eigenvalues());
+  if (std::uint64_t(model.eigenvalues.size()) != n)
+    throw ModelFileError(name, sizeError("eigenvalues", n, model.eigenvalues.size()));
+  if (file.m() < 1 || file.m() > n)
+    throw ModelFileError(name, "m: expected 1.." + std::to_string(n) + ", found " + std::to_string(file.m()));
+  model.m = static_cast<int>(file.m());
+  model.varianceThreshold = file.variance_threshold();
+  model.postureCount = static_cast<long long>(file.posture_count());
+  for (int k = 0; k < file.key_frames_size(); ++k) {
+    const auto& in = file.key_frames(k);
+    analysis::ActionModel::KeyFrame kf;
+    kf.p = in.p();
+    kf.arc = in.arc();
+    kf.coords = toVector(in.coords());
+    if (kf.coords.size() != model.m)
+      throw ModelFileError(name, sizeError("key_frames[" + std::to_string(k) + "].coords", model.m, kf.coords.size()));
+    kf.gaitCyclePercent = in.gait_cycle_percent();
+    kf.gaitCycleSpreadPercent = in.gait_cycle_spread_percent();
+    model.keyFrames.push_back(std::move(kf));
+  }
+  model.keyFrameRule.minProminence = file.key_frame_rule().min_prominence();
+  model.keyFrameRule.minSeparation = file.key_frame_rule().min_separation();
+  model.keyFrameRule.minKeyFrames = static_cast<int>(file.key_frame_rule().min_key_frames());
+  model.meanManifold = toMatrix(file.mean_manifold(), "mean_manifold", name);
+  if (model.meanManifold.size() != 0 && model.meanManifold.cols() != model.m)
+    throw ModelFileError(name, "mean_manifold: expected " + std::to_string(model.m) + " columns, found " +
+                                   std::to_string(model.meanManifold.cols()));
+  model.mahalanobisProfile = toVector(file.mahalanobis_profile());
+  if (model.mahalanobisProfile.size() != model.meanManifold.rows())
+    throw ModelFileError(name, sizeError("mahalanobis_profile", model.meanManifold.rows(), model.mahalanobisProfile.size()));
+  model.files.assign(file.files().begin(), file.files().end());
+  model.stridesUsed = static_cast<int>(file.strides_used());
+  for (const auto& s : file.skipped()) model.skipped.push_back({static_cast<int>(s.index()), s.source(), s.reason()});
+  return model;
+}
+
+void ModelFile::save(const analysis::ActionModel& model, const std::string& path) {
+  const std::string bytes = encode(model);
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw ModelFileError(path, "cannot open " + temporary + " for writing");
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.flush();
+    if (!out) throw ModelFileError(path, "write failed after " + std::to_string(bytes.size()) + " bytes");
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    std::remove(temporary.c_str());
+    throw ModelFileError(path, "cannot rename " + temporary + " to the model file");
+  }
+}
+
+analysis::ActionModel ModelFile::load(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ModelFileError(path, "cannot open for reading");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw ModelFileError(path, "read error");
+  return decode(buffer.str(), path);
+}
+
+}  // namespace aspace::model

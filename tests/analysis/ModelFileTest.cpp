@@ -1,0 +1,135 @@
+// Model-file tests live in tests/analysis (tests/model is not a test binary of its own).
+#include "aspace/model/ModelFile.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <fstream>
+
+#include "analysis/SyntheticGait.h"
+#include "aspace/analysis/ActionModelTrainer.h"
+#include "aspace/model.pb.h"
+
+using aspace::analysis::ActionModel;
+using aspace::model::ModelFile;
+using aspace::model::ModelFileError;
+
+namespace {
+ActionModel trained() {
+  aspace::testing::SyntheticGait gait;
+  auto strides = gait.strides(8);
+  strides[2].valid.setConstant(false);
+  strides[2].source = "walk_02.c3d";
+  aspace::analysis::ActionModelTrainer::Options options;
+  options.variant = "lower-body-16";
+  for (int d = 0; d < 16; ++d) options.dimensionNames.push_back("dim" + std::to_string(d));
+  aspace::analysis::ActionModelTrainer trainer(options);
+  trainer.compute(strides);
+  EXPECT_EQ(trainer.info(), aspace::analysis::ActionModelTrainer::Status::Ok) << trainer.message();
+  return trainer.model();
+}
+bool bitEqual(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+}
+bool bitEqual(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+std::string expectError(const std::string& bytes) {
+  try {
+    ModelFile::decode(bytes, "bad.aspm");
+  } catch (const ModelFileError& e) {
+    EXPECT_EQ(e.file(), "bad.aspm");
+    return e.reason();
+  }
+  ADD_FAILURE() << "no error";
+  return {};
+}
+}  // namespace
+
+TEST(ModelFile, RoundTripIsBitIdentical) {
+  const ActionModel model = trained();
+  const std::string path = ::testing::TempDir() + "/roundtrip.aspm";
+  ModelFile::save(model, path);
+  const ActionModel back = ModelFile::load(path);
+  EXPECT_EQ(back.variant, "lower-body-16");
+  EXPECT_EQ(back.dimensionNames, model.dimensionNames);
+  EXPECT_TRUE(bitEqual(back.mean, model.mean));
+  EXPECT_TRUE(bitEqual(back.eigenvectors, model.eigenvectors));
+  EXPECT_TRUE(bitEqual(back.eigenvalues, model.eigenvalues));
+  EXPECT_EQ(back.m, model.m);
+  EXPECT_TRUE(bitEqual(back.varianceThreshold, model.varianceThreshold));
+  EXPECT_EQ(back.postureCount, model.postureCount);
+  ASSERT_EQ(back.keyFrameCount(), model.keyFrameCount());
+  for (int k = 0; k < model.keyFrameCount(); ++k) {
+    EXPECT_TRUE(bitEqual(back.keyFrames[k].p, model.keyFrames[k].p));
+    EXPECT_TRUE(bitEqual(back.keyFrames[k].arc, model.keyFrames[k].arc));
+    EXPECT_TRUE(bitEqual(back.keyFrames[k].coords, model.keyFrames[k].coords));
+    EXPECT_TRUE(bitEqual(back.keyFrames[k].gaitCyclePercent, model.keyFrames[k].gaitCyclePercent));
+    EXPECT_TRUE(bitEqual(back.keyFrames[k].gaitCycleSpreadPercent, model.keyFrames[k].gaitCycleSpreadPercent));
+  }
+  EXPECT_TRUE(bitEqual(back.keyFrameRule.minProminence, model.keyFrameRule.minProminence));
+  EXPECT_TRUE(bitEqual(back.keyFrameRule.minSeparation, model.keyFrameRule.minSeparation));
+  EXPECT_EQ(back.keyFrameRule.minKeyFrames, model.keyFrameRule.minKeyFrames);
+  EXPECT_TRUE(bitEqual(back.meanManifold, model.meanManifold));
+  EXPECT_TRUE(bitEqual(back.mahalanobisProfile, model.mahalanobisProfile));
+  EXPECT_EQ(back.files, model.files);
+  EXPECT_EQ(back.stridesUsed, 7);
+  ASSERT_EQ(back.skipped.size(), 1u);
+  EXPECT_EQ(back.skipped[0].index, 2);
+  EXPECT_EQ(back.skipped[0].source, "walk_02.c3d");
+  EXPECT_EQ(back.skipped[0].reason, model.skipped[0].reason);
+  // The loaded model rebuilds its aSpace and p-action.
+  EXPECT_EQ(back.aspace().info(), aspace::analysis::ASpace::Status::Ok);
+  EXPECT_EQ(back.pAction().info(), aspace::analysis::PAction::Status::Ok);
+  // Encoding is deterministic: encode(load(file)) == file.
+  EXPECT_EQ(ModelFile::encode(back), ModelFile::encode(model));
+}
+
+TEST(ModelFile, ClearErrors) {
+  const std::string good = ModelFile::encode(trained());
+  EXPECT_EQ(expectError("MTrk\x01\x02 this is a MIDI file, not a model"),
+            "not an aspace model file (expected magic \"ASPCMODL\" in the first 8 bytes)");
+  EXPECT_EQ(expectError(""), "not an aspace model file (expected magic \"ASPCMODL\" in the first 8 bytes)");
+  EXPECT_EQ(expectError(good.substr(0, 12)), "truncated: header needs 16 bytes, file has 12");
+  const std::size_t payload = good.size() - 16;
+  EXPECT_EQ(expectError(good.substr(0, good.size() - 100)),
+            "truncated: header announces " + std::to_string(payload) + " payload bytes, file has " +
+                std::to_string(payload - 100));
+  EXPECT_EQ(expectError(good + "xx"), "trailing data: header announces " + std::to_string(payload) +
+                                          " payload bytes, file has " + std::to_string(payload + 2));
+
+  aspace::proto::ActionModelFile file;
+  ASSERT_TRUE(file.ParseFromString(good.substr(16)));
+  auto rewrap = [](const aspace::proto::ActionModelFile& f) {
+    std::string p = f.SerializeAsString(), bytes("ASPCMODL", 8);
+    for (int b = 0; b < 8; ++b) bytes.push_back(static_cast<char>((uint64_t(p.size()) >> (8 * b)) & 0xff));
+    return bytes + p;
+  };
+  auto major2 = file;
+  major2.mutable_version()->set_major(2);
+  EXPECT_EQ(expectError(rewrap(major2)), "schema major version 2, this reader understands major 1");
+  auto minor7 = file;  // a newer minor version is accepted
+  minor7.mutable_version()->set_minor(7);
+  EXPECT_NO_THROW(ModelFile::decode(rewrap(minor7), "minor.aspm"));
+  auto shortEigen = file;
+  shortEigen.mutable_eigenvectors()->mutable_values()->RemoveLast();
+  EXPECT_EQ(expectError(rewrap(shortEigen)), "eigenvectors (16 x 16): expected 256 values, found 255");
+  auto hugeCount = file;  // a corrupt count must not size an allocation
+  hugeCount.mutable_mean_manifold()->set_rows(4000000000u);
+  EXPECT_EQ(expectError(rewrap(hugeCount)).rfind("mean_manifold (4000000000 x ", 0), 0u);
+  auto badM = file;
+  badM.set_m(17);
+  EXPECT_EQ(expectError(rewrap(badM)), "m: expected 1..16, found 17");
+  auto badCoords = file;
+  badCoords.mutable_key_frames(1)->mutable_coords()->Add(0.0);
+  EXPECT_EQ(expectError(rewrap(badCoords)),
+            "key_frames[1].coords: expected " + std::to_string(file.m()) + " values, found " + std::to_string(file.m() + 1));
+  std::string garbage = rewrap(file);
+  for (std::size_t i = 16; i < 40; ++i) garbage[i] = '\xff';
+  EXPECT_EQ(expectError(garbage), "payload is not a valid aspace.proto.ActionModelFile message");
+  try {
+    ModelFile::load("/nonexistent/dir/model.aspm");
+    ADD_FAILURE();
+  } catch (const ModelFileError& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent/dir/model.aspm: cannot open for reading");
+  }
+}
