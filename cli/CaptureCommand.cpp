@@ -11,10 +11,9 @@
 #include <thread>
 
 #include "Command.h"
-#include "aspace/acquisition/C3dReader.h"
 #include "aspace/acquisition/FileFrameSource.h"
 #include "aspace/acquisition/ReadError.h"
-#include "aspace/acquisition/TrcReader.h"
+#include "aspace/acquisition/RecordingReader.h"
 #include "aspace/stream/Endpoint.h"
 #include "aspace/stream/MonotonicClock.h"
 #include "aspace/stream/Pacer.h"
@@ -43,15 +42,6 @@ struct CaptureOptions {
   int hwm = 10000;
   bool quiet = false;
 };
-
-// TODO(integrator): use acquisition::readRecording (branch formats) once it exists; it adds AMC/BVH.
-acquisition::Recording loadRecording(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (ext == ".trc") return acquisition::TrcReader::read(path);
-  if (ext == ".c3d") return acquisition::C3dReader::read(path);
-  throw acquisition::ReadError(path, "unsupported recording type '" + ext + "', expected .trc or .c3d");
-}
 
 /// Session id from a file stem: characters outside [A-Za-z0-9._-] become '_', at most 64.
 std::string sessionFromStem(const std::string& path) {
@@ -92,7 +82,7 @@ int runCapture(const CaptureOptions& o) {
       throw std::invalid_argument("session '" + s.name + "': expected 1-64 characters of A-Z a-z 0-9 . _ -");
     if (!names.insert(s.name).second)
       throw std::invalid_argument("session '" + s.name + "' given twice (" + o.files[i] + "); name them with --session");
-    s.source = std::make_unique<acquisition::FileFrameSource>(loadRecording(o.files[i]), o.rate);
+    s.source = std::make_unique<acquisition::FileFrameSource>(acquisition::readRecording(o.files[i]), o.rate);
     s.info = s.source->sessionInfo(s.name, o.loop);
     s.info.set_epoch(epoch);
     s.frames_topic = Topic::build(TopicKind::Frames, s.name);
@@ -210,7 +200,7 @@ int runCapture(const CaptureOptions& o) {
 
 std::function<int()> configureCapture(CLI::App& sub) {
   auto o = std::make_shared<CaptureOptions>();
-  sub.add_option("files", o->files, "Recordings to replay (.trc, .c3d); one session per file")->required();
+  sub.add_option("files", o->files, "Recordings to replay (C3D, TRC, AMC, BVH); one session per file")->required();
   sub.add_option("--publish", o->publish, "Endpoint to bind: PORT (loopback), tcp://ADDR:PORT, ipc://PATH")->required();
   sub.add_option("--state", o->state, "State (snapshot) endpoint to bind; default: publish port + 1");
   sub.add_flag("--no-state", o->no_state, "Do not bind a state endpoint");

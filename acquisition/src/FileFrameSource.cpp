@@ -4,6 +4,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "aspace/analysis/Resampler.h"
+
 namespace aspace::acquisition {
 
 FileFrameSource::FileFrameSource(const Recording& recording, double rate_hz)
@@ -21,41 +23,22 @@ FileFrameSource::FileFrameSource(const Recording& recording, double rate_hz)
       src.positions.cols() != 3 * src.markerCount())
     throw std::invalid_argument(file_ + ": marker storage does not match its labels");
 
-  // TODO(integrator): replace this plain linear interpolation by analysis::Resampler (branch `body`)
-  // once it is merged; keep the rule that a sample next to a missing one is missing.
-  const double duration_s = (src.frameCount() - 1) / src.rate_hz;
-  const int frames = static_cast<int>(std::floor(duration_s * rate_hz + 1e-9)) + 1;
-  const int markers = src.markerCount();
-  const bool has_residual = src.residual.rows() == src.frameCount() && src.residual.cols() == markers;
-  resampled_.labels = src.labels;
-  resampled_.rate_hz = rate_hz;
-  resampled_.resize(frames, markers);
-  resampled_.residual.resize(frames, markers);
-  source_frame_.resize(frames);
-  start_time_s_ = recording.timeOfRow(0);
-  for (int k = 0; k < frames; ++k) {
-    const double u = k * src.rate_hz / rate_hz;  // position in source rows
-    int i = static_cast<int>(std::floor(u + 1e-9));
-    double w = u - i;
-    if (w < 1e-9) w = 0.0;
-    if (i >= src.frameCount() - 1) {
-      i = src.frameCount() - 1;
-      w = 0.0;
-    }
-    source_frame_[k] = recording.first_frame + static_cast<long long>(std::llround(u));
-    for (int m = 0; m < markers; ++m) {
-      const bool missing = src.isMissing(i, m) || (w > 0.0 && src.isMissing(i + 1, m));
-      if (missing) {
-        resampled_.setMissing(k, m);
-        resampled_.residual(k, m) = -1.0f;
-        continue;
-      }
-      Eigen::Vector3d p = src.position(i, m);
-      if (w > 0.0) p = (1.0 - w) * p + w * src.position(i + 1, m);
-      resampled_.setPosition(k, m, p);
-      resampled_.residual(k, m) = (w == 0.0 && has_residual) ? src.residual(i, m) : 0.0f;
-    }
+  // Cubic Hermite resampling (analysis::Resampler): valid samples on the output grid are copied
+  // exactly, gaps up to 0.1 s are bridged, longer ones stay missing.
+  const analysis::Resampler resampler(rate_hz);
+  resampled_ = resampler.resample(src);
+  const int frames = resampled_.frameCount();
+  const int markers = resampled_.markerCount();
+  if (resampled_.residual.rows() != frames || resampled_.residual.cols() != markers) {
+    // The source had no residuals: -1 where missing, 0 (unknown) elsewhere.
+    resampled_.residual.resize(frames, markers);
+    for (int k = 0; k < frames; ++k)
+      for (int m = 0; m < markers; ++m) resampled_.residual(k, m) = resampled_.isMissing(k, m) ? -1.0f : 0.0f;
   }
+  source_frame_.resize(frames);
+  for (int k = 0; k < frames; ++k)
+    source_frame_[k] = recording.first_frame + static_cast<long long>(std::llround(k * src.rate_hz / rate_hz));
+  start_time_s_ = recording.timeOfRow(0);
 }
 
 proto::SessionInfo FileFrameSource::sessionInfo(const std::string& session, bool looping) const {

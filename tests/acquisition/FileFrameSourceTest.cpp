@@ -59,9 +59,16 @@ TEST(FileFrameSource, MotionCaptureWalkAt100HzInterpolates) {
   const FileFrameSource source(recording, 30.0);
   // 238 rows at 100 Hz span 2.37 s: floor(71.1) + 1 = 72 frames.
   ASSERT_EQ(source.framesPerPass(), 72);
-  // Frame 1 lies at t = 1/30 s, a third of the way from Frame# 4 (-617.499 mm) to Frame# 5 (-605.851 mm).
-  EXPECT_NEAR(source.resampled().position(1, 0).x(), (2.0 * -0.617499 + -0.605851) / 3.0, 1e-12);
-  EXPECT_NEAR(source.resampled().position(1, 0).y(), (2.0 * 1.533806 + 1.534710) / 3.0, 1e-12);
+  // Frame 1 lies at t = 1/30 s, a third of the way from Frame# 4 to Frame# 5: Catmull-Rom with
+  // tangents from Frame# 3 and Frame# 6 (x: -629.317, -617.499, -605.851, -594.025 mm), Hermite
+  // weights at s = 1/3: h00 = 20/27, h10 = 4/27, h01 = 7/27, h11 = -2/27.
+  auto catmullRom = [](double p0, double p1, double p2, double p3) {
+    return (20.0 * p1 + 4.0 * (p2 - p0) / 2.0 + 7.0 * p2 - 2.0 * (p3 - p1) / 2.0) / 27.0 / 1000.0;
+  };
+  EXPECT_NEAR(source.resampled().position(1, 0).x(), catmullRom(-629.317, -617.499, -605.851, -594.025), 1e-12);
+  EXPECT_NEAR(source.resampled().position(1, 0).y(), catmullRom(1532.562, 1533.806, 1534.710, 1535.373), 1e-12);
+  // Frame 3 = Frame# 11 (t 0.1 s) exactly.
+  EXPECT_EQ(source.resampled().position(3, 0), recording.markers.position(10, 0));
   aspace::proto::MarkerFrame frame;
   source.fill(1, 0, frame);
   EXPECT_EQ(frame.source_frame(), 4);  // nearest row: 3.33 -> row 3 = Frame# 4
@@ -71,29 +78,39 @@ TEST(FileFrameSource, MotionCaptureWalkAt100HzInterpolates) {
   EXPECT_EQ(frame.source_frame(), 238);
 }
 
-TEST(FileFrameSource, SampleNextToAMissingOneIsMissing) {
+TEST(FileFrameSource, LongGapsStayMissingShortOnesAreBridged) {
   const auto recording = TrcReader::read(kTrc + "btk/Gait.trc");
   const FileFrameSource source(recording, 30.0);
   const auto& in = recording.markers;
   const auto& out = source.resampled();
   ASSERT_EQ(source.framesPerPass(), 146);  // 487 rows at 100 Hz = 4.86 s
-  int one_sided = 0;
+  int inside_long_gap = 0, between_valid = 0;
   for (int k = 0; k < out.frameCount(); ++k) {
     const double u = k * 100.0 / 30.0;
     const int i = static_cast<int>(std::floor(u + 1e-9));
-    if (u - i < 1e-9 || i + 1 >= in.frameCount()) continue;
+    if (i + 1 >= in.frameCount()) continue;
     for (int m = 0; m < in.markerCount(); ++m) {
-      const bool a = in.isMissing(i, m), b = in.isMissing(i + 1, m);
-      if (a != b) {
-        ++one_sided;
-        EXPECT_TRUE(out.isMissing(k, m)) << "frame " << k << " marker " << in.labels[m];
-        EXPECT_TRUE(std::isnan(out.position(k, m).x()));
-      } else if (!a) {
-        EXPECT_FALSE(out.isMissing(k, m));
+      if (!in.isMissing(i, m) && !in.isMissing(i + 1, m)) {
+        ++between_valid;
+        EXPECT_FALSE(out.isMissing(k, m)) << "frame " << k << " " << in.labels[m];
+        continue;
       }
+      // Missing for 0.1 s or more on both sides of u: longer than the 0.1 s bridge, never invented.
+      bool long_gap = i >= 10 && i + 11 < in.frameCount();
+      for (int r = i - 10; long_gap && r <= i + 11; ++r) long_gap = in.isMissing(r, m);
+      if (!long_gap) continue;
+      ++inside_long_gap;
+      EXPECT_TRUE(out.isMissing(k, m)) << "frame " << k << " " << in.labels[m];
+      EXPECT_TRUE(std::isnan(out.position(k, m).x()));
+      aspace::proto::MarkerFrame frame;
+      source.fill(k, 0, frame);
+      EXPECT_TRUE(frame.missing(m));
+      EXPECT_TRUE(std::isnan(frame.xyz(3 * m)));
+      EXPECT_EQ(frame.residual(m), -1.0f);
     }
   }
-  EXPECT_GT(one_sided, 0) << "Gait.trc should have gaps whose edges fall between 30 Hz frames";
+  EXPECT_GT(inside_long_gap, 100) << "Gait.trc is 45% blank: it has long gaps";
+  EXPECT_GT(between_valid, 1000);
 }
 
 TEST(FileFrameSource, RejectsEmptyRecordingAndBadRate) {

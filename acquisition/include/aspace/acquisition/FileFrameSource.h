@@ -12,7 +12,8 @@ namespace aspace::acquisition {
 
 class FileFrameSource {
  public:
-  /// Resamples `recording` to `rate_hz`. Throws std::invalid_argument naming the file when the
+  /// Resamples `recording` to `rate_hz` with analysis::Resampler (cubic Hermite; gaps up to 0.1 s
+  /// bridged, longer gaps stay missing; samples on the output grid copied exactly). Throws std::invalid_argument naming the file when the
   /// recording has no frames, no markers or no valid rate, or rate_hz is not positive.
   FileFrameSource(const Recording& recording, double rate_hz = 30.0);
 
