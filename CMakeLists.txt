@@ -19,6 +19,11 @@ if(ASPACE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(ASPACE_FUZZ)
+  # Instrument the libraries too, so libFuzzer gets coverage from the parsers it drives.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
