@@ -20,9 +20,9 @@ if(ASPACE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(ASPACE_FUZZ)
-  # Instrument the libraries too, so libFuzzer gets coverage from the parsers it drives.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # Instrument the libraries too, so libFuzzer gets coverage from the parsers it drives. The same
+  # build runs the test suite under the sanitizers (one build in CI instead of two).
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
