@@ -9,6 +9,7 @@
 
 #include "aspace/acquisition/usb/UsbContext.h"
 #include "aspace/acquisition/usb/UsbError.h"
+#include "aspace/acquisition/usb/UsbTransferPump.h"
 
 using namespace aspace::acquisition::usb;
 using ::testing::HasSubstr;
@@ -103,4 +104,18 @@ TEST(UsbContext, WaitingForAnAbsentDeviceEndsWhenAskedToStop) {
 TEST(UsbContext, UdevRuleNamesTheDevice) {
   EXPECT_EQ(UsbContext::udevRuleFor(0x1209, 0x0001),
             "SUBSYSTEM==\"usb\", ATTR{idVendor}==\"1209\", ATTR{idProduct}==\"0001\", MODE=\"0660\", GROUP=\"plugdev\"");
+}
+
+TEST(UsbTransferPump, RefusesAClosedHandle) {
+  UsbContext usb;
+  int calls = 0;
+  auto handler = [&](std::span<const std::uint8_t>, std::int64_t) { ++calls; };
+  try {
+    UsbTransferPump pump(usb, UsbDeviceHandle{}, UsbPumpOptions{}, handler);
+    FAIL() << "a pump without a device";
+  } catch (const UsbError& e) {
+    EXPECT_EQ(e.kind(), UsbErrorKind::Other);
+    EXPECT_STREQ(e.what(), "UsbTransferPump: no device");
+  }
+  EXPECT_EQ(calls, 0);
 }
