@@ -1,6 +1,7 @@
 // Pacer schedule arithmetic (absolute, no drift) and real sleeping; SequenceTracker gap accounting.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -33,22 +34,21 @@ TEST(Pacer, AbsoluteScheduleHasNoDriftOverAnHour) {
   EXPECT_THROW(Pacer(30.0, std::nan("")), std::invalid_argument);
 }
 
-TEST(Pacer, SleepsToTheScheduleWithoutAccumulatingLateness) {
-  Pacer pacer(200.0);  // 5 ms period, 60 frames = 295 ms
+TEST(Pacer, NeverReleasesEarlyAndCatchesUpWithoutSleepingWhenLate) {
+  // Timing assertions that hold on a loaded machine: a frame is never released before it is due,
+  // and a frame already overdue (the process stalled) is released without sleeping, so a stall
+  // delays the frames during it but does not shift the rest of the schedule (no drift).
+  Pacer pacer(200.0);  // 5 ms period
   pacer.start(MonotonicClock::nowNs());
-  std::vector<std::int64_t> late;
-  for (std::uint64_t k = 0; k < 60; ++k) {
+  for (std::uint64_t k = 0; k < 20; ++k) {
     pacer.sleepUntilDue(k);
-    late.push_back(MonotonicClock::nowNs() - pacer.dueNs(k));
-    std::int64_t spin = MonotonicClock::nowNs() + 1'000'000;  // 1 ms of "work" per frame
-    while (MonotonicClock::nowNs() < spin) {}
+    EXPECT_GE(MonotonicClock::nowNs(), pacer.dueNs(k)) << "frame " << k << " released early";
   }
-  for (auto l : late) EXPECT_GE(l, 0);
-  // The 1 ms of work per frame is absorbed: a relative sleep (period after each frame) would put
-  // frame 59 at >= 59 * 6 ms = 354 ms, 59 ms late; the absolute schedule keeps it near 295 ms even
-  // on a loaded machine (the margin is for scheduler wake-up delays, not for accumulation).
-  EXPECT_LT(late.back(), 30'000'000) << "last frame " << late.back() / 1000 << " us late";
-  EXPECT_NEAR(double(pacer.dueNs(59) - pacer.startNs()), 295e6, 1.0);
+  pacer.start(MonotonicClock::nowNs() - 10'000'000'000);  // 10 s behind: 2000 frames overdue
+  const std::int64_t t0 = MonotonicClock::nowNs();
+  for (std::uint64_t k = 0; k < 1000; ++k) pacer.sleepUntilDue(k);
+  const double ms = (MonotonicClock::nowNs() - t0) / 1e6;
+  EXPECT_LT(ms, 1000.0) << "1000 overdue frames should not sleep (a relative pacer would take 5 s)";
 }
 
 TEST(SequenceTracker, CountsGapsStaleAndRestarts) {
