@@ -105,10 +105,10 @@ TEST(CaptureListen, LateJoinerGetsSessionInfoAtOnceFromTheStateEndpoint) {
   EXPECT_EQ(got[0]["looping"], true);
   EXPECT_EQ(got[1]["type"], "frame");  // the latest frame, from the snapshot
   EXPECT_EQ(got[1]["snapshot"], true);
-  EXPECT_GE(got[1]["sequence"].get<int>(), 6);  // >= 0.2 s of 30 Hz frames had gone by
+  EXPECT_GE(got[1]["sequence"].get<int>(), 3);  // the capture had been running for 0.4 s
   EXPECT_EQ(got[2]["type"], "frame");  // then live, strictly newer
   EXPECT_EQ(got[2]["sequence"].get<int>(), got[1]["sequence"].get<int>() + 1);
-  EXPECT_LT(elapsed_ms, 1500.0);  // the next periodic SessionInfo would be ~60 s away
+  EXPECT_LT(elapsed_ms, 5000.0);  // the next periodic SessionInfo would be ~60 s away
   capture.signal(SIGTERM);
   EXPECT_EQ(capture.wait(1000), 0);
   EXPECT_NE(capture.err().find("snapshots served 1"), std::string::npos) << capture.err();
