@@ -1,0 +1,160 @@
+// aspace inspect FILE... [--json] [--marker-set NAME|FILE] [--up-axis x|y|z]
+// Reads each recording and reports its contents plus what the body model makes of it: marker set,
+// missing joints, up axis, posture variant and strides. A file that cannot be read gives
+// "error: FILE: reason" on stderr and exit status 1; the other files are still reported.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+#include "Command.h"
+#include "aspace/acquisition/GaitEvents.h"
+#include "aspace/acquisition/MarkerSetFile.h"
+#include "aspace/acquisition/ReadError.h"
+#include "aspace/acquisition/RecordingReader.h"
+#include "aspace/analysis/MarkerSetCatalog.h"
+#include "aspace/analysis/TrialAnalyser.h"
+
+namespace aspace::cli {
+
+namespace {
+
+struct InspectOptions {
+  std::vector<std::string> files;
+  bool json = false;
+  std::string marker_set;
+  std::string up_axis;
+};
+
+nlohmann::json describe(const acquisition::Recording& r, const analysis::TrialAnalysis& a) {
+  using nlohmann::json;
+  json j;
+  j["file"] = r.file;
+  j["format"] = r.format;
+  if (r.format == "c3d") {
+    j["processor"] = r.processor;
+    j["storage"] = r.storage;
+  }
+  j["rate_hz"] = r.rate();
+  j["first_frame"] = r.first_frame;
+  j["frames"] = r.frameCount();
+  j["markers"] = r.markers.markerCount();
+  j["labels"] = r.markers.labels;
+  j["units"] = r.units;
+  j["up_axis"] = std::string(1, a.up_axis.letter());
+  j["up_axis_sign"] = a.up_axis.sign;
+  j["up_axis_source"] = a.up_axis_detected ? "detected" : "given";
+  json events = json::array();
+  for (const auto& e : r.events) events.push_back({{"label", e.label}, {"context", e.context}, {"time_s", e.time_s}});
+  j["events"] = events;
+  j["marker_set"] = a.marker_set.set ? json(a.marker_set.set->name()) : json(nullptr);
+  json missing = json::array();
+  for (int k = 0; k < analysis::kJointCount; ++k)
+    if (!a.marker_set.set || !a.marker_set.binding.resolves(k)) missing.push_back(std::string(analysis::jointName(k)));
+  j["joints_missing"] = missing;
+  j["posture_variant"] = a.variant ? json(std::string(analysis::BodyModel::variantName(*a.variant))) : json(nullptr);
+  j["posture_size"] = a.variant ? analysis::BodyModel::postureSize(*a.variant) : 0;
+  j["postures_30hz"] = a.postures.frameCount();
+  j["postures_valid"] = a.postures.validCount();
+  j["leg_length_m"] = a.postures.leg_length_m;
+  json strikes = json::array();
+  for (const auto& s : a.detected_strikes) strikes.push_back({{"time_s", s.time_s}, {"side", s.right ? "right" : "left"}});
+  j["detected_strikes"] = strikes;
+  json strides = json::array();
+  for (const auto& s : a.strides)
+    strides.push_back({{"start_s", s.start_s},
+                       {"end_s", s.end_s},
+                       {"source", s.source},
+                       {"first_frame_30hz", s.first_frame},
+                       {"last_frame_30hz", s.last_frame}});
+  j["strides"] = strides;
+  if (!r.warnings.empty()) j["warnings"] = r.warnings;
+  return j;
+}
+
+void printText(const nlohmann::json& j, std::ostream& out) {
+  out << j["file"].get<std::string>() << "\n";
+  out << "  format      " << j["format"].get<std::string>();
+  if (j.contains("processor")) out << " (" << j["processor"].get<std::string>() << ", " << j["storage"].get<std::string>() << ")";
+  out << "\n";
+  out << "  frames      " << j["frames"] << " at " << j["rate_hz"] << " Hz, first frame " << j["first_frame"] << "\n";
+  out << "  markers     " << j["markers"] << " (units " << j["units"].get<std::string>() << ")\n";
+  out << "  up axis     " << (j["up_axis_sign"].get<int>() < 0 ? "-" : "+") << j["up_axis"].get<std::string>() << " ("
+      << j["up_axis_source"].get<std::string>() << ")\n";
+  out << "  events      " << j["events"].size() << "\n";
+  out << "  marker set  " << (j["marker_set"].is_null() ? std::string("none") : j["marker_set"].get<std::string>()) << "\n";
+  out << "  missing     ";
+  if (j["joints_missing"].empty()) out << "none";
+  for (const auto& m : j["joints_missing"]) out << m.get<std::string>() << " ";
+  out << "\n";
+  out << "  postures    "
+      << (j["posture_variant"].is_null() ? std::string("none") : j["posture_variant"].get<std::string>() + " body")
+      << ", " << j["postures_valid"] << " of " << j["postures_30hz"] << " frames at 30 Hz valid\n";
+  out << "  strides     " << j["strides"].size() << "\n";
+  for (const auto& s : j["strides"]) {
+    char line[128];
+    std::snprintf(line, sizeof line, "    %.3f - %.3f s  (%s)\n", s["start_s"].get<double>(), s["end_s"].get<double>(),
+                  s["source"].get<std::string>().c_str());
+    out << line;
+  }
+}
+
+int run(const InspectOptions& o) {
+  analysis::TrialAnalyser::Options ao;
+  std::optional<analysis::MarkerSet> user_set;
+  if (!o.marker_set.empty()) {
+    ao.marker_set = analysis::MarkerSetCatalog::find(o.marker_set);
+    if (!ao.marker_set) {
+      if (!std::filesystem::exists(o.marker_set)) {
+        std::string names;
+        for (const auto& s : analysis::MarkerSetCatalog::presets()) names += " " + s.name();
+        std::cerr << "error: --marker-set " << o.marker_set << ": neither a preset (" << names.substr(1)
+                  << ") nor an existing file\n";
+        return 1;
+      }
+      user_set = acquisition::MarkerSetFile::read(o.marker_set);  // ReadError -> main prints it
+      ao.marker_set = &*user_set;
+    }
+  }
+  if (!o.up_axis.empty()) ao.up_axis = analysis::UpAxis{o.up_axis == "x" ? 0 : o.up_axis == "y" ? 1 : 2, 1};
+  const analysis::TrialAnalyser analyser(ao);
+  nlohmann::json all = nlohmann::json::array();
+  int status = 0;
+  for (const auto& file : o.files) {
+    try {
+      const acquisition::Recording r = acquisition::readRecording(file);
+      const auto a = analyser.analyse(r.markers, r.timeOfRow(0), acquisition::footStrikeTimes(r, true));
+      nlohmann::json j = describe(r, a);
+      if (o.json)
+        all.push_back(std::move(j));
+      else
+        printText(j, std::cout);
+    } catch (const acquisition::ReadError& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      status = 1;
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << file << ": " << e.what() << "\n";
+      status = 1;
+    }
+  }
+  if (o.json) std::cout << (o.files.size() == 1 && all.size() == 1 ? all[0] : all).dump(2) << "\n";
+  return status;
+}
+
+}  // namespace
+
+ASPACE_REGISTER_COMMAND(inspect, "inspect", "Describe recordings: format, markers, events, marker set, strides",
+                        [](CLI::App& sub) -> std::function<int()> {
+                          auto o = std::make_shared<InspectOptions>();
+                          sub.add_option("files", o->files, "Recordings (C3D, TRC, AMC, BVH)")->required();
+                          sub.add_flag("--json", o->json, "One JSON object per file (an array for several)");
+                          sub.add_option("--marker-set", o->marker_set, "Preset name or JSON marker-set file");
+                          sub.add_option("--up-axis", o->up_axis, "Vertical axis of the lab (default: detected)")
+                              ->check(CLI::IsMember({"x", "y", "z"}));
+                          return [o] { return run(*o); };
+                        });
+
+}  // namespace aspace::cli
