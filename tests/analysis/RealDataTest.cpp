@@ -4,13 +4,12 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numbers>
 
-#include "aspace/acquisition/AmcReader.h"
-#include "aspace/acquisition/C3dReader.h"
 #include "aspace/acquisition/GaitEvents.h"
-#include "aspace/acquisition/TrcReader.h"
+#include "aspace/acquisition/RecordingReader.h"
 #include "aspace/analysis/PostureExtractor.h"
 #include "aspace/analysis/Resampler.h"
 #include "aspace/analysis/TrialAnalyser.h"
@@ -21,9 +20,7 @@ using namespace aspace::analysis;
 namespace {
 acquisition::Recording readData(const std::string& rel) {
   const std::string p = std::string(ASPACE_DATA_DIR) + "/" + rel;
-  if (rel.ends_with(".trc")) return acquisition::TrcReader::read(p);
-  if (rel.ends_with(".amc")) return acquisition::AmcReader::read(p);
-  return acquisition::C3dReader::read(p);
+  return acquisition::readRecording(p);
 }
 
 TrialAnalysis analyse(const acquisition::Recording& r) {
@@ -66,6 +63,7 @@ TEST(RealData, MarkerSetAutoPickPerWalkingFile) {
       {"amc/cmu/02_01.amc", "cmu-asf", 15, 'y', "full"},
       {"amc/cmu/07_06.amc", "cmu-asf", 15, 'y', "full"},
       {"amc/cmu/35_03.amc", "cmu-asf", 15, 'y', "full"},
+      {"bvh/cmu/131_01.bvh", "cmu-bvh", 15, 'y', "full"},
       {"c3d/c3d.org/sample03/gait-pig.c3d", "plug-in-gait-lower", 7, 'z', "lower"},
       {"c3d/c3d.org/sample23/Vicon_analysis.c3d", "plug-in-gait", 10, 'z', "lower"},
       {"c3d/c3d.org/sample26/Capture0002.c3d", "descriptive", 10, 'z', "lower"},
@@ -148,10 +146,11 @@ TEST(RealData, ResamplingFrom100And50HzAgrees) {
                            (a.postures.values.row(f).tail(36) - b.postures.values.row(f).tail(36)).cwiseAbs().maxCoeff());
   }
   EXPECT_GE(compared, 80);
-  // Tolerance: 0.02 rad (1.1 degrees) per angle, 0.005 in u. The 30 Hz rows at multiples of
+  std::printf("100 vs 50 Hz -> 30 Hz: %d frames, worst angle %.5f rad, worst u %.5f\n", compared, worst_angle, worst_u);
+  // Tolerance: 0.01 rad (0.6 degrees) per angle, 0.0005 in u (measured: 0.0059 rad, 0.00002). The 30 Hz rows at multiples of
   // 1/10 s coincide with samples of both; the others are interpolated from 10 ms vs 20 ms spacing.
-  EXPECT_LT(worst_angle, 0.02);
-  EXPECT_LT(worst_u, 0.005);
+  EXPECT_LT(worst_angle, 0.01);
+  EXPECT_LT(worst_u, 0.0005);
 }
 
 // Detected strikes against the annotated foot strikes (C3D EVENT, Motion Analysis RHS/LHS) of
