@@ -7,7 +7,9 @@
 namespace aspace::analysis {
 
 int Resampler::outputFrames(int frames, double source_hz) const {
-  if (frames <= 0 || source_hz <= 0.0 || target_hz_ <= 0.0) return 0;
+  // Rates outside [1 Hz, 100 kHz] are not motion capture: refuse rather than size the output by
+  // a corrupt rate (0.001 Hz would ask for 30 000 rows per input row).
+  if (frames <= 0 || !(source_hz >= 1.0 && source_hz <= 1e5) || !(target_hz_ >= 1.0 && target_hz_ <= 1e5)) return 0;
   const double span = (frames - 1) / source_hz;
   // The small epsilon keeps an output sample that falls exactly on the last input sample.
   return static_cast<int>(std::floor(span * target_hz_ + 1e-9)) + 1;

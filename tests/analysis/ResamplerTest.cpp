@@ -14,6 +14,8 @@ TEST(Resampler, FrameCountsAndExactSamples) {
   EXPECT_EQ(r.outputFrames(100, 100.0), 30);  // 0.99 s
   EXPECT_EQ(r.outputFrames(0, 100.0), 0);
   EXPECT_EQ(r.outputFrames(10, 0.0), 0);
+  EXPECT_EQ(r.outputFrames(10, 1e-6), 0);  // a corrupt rate must not size a huge output
+  EXPECT_EQ(r.outputFrames(10, std::nan("")), 0);
   aspace::test::SyntheticWalker w;
   MarkerSequence in = w.sequence(120.0, 121);
   MarkerSequence out = r.resample(in);

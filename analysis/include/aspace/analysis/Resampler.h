@@ -16,7 +16,8 @@ class Resampler {
   double maxGapSeconds() const { return max_gap_s_; }
 
   /// Output row k lies at time k / target_hz after input row 0; rows cover the input's time span.
-  /// Input rate <= 0 or target rate <= 0 gives an empty sequence with the input labels.
+  /// A source or target rate outside [1 Hz, 100 kHz] (or NaN) gives an empty sequence with the
+  /// input labels.
   MarkerSequence resample(const MarkerSequence& input) const;
 
   /// Number of output rows for `frames` input rows at `source_hz`.
