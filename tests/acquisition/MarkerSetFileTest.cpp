@@ -1,0 +1,68 @@
+#include "aspace/acquisition/MarkerSetFile.h"
+
+#include <gtest/gtest.h>
+
+#include "aspace/acquisition/ReadError.h"
+#include "aspace/acquisition/RecordingReader.h"
+#include "aspace/analysis/MarkerSetCatalog.h"
+
+using aspace::acquisition::MarkerSetFile;
+using aspace::acquisition::ReadError;
+using aspace::analysis::Joint;
+
+TEST(MarkerSetFile, ParsesAllAlternativeForms) {
+  const auto s = MarkerSetFile::parse(R"({"name": "lab", "description": "d", "joints": {
+      "pelvis": [["LASI", "RASI", "SACR"], ["LASI", "RASI", "LPSI", "RPSI"]],
+      "left_hip": [{"LASI": 0.71, "RASI": 0.05, "SACR": 0.24}],
+      "left_knee": "LKNE",
+      "right_knee": ["RKNE"],
+      "right_hip": {"RASI": 3, "LASI": 1}}})",
+                                      "lab.json");
+  EXPECT_EQ(s.name(), "lab");
+  EXPECT_EQ(s.description(), "d");
+  ASSERT_EQ(s.definitions(Joint::Pelvis).size(), 2u);
+  EXPECT_EQ(s.definitions(Joint::Pelvis)[1].size(), 4u);
+  ASSERT_EQ(s.definitions(Joint::LeftHip).size(), 1u);
+  EXPECT_DOUBLE_EQ(s.definitions(Joint::LeftHip)[0][0].weight, 0.71);
+  ASSERT_EQ(s.definitions(Joint::LeftKnee).size(), 1u);
+  EXPECT_EQ(s.definitions(Joint::LeftKnee)[0][0].label, "LKNE");
+  EXPECT_EQ(s.definitions(Joint::RightKnee)[0][0].label, "RKNE");
+  EXPECT_EQ(s.definitions(Joint::RightHip)[0].size(), 2u);
+  EXPECT_FALSE(s.defines(Joint::Head));
+}
+
+TEST(MarkerSetFile, BindsToARealRecording) {
+  const auto s = MarkerSetFile::parse(R"({"name": "pig-knees", "joints": {
+      "pelvis": ["LASI", "RASI", "SACR"], "left_knee": "LKNE", "right_knee": "RKNE"}})",
+                                      "k.json");
+  const auto r = aspace::acquisition::readRecording(std::string(ASPACE_DATA_DIR) + "/c3d/c3d.org/sample03/gait-pig.c3d");
+  const auto c = aspace::analysis::MarkerSetCatalog::use(s, r.markers);
+  EXPECT_EQ(c.resolved, 3);  // labels "A22:LASI" etc. match through the subject prefix
+}
+
+TEST(MarkerSetFile, ErrorsNameTheFileAndTheProblem) {
+  auto message = [](const std::string& text) {
+    try {
+      MarkerSetFile::parse(text, "set.json");
+    } catch (const ReadError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("{").rfind("set.json: invalid JSON", 0), 0u);
+  EXPECT_EQ(message("[]"), "set.json: expected a JSON object at the top level, found array");
+  EXPECT_EQ(message(R"({"joints": {}})"), "set.json: expected a string \"name\"");
+  EXPECT_EQ(message(R"({"name": "x"})"), "set.json: expected an object \"joints\" mapping joint names to marker lists");
+  EXPECT_NE(message(R"({"name": "x", "joints": {"knee": "LKNE"}})").find("unknown joint \"knee\""), std::string::npos);
+  EXPECT_EQ(message(R"({"name": "x", "joints": {"head": [{"A": -1}]}})"),
+            "set.json: joint \"head\": expected a finite weight >= 0 for \"A\", found -1");
+  EXPECT_EQ(message(R"({"name": "x", "joints": {"head": [{"A": 0}]}})"),
+            "set.json: joint \"head\": expected weights with a positive sum, found 0");
+  EXPECT_EQ(message(R"({"name": "x", "joints": {"head": 3}})"),
+            "set.json: joint \"head\": expected a label, a list of labels or an object label -> weight, found number");
+  EXPECT_EQ(message(R"({"name": "x", "joints": {"head": [[1]]}})"),
+            "set.json: joint \"head\": expected a marker label (string) in the list, found number");
+  EXPECT_EQ(message(R"({"name": "x", "joints": {"head": []}})"),
+            "set.json: joint \"head\": expected at least one marker in an alternative, found none");
+  EXPECT_THROW(MarkerSetFile::read("/nonexistent/set.json"), ReadError);
+}
