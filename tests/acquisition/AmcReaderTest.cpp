@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -49,6 +50,7 @@ void expectBoneLengthsPreserved(const Recording& r, const AsfSkeleton& s) {
       const double measured = (r.markers.position(f, int(b) + 1) - r.markers.position(f, parentMarker)).norm();
       worst = std::max(worst, std::abs(measured - bone.length * s.metresPerUnit()));
     }
+  std::printf("[ figure ] %s: largest bone length error %.2e m\n", r.file.c_str(), worst);
   EXPECT_LT(worst, 1e-12) << r.file;
 }
 
@@ -125,6 +127,8 @@ TEST(AmcReader, Cmu07_06Golden) {
   EXPECT_DOUBLE_EQ(r.markers.position(416, 0).z(), 35.6713 * kUnit);
   // SOURCES.md: the root travels 76.4 units (about 4.3 m) along +Z in a straight line.
   const Eigen::Vector3d travel = (r.markers.position(416, 0) - r.markers.position(0, 0)) / kUnit;
+  std::printf("[ figure ] 07_06 root travel %.2f %.2f %.2f units = %.3f m\n", travel.x(), travel.y(), travel.z(),
+              travel.norm() * kUnit);
   EXPECT_NEAR(travel.z(), 76.4, 0.5);
   EXPECT_LT(std::abs(travel.x()), 3.0);
   EXPECT_NEAR(travel.z() * kUnit, 4.3, 0.05);
@@ -148,6 +152,8 @@ TEST(AmcReader, StanceFootNearFloorAndWrongSkeletonDetectable) {
   // With 12.asf they float about 1.4 units higher (y about 2.0-2.3).
   const Recording wrong = AmcReader::read(kCmu + "02_01.amc", kCmu + "12.asf");
   const double wrongHeight = stanceFootHeight(wrong);
+  std::printf("[ figure ] 02_01 median stance foot/toe height: 02.asf %.3f units, 12.asf %.3f units\n", height,
+              wrongHeight);
   EXPECT_GT(wrongHeight - height, 1.2);
   EXPECT_GT(wrongHeight, 2.0);
   EXPECT_LT(wrongHeight, 2.45);
@@ -157,6 +163,7 @@ TEST(AmcReader, Cmu35_03RootTravel) {
   const Recording r = AmcReader::read(kCmu + "35_03.amc");
   EXPECT_EQ(r.frameCount(), 427);
   const Eigen::Vector3d travel = (r.markers.position(426, 0) - r.markers.position(0, 0)) / kUnit;
+  std::printf("[ figure ] 35_03 root travel along z %.2f units\n", travel.z());
   EXPECT_NEAR(travel.z(), 79.0, 0.5);  // SOURCES.md: 79.0 units along +Z
 }
 

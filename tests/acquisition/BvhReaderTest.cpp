@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "aspace/acquisition/BvhReader.h"
 #include "aspace/acquisition/ReadError.h"
 #include "aspace/acquisition/TextParsing.h"
@@ -96,6 +98,7 @@ TEST(BvhReader, SegmentLengthsConstant) {
     for (int f = 0; f < r.frameCount(); ++f)
       worstAny = std::max(worstAny, std::abs((r.markers.position(f, ib) - r.markers.position(f, ia)).norm() - rest));
   }
+  std::printf("[ figure ] 131_01.bvh largest segment length change %.2e m\n", std::max(worstThigh, worstAny));
   EXPECT_LT(worstAny, 1e-12);
 }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 
 #include <unistd.h>
@@ -81,6 +82,8 @@ TEST(RecordingReader, GaitC3dAndTrcAgree) {
   ASSERT_EQ(distances.size(), 5515u);  // samples valid in both files
   std::sort(distances.begin(), distances.end());
   // SOURCES.md: agree within ~1 mm. Measured: median 0.72 mm, largest 8.4 mm (R.Ankle in fast swing).
+  std::printf("[ figure ] Gait.trc vs Gait.c3d: %zu samples, median %.2f mm, max %.2f mm\n", distances.size(),
+              distances[distances.size() / 2] * 1000, distances.back() * 1000);
   EXPECT_LT(distances[distances.size() / 2], 0.001);
   EXPECT_LT(distances.back(), 0.01);
 }
