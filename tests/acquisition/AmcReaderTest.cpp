@@ -253,3 +253,18 @@ TEST(AsfSkeleton, Errors) {
   EXPECT_THAT(asfError(replaced(asf, "axis XYZ", "axis XXZ")), HasSubstr("expected an axis order such as XYZ"));
   EXPECT_THAT(asfError("just some text\n"), HasSubstr("expected :root and :bonedata sections"));
 }
+
+TEST(AmcReader, RadianSkeletonAndSamplesPerSecond) {
+  // The same chain with `angle rad` (axis of "lower" 90 deg written in radians) must pose identically.
+  std::string radiansAsf = replaced(kChainAsf, "angle deg", "angle rad");
+  radiansAsf = replaced(radiansAsf, "axis 0 0 90 XYZ", "axis 0 0 1.5707963267948966 XYZ");
+  const AsfSkeleton deg = AsfSkeleton::parse(kChainAsf, "deg.asf");
+  const AsfSkeleton rad = AsfSkeleton::parse(radiansAsf, "rad.asf");
+  EXPECT_FALSE(rad.anglesInDegrees());
+  EXPECT_TRUE(rad.bones()[1].axis.isApprox(deg.bones()[1].axis, 1e-15));
+  // AMC values follow :RADIANS/:DEGREES of the AMC; the rate follows :SAMPLES-PER-SECOND.
+  const Recording r = AmcReader::parse(":SAMPLES-PER-SECOND 100\n:RADIANS\n1\nroot 0 0 0 0 0 0\nupper 0 0\nlower 1.5707963267948966\n",
+                                       "vicon.amc", rad);
+  EXPECT_EQ(r.rate(), 100.0);
+  EXPECT_LT((r.markers.position(0, 2) / kUnit - Eigen::Vector3d(1, 0, -2)).norm(), 1e-12);
+}
