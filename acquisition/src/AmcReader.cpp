@@ -23,11 +23,7 @@ bool isFrameLine(const std::vector<std::string_view>& tokens) {
   return true;
 }
 
-std::vector<std::string_view> tokensOf(std::string_view line) {
-  // The CMU files are space separated; commas are tolerated as in ASF.
-  auto tokens = splitWhitespace(line);
-  return tokens;
-}
+std::vector<std::string_view> tokensOf(std::string_view line) { return splitWhitespace(line); }
 
 std::string formatNumber(double v) {
   char buffer[32];
@@ -83,6 +79,7 @@ Recording AmcReader::parse(std::string_view amc_text, const std::string& name, c
     if (t[0][0] == '#') {
       if (t.size() >= 3 && t[0] == "#" && equalsIgnoreCase(t[1], "rate")) rate = lines.toDouble(i, t[2], "the rate hint");
       else if (t.size() >= 2 && equalsIgnoreCase(t[0], "#rate")) rate = lines.toDouble(i, t[1], "the rate hint");
+      if (!(rate > 0.0)) lines.fail(i, "expected a positive rate, found " + formatNumber(rate));
       continue;
     }
     if (t[0][0] != ':') lines.fail(i, "expected a frame number or a :KEYWORD header line, found " + quoted(t[0]));
@@ -91,9 +88,9 @@ Recording AmcReader::parse(std::string_view amc_text, const std::string& name, c
     else if (equalsIgnoreCase(t[0], ":SAMPLES-PER-SECOND")) {
       if (t.size() < 2) lines.fail(i, "expected a rate after :SAMPLES-PER-SECOND");
       rate = lines.toDouble(i, t[1], ":SAMPLES-PER-SECOND");
+      if (!(rate > 0.0)) lines.fail(i, "expected a positive rate, found " + formatNumber(rate));
     }
   }
-  if (!(rate > 0.0)) lines.fail(i == lines.size() ? 0 : i, "expected a positive rate, found " + formatNumber(rate));
   const std::size_t firstFrameLine = i;
 
   // Count frames before allocating: storage follows what the file holds.

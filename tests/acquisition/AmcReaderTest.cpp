@@ -226,6 +226,7 @@ TEST(AmcReader, Errors) {
               HasSubstr("x.amc: line 6: expected a number for lowerback, found \"-2.6O946\""));
   EXPECT_THAT(amcError(amc.substr(0, amc.rfind("lfemur"))), HasSubstr("frame 417 lacks lfemur"));
   EXPECT_THAT(amcError(replaced(amc, "\n2\n", "\n1000000000000\n")), HasSubstr("frame number out of range"));
+  EXPECT_THAT(amcError(replaced(amc, ":DEGREES", ":SAMPLES-PER-SECOND 0")), HasSubstr("x.amc: line 3: expected a positive rate"));
   EXPECT_THAT(amcError(replaced(amc, ":DEGREES", "garbage here")), HasSubstr("line 3: expected a frame number or a :KEYWORD"));
 
   // Missing skeleton: an AMC alone in a directory.

@@ -36,7 +36,7 @@ class ForwardKinematics {
   const Eigen::Matrix3d& boneRotation(int b) const { return rotations_[b]; }
 
  private:
-  const AsfSkeleton& skeleton_;
+  AsfSkeleton skeleton_;  // a copy (a few kB): no dangling reference to a caller's temporary
   std::vector<int> offsets_;
   int pose_size_ = 0;
   std::vector<Eigen::Matrix3d> axis_inverse_;
