@@ -1,0 +1,201 @@
+// Real-data tests of the aSpace model: CMU subjects 7 and 35 (all their walks in data/amc/cmu)
+// as the training set, CMU subject 2 as a walker the model has not seen.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+
+#include "analysis/CmuStrides.h"
+#include "aspace/analysis/ActionModelTrainer.h"
+#include "aspace/analysis/CurveBand.h"
+#include "aspace/analysis/DtwAligner.h"
+#include "aspace/analysis/LinearTimeNormaliser.h"
+#include "aspace/analysis/StrideComparison.h"
+#include "aspace/analysis/StrideManifold.h"
+#include "aspace/model/ModelFile.h"
+
+using namespace aspace::analysis;
+
+namespace {
+const std::vector<std::string> kSubject7 = {"07_01.amc", "07_02.amc", "07_03.amc", "07_04.amc", "07_05.amc", "07_06.amc",
+                                            "07_07.amc", "07_08.amc", "07_09.amc", "07_10.amc", "07_11.amc"};
+const std::vector<std::string> kSubject35 = {"35_01.amc", "35_02.amc", "35_03.amc", "35_04.amc", "35_05.amc",
+                                             "35_06.amc", "35_07.amc", "35_08.amc", "35_09.amc", "35_10.amc",
+                                             "35_11.amc", "35_12.amc", "35_15.amc", "35_16.amc"};
+
+std::vector<Stride> stridesOf(const std::vector<std::string>& files) {
+  std::vector<Stride> out;
+  for (const auto& f : files) {
+    auto s = aspace::testing::cmuStrides(f);
+    out.insert(out.end(), s.begin(), s.end());
+  }
+  return out;
+}
+const std::vector<Stride>& training() {
+  static const std::vector<Stride> strides = [] {
+    auto a = stridesOf(kSubject7), b = stridesOf(kSubject35);
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  }();
+  return strides;
+}
+ActionModel train(const std::vector<Stride>& strides) {
+  ActionModelTrainer::Options options;
+  options.variant = "full-body-37";
+  options.dimensionNames = aspace::testing::fullBodyNames();
+  ActionModelTrainer trainer(options);
+  trainer.compute(strides);
+  EXPECT_EQ(trainer.info(), ActionModelTrainer::Status::Ok) << trainer.message();
+  return trainer.model();
+}
+const ActionModel& model() {
+  static const ActionModel m = train(training());
+  return m;
+}
+double cyclicGap(double a, double b) {
+  double g = std::abs(a - b);
+  g -= std::floor(g);
+  return std::min(g, 1.0 - g);
+}
+Stride playAt(const Stride& s, double speed) {
+  StrideManifold g;
+  g.compute(s.postures, s.valid);
+  const int F = static_cast<int>(std::lround((s.frameCount() - 1) / speed)) + 1;
+  Stride out;
+  out.source = s.source;
+  out.postures.resize(F, s.postures.cols());
+  for (int f = 0; f < F; ++f) out.postures.row(f) = g.spline()(f / double(F - 1)).transpose();
+  return out;
+}
+Synchroniser synchronise(const ActionModel& m, const ASpace& a, const Stride& s) {
+  StrideManifold g;
+  g.compute(a.projectRows(s.postures), s.valid);
+  Synchroniser sync(m.synchronisationReference());
+  sync.compute(g.spline());
+  return sync;
+}
+}  // namespace
+
+TEST(CmuModel, GoldenFigures) {
+  const ActionModel& m = model();
+  EXPECT_EQ(m.stridesUsed, 43);
+  EXPECT_TRUE(m.skipped.empty());
+  EXPECT_EQ(m.files.size(), kSubject7.size() + kSubject35.size());
+  EXPECT_EQ(m.dimension(), 37);
+  EXPECT_EQ(m.m, 7);
+  EXPECT_NEAR(m.aspace().explainedVariance(), 0.9505621806, 1e-9);
+  ASSERT_EQ(m.keyFrameCount(), 6);
+  const double p[6] = {0.0731619926, 0.192637511, 0.3424733179, 0.5104561407, 0.7153572334, 0.8814131712};
+  const double s[6] = {0.0, 0.1561646115, 0.3349446872, 0.4841194101, 0.6630198706, 0.8610077327};
+  const double percent[6] = {6.639913816, 19.92178282, 33.8756441, 50.74980761, 71.27608136, 88.01497894};
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_NEAR(m.keyFrames[k].p, p[k], 1e-8) << k;
+    EXPECT_NEAR(m.keyFrames[k].arc, s[k], 1e-8) << k;
+    EXPECT_NEAR(m.keyFrames[k].gaitCyclePercent, percent[k], 1e-6) << k;
+  }
+}
+
+TEST(CmuModel, KeyFramesInvariantToPlaybackSpeed) {
+  for (double speed : {0.8, 1.2}) {
+    std::vector<Stride> changed;
+    for (const Stride& st : training()) changed.push_back(playAt(st, speed));
+    const ActionModel other = train(changed);
+    ASSERT_EQ(other.keyFrameCount(), model().keyFrameCount()) << speed;
+    double worstP = 0.0, worstArc = 0.0;
+    for (int k = 0; k < other.keyFrameCount(); ++k) {
+      worstP = std::max(worstP, cyclicGap(other.keyFrames[k].p, model().keyFrames[k].p));
+      worstArc = std::max(worstArc, std::abs(other.keyFrames[k].arc - model().keyFrames[k].arc));
+    }
+    std::cout << "speed " << speed << ": worst key-frame shift p " << worstP << ", arc " << worstArc << "\n";
+    // Tolerances: 0.01 of the cycle in p (a third of a 30 Hz frame of a 1.1 s stride); 0.02 in s,
+    // which accumulates the small moves of every key-frame's coordinates along the p-action.
+    // (Replaying at 1.2x leaves ~28 frames per stride: the refitted splines lose some detail.)
+    EXPECT_LT(worstP, 0.01) << speed;
+    EXPECT_LT(worstArc, 0.02) << speed;
+  }
+}
+
+TEST(CmuModel, KeyFramesInvariantToTrainingOrder) {
+  std::vector<Stride> reversed(training().rbegin(), training().rend());
+  const ActionModel other = train(reversed);
+  ASSERT_EQ(other.keyFrameCount(), model().keyFrameCount());
+  for (int k = 0; k < other.keyFrameCount(); ++k) {
+    EXPECT_NEAR(other.keyFrames[k].p, model().keyFrames[k].p, 1e-9);
+    EXPECT_NEAR(other.keyFrames[k].arc, model().keyFrames[k].arc, 1e-9);
+  }
+}
+
+TEST(CmuModel, UnseenWalkerSynchronisesWithoutCollapsingKeyFrames) {
+  const ASpace a = model().aspace();
+  int strides = 0;
+  for (const char* f : {"02_01.amc", "02_02.amc"})
+    for (const Stride& s : aspace::testing::cmuStrides(f)) {
+      const Synchroniser sync = synchronise(model(), a, s);
+      ASSERT_EQ(sync.info(), Synchroniser::Status::Ok) << f;
+      ++strides;
+      // Every key-frame on its own frame: consecutive matches at least one frame apart.
+      const Eigen::VectorXd frames = sync.keyFramePhases() * (s.frameCount() - 1);
+      const int K = static_cast<int>(frames.size());
+      for (int k = 0; k < K; ++k) {
+        double gap = frames((k + 1) % K) - frames(k);
+        if (gap < 0) gap += s.frameCount() - 1;
+        EXPECT_GE(gap, 1.0) << f << " key-frame " << k;
+      }
+    }
+  EXPECT_EQ(strides, 3);
+}
+
+TEST(CmuModel, ResidualPhaseVarianceByAlignmentMethod) {
+  const ASpace a = model().aspace();
+  std::vector<Eigen::MatrixXd> linear, dtw, synced;
+  LinearTimeNormaliser lin;
+  for (const Stride& s : training()) {
+    ASSERT_EQ(lin.compute(a.projectRows(s.postures), s.valid).info(), LinearTimeNormaliser::Status::Ok);
+    linear.push_back(lin.samples());
+  }
+  CurveBand linearBand, dtwBand, syncBand;
+  linearBand.compute(linear);
+  DtwAligner aligner({0.1});
+  for (const auto& c : linear) dtw.push_back(aligner.compute(linearBand.mean(), c, a.inverseEigenvalues()).aligned());
+  for (const Stride& s : training()) synced.push_back(synchronise(model(), a, s).samples());
+  dtwBand.compute(dtw);
+  syncBand.compute(synced);
+  std::cout << "CMU 7+35 residual phase variance (aSpace units): linear " << linearBand.residualVariance()
+            << " dtw " << dtwBand.residualVariance() << " key-frame " << syncBand.residualVariance() << "\n";
+  EXPECT_NEAR(linearBand.residualVariance(), 0.2102214784, 1e-8);
+  EXPECT_LT(syncBand.residualVariance(), linearBand.residualVariance());
+  EXPECT_LT(dtwBand.residualVariance(), linearBand.residualVariance());
+}
+
+TEST(CmuModel, CompareSubject7WithSubject35) {
+  const ASpace a = model().aspace();
+  auto curves = [&](const std::vector<std::string>& files) {
+    std::vector<Eigen::MatrixXd> out;
+    for (const Stride& s : stridesOf(files)) out.push_back(a.backProjectRows(synchronise(model(), a, s).samples()));
+    return out;
+  };
+  const auto names = aspace::testing::fullBodyNames();
+  StrideComparison::Options options;
+  for (const auto& n : names) {
+    options.angular.push_back(n != "u");
+    options.limbs.push_back(n.substr(0, n.find('.')));
+  }
+  StrideComparison cmp(options);
+  ASSERT_EQ(cmp.compute(curves(kSubject7), curves(kSubject35), names).info(), StrideComparison::Status::Ok);
+  std::cout << "limbs by RMS difference (deg), subject 7 vs 35:";
+  for (const auto& l : cmp.limbRanking()) std::cout << " " << l.name << " " << l.rmsDifference << " (" << l.significantShare << ")";
+  std::cout << "\n";
+  ASSERT_EQ(cmp.limbRanking().size(), 13u);  // u + 12 limbs
+  for (size_t i = 1; i < cmp.limbRanking().size(); ++i)
+    EXPECT_GE(cmp.limbRanking()[i - 1].rmsDifference, cmp.limbRanking()[i].rmsDifference);
+}
+
+TEST(CmuModel, ModelFileRoundTripOfTheRealModel) {
+  const std::string path = ::testing::TempDir() + "/cmu_7_35.aspm";
+  aspace::model::ModelFile::save(model(), path);
+  const ActionModel back = aspace::model::ModelFile::load(path);
+  EXPECT_EQ(aspace::model::ModelFile::encode(back), aspace::model::ModelFile::encode(model()));
+  EXPECT_EQ(std::memcmp(back.eigenvectors.data(), model().eigenvectors.data(), sizeof(double) * 37 * 37), 0);
+  EXPECT_EQ(back.dimensionNames[16], "right_thigh.elevation");
+}
