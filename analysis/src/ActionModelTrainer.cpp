@@ -75,7 +75,17 @@ ActionModelTrainer& ActionModelTrainer::compute(const std::vector<Stride>& strid
     flags.push_back(&strides[i].valid);
   }
   ASpace aspace;
-  aspace.compute(blocks, flags, options_.varianceThreshold);
+  if (options_.fixedSpace) {
+    aspace = *options_.fixedSpace;
+    if (aspace.info() != ASpace::Status::Ok || aspace.dimension() != n) {
+      fail(Status::PcaFailed, "fixed aSpace unusable (dimension " + std::to_string(aspace.dimension()) +
+                                  ", expected " + std::to_string(n) + ")");
+      return *this;
+    }
+    model_.varianceThreshold = aspace.threshold();
+  } else {
+    aspace.compute(blocks, flags, options_.varianceThreshold);
+  }
   if (aspace.info() != ASpace::Status::Ok) {
     fail(Status::PcaFailed, "PCA failed (no variance or invalid threshold)");
     return *this;

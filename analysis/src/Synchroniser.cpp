@@ -51,7 +51,9 @@ Synchroniser& Synchroniser::compute(const CubicSpline& curve) {
   }
   const int S = options_.alignmentSamples > 0 ? options_.alignmentSamples
                                               : std::max(4 * curve.knotCount(), 120);
-  if (S < 2 * K) {
+  // Consecutive key-frames at least `gap` samples apart: matches never collapse onto one posture.
+  const int gap = std::max(1, static_cast<int>(std::ceil(options_.minSeparation * S)));
+  if (S < 2 * K || gap * K > S) {
     status_ = Status::NoCorrespondence;
     return *this;
   }
@@ -78,15 +80,15 @@ Synchroniser& Synchroniser::compute(const CubicSpline& curve) {
     for (Eigen::Index k = 1; k < K; ++k) {
       double runMin = inf;
       int runArg = -1;
-      for (int j = 1; j < S; ++j) {  // j: offset from i0 in the unrolled cycle
-        if (D(j - 1, k - 1) < runMin) { runMin = D(j - 1, k - 1); runArg = j - 1; }
+      for (int j = gap; j < S; ++j) {  // j: offset from i0 in the unrolled cycle
+        if (D(j - gap, k - 1) < runMin) { runMin = D(j - gap, k - 1); runArg = j - gap; }
         if (runArg >= 0) {
           D(j, k) = runMin + cost((i0 + j) % S, k);
           from(j, k) = runArg;
         }
       }
     }
-    for (int j = 1; j < S; ++j)
+    for (int j = gap; j <= S - gap; ++j)  // the wrap back to key-frame 0 keeps the gap too
       if (D(j, K - 1) < best) {
         best = D(j, K - 1);
         int jj = j;
@@ -105,7 +107,8 @@ Synchroniser& Synchroniser::compute(const CubicSpline& curve) {
     const int j = bestPath[k];
     const double a = cost(((j - 1) % S + S) % S, k), b = cost(j % S, k), c = cost((j + 1) % S, k);
     const double denom = a - 2.0 * b + c;
-    const double offset = denom > 0.0 ? std::clamp(0.5 * (a - c) / denom, -0.5, 0.5) : 0.0;
+    // Clamped below half a sample so that refined matches stay strictly ordered.
+    const double offset = denom > 0.0 ? std::clamp(0.5 * (a - c) / denom, -0.45, 0.45) : 0.0;
     unrolled_(k) = (j + offset) / S;
   }
   const double shift = std::floor(unrolled_(0));

@@ -3,6 +3,7 @@
 // manifold per stride, mean manifold, Mahalanobis profile, key-frames, p-action with arc
 // lengths, then every training stride is synchronised to report each key-frame's mean position
 // in the gait cycle. Strides that cannot be used are skipped and recorded with the reason.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,10 @@ class ActionModelTrainer {
     KeyFrameDetector::Options keyFrames;
     std::string variant;
     std::vector<std::string> dimensionNames;  ///< if given, every stride must have this many columns
+    /// A fixed Ω (e.g. the reference model's aspace()) instead of a PCA of these strides: builds a
+    /// performer's own mean manifold, key-frames and p-action in the reference aSpace (Eqs. 16-18),
+    /// whose p-action curve can then be synchronised to the reference.
+    std::optional<ASpace> fixedSpace;
   };
 
   ActionModelTrainer() = default;

@@ -26,6 +26,7 @@ class Synchroniser {
   struct Options {
     int alignmentSamples = 0;  ///< curve samples for the DP; 0 = max(4 x knots, 120)
     int outputSamples = 100;   ///< synchronised samples at s_i = i / outputSamples
+    double minSeparation = 0.02;  ///< least phase between consecutive matched key-frames (cyclic)
   };
 
   Synchroniser() = default;
