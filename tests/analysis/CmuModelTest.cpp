@@ -243,3 +243,60 @@ TEST(CmuModel, PerformersOwnPActionSynchronisesToTheReference) {
   EXPECT_EQ(bad.info(), ActionModelTrainer::Status::PcaFailed);
   EXPECT_EQ(bad.message(), "fixed aSpace unusable (dimension 37, expected 16)");
 }
+
+TEST(CmuModel, SameComparisonUnderLinearAndDtwAlignment) {
+  // METHOD.md §8: the 7-vs-35 comparison under the three alignments, so the effect of key-frame
+  // synchronisation is measured. Curves are in posture space (back-projected aSpace coordinates).
+  const ASpace a = model().aspace();
+  const auto names = aspace::testing::fullBodyNames();
+  StrideComparison::Options options;
+  for (const auto& n : names) {
+    options.angular.push_back(n != "u");
+    options.limbs.push_back(n.substr(0, n.find('.')));
+  }
+  const auto strides7 = stridesOf(kSubject7), strides35 = stridesOf(kSubject35);
+  auto linearCurves = [&](const std::vector<Stride>& strides) {
+    std::vector<Eigen::MatrixXd> out;
+    LinearTimeNormaliser lin;
+    for (const Stride& s : strides) out.push_back(a.backProjectRows(lin.compute(a.projectRows(s.postures), s.valid).samples()));
+    return out;
+  };
+  const auto lin7 = linearCurves(strides7), lin35 = linearCurves(strides35);
+  std::vector<Eigen::MatrixXd> pooled(lin7);
+  pooled.insert(pooled.end(), lin35.begin(), lin35.end());
+  CurveBand meanStride;
+  ASSERT_EQ(meanStride.compute(pooled).info(), CurveBand::Status::Ok);
+  // DTW in aSpace coordinates (whitened), against the pooled mean stride; then back-projected.
+  const Eigen::MatrixXd meanY = a.projectRows(meanStride.mean());
+  auto dtwCurves = [&](const std::vector<Eigen::MatrixXd>& linear) {
+    std::vector<Eigen::MatrixXd> out;
+    DtwAligner dtw({0.1});
+    for (const auto& c : linear) out.push_back(a.backProjectRows(dtw.compute(meanY, a.projectRows(c), a.inverseEigenvalues()).aligned()));
+    return out;
+  };
+  auto syncCurves = [&](const std::vector<Stride>& strides) {
+    std::vector<Eigen::MatrixXd> out;
+    for (const Stride& s : strides) out.push_back(a.backProjectRows(synchronise(model(), a, s).samples()));
+    return out;
+  };
+  struct Method { const char* name; std::vector<Eigen::MatrixXd> A, B; };
+  const Method methods[] = {{"linear", lin7, lin35},
+                            {"dtw", dtwCurves(lin7), dtwCurves(lin35)},
+                            {"key-frame", syncCurves(strides7), syncCurves(strides35)}};
+  for (const Method& m : methods) {
+    StrideComparison cmp(options);
+    ASSERT_EQ(cmp.compute(m.A, m.B, names).info(), StrideComparison::Status::Ok) << m.name;
+    CurveBand bandA, bandB;
+    bandA.compute(m.A);
+    bandB.compute(m.B);
+    double share = 0.0;
+    for (const auto& d : cmp.dimensions()) share += d.significantShare / cmp.dimensions().size();
+    std::cout << m.name << ": within-subject residual variance (rad^2) 7: " << bandA.residualVariance()
+              << " 35: " << bandB.residualVariance() << "; mean significant share " << share << "; top limbs";
+    for (int i = 0; i < 4; ++i)
+      std::cout << " " << cmp.limbRanking()[i].name << " " << cmp.limbRanking()[i].rmsDifference;
+    std::cout << "\n";
+    // Every method sees the arms (not the thighs) as the largest difference.
+    EXPECT_NE(cmp.limbRanking()[0].name.find("arm"), std::string::npos) << m.name;
+  }
+}
