@@ -33,6 +33,8 @@ Synchroniser::Reference ActionModel::synchronisationReference() const {
   ref.arcs.resize(keyFrames.size());
   for (size_t k = 0; k < keyFrames.size(); ++k) ref.arcs(k) = keyFrames[k].arc;
   ref.weights = eigenvalues.head(m).cwiseInverse();
+  ref.phases.resize(keyFrames.size());
+  for (size_t k = 0; k < keyFrames.size(); ++k) ref.phases(k) = keyFrames[k].gaitCyclePercent / 100.0;
   return ref;
 }
 

@@ -29,6 +29,8 @@ Synchroniser& Synchroniser::compute(const CubicSpline& curve) {
   bool refOk = K >= 2 && reference_.arcs.size() == K && reference_.weights.size() == m &&
                reference_.arcs(0) == 0.0 && reference_.keyFrames.allFinite() &&
                (reference_.weights.array() > 0.0).all();
+  if (options_.timingWeight != 0.0)
+    refOk = refOk && options_.timingWeight > 0.0 && reference_.phases.size() == K && reference_.phases.allFinite();
   for (Eigen::Index k = 1; refOk && k < K; ++k)
     refOk = reference_.arcs(k) > reference_.arcs(k - 1) && reference_.arcs(k) < 1.0;
   if (!refOk) {
@@ -63,9 +65,16 @@ Synchroniser& Synchroniser::compute(const CubicSpline& curve) {
   const double period = curve.end() - curve.start();
   for (int i = 0; i < S; ++i) {
     curve_.evaluate(curve.start() + period * i / S, y);
-    for (Eigen::Index k = 0; k < K; ++k)
+    for (Eigen::Index k = 0; k < K; ++k) {
       cost(i, k) = ((y.transpose() - reference_.keyFrames.row(k)).array().square() *
                     reference_.weights.transpose().array()).sum();
+      if (options_.timingWeight > 0.0) {
+        double gap = std::abs(static_cast<double>(i) / S - reference_.phases(k));
+        gap -= std::floor(gap);
+        gap = std::min(gap, 1.0 - gap);
+        cost(i, k) += options_.timingWeight * gap * gap;
+      }
+    }
   }
   // Cyclic monotone alignment: key-frame 0 at sample i0, the others strictly after it within one
   // cycle. For each start, DP with a running prefix minimum: O(S² K) in total.

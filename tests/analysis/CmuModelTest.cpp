@@ -300,3 +300,39 @@ TEST(CmuModel, SameComparisonUnderLinearAndDtwAlignment) {
     EXPECT_NE(cmp.limbRanking()[0].name.find("arm"), std::string::npos) << m.name;
   }
 }
+
+TEST(CmuModel, TimingPriorKeepsSlowWalksInPhase) {
+  // Without a prior, the slow walks 07_04 / 07_05 match key-frame 0 near the foot strike (p ≈ 0.99
+  // instead of ≈ 0.07-0.13). A timing prior toward each key-frame's training % of cycle fixes that.
+  // In-sample measurement (subject 7 is in the training set): see docs/aspace-model.md.
+  const ASpace a = model().aspace();
+  const auto strides7 = stridesOf(kSubject7);
+  double varianceWithout = 0.0, firstWithout = 0.0;
+  for (double weight : {0.0, 100.0, 1000.0, 10000.0}) {
+    Synchroniser sync(model().synchronisationReference(), {0, 100, 0.02, weight});
+    std::vector<Eigen::MatrixXd> curves;
+    double worstFirst = 0.0;
+    for (const Stride& s : strides7) {
+      StrideManifold g;
+      g.compute(a.projectRows(s.postures), s.valid);
+      ASSERT_EQ(sync.compute(g.spline()).info(), Synchroniser::Status::Ok);
+      curves.push_back(a.backProjectRows(sync.samples()));
+      worstFirst = std::max(worstFirst, cyclicGap(sync.keyFramePhases()(0), model().keyFrames[0].gaitCyclePercent / 100));
+    }
+    CurveBand band;
+    band.compute(curves);
+    std::cout << "timing weight " << weight << ": subject 7 residual variance " << band.residualVariance()
+              << ", worst key-frame 0 distance from its training phase " << worstFirst << "\n";
+    if (weight == 0.0) {
+      varianceWithout = band.residualVariance();
+      firstWithout = worstFirst;
+      EXPECT_GT(worstFirst, 0.05);
+    } else {
+      EXPECT_LT(band.residualVariance(), varianceWithout) << weight;
+      EXPECT_LE(worstFirst, firstWithout + 1e-12) << weight;
+    }
+  }
+  auto bad = model().synchronisationReference();
+  bad.phases.resize(0);
+  EXPECT_EQ(Synchroniser(bad, {0, 100, 0.02, 100.0}).compute(CubicSpline()).info(), Synchroniser::Status::InvalidReference);
+}

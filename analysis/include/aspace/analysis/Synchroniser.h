@@ -22,11 +22,15 @@ class Synchroniser {
     Eigen::MatrixXd keyFrames;  ///< k x m aSpace coordinates, in cycle order
     Eigen::VectorXd arcs;       ///< s_k: k increasing values in [0, 1), s_0 = 0
     Eigen::VectorXd weights;    ///< m cost weights (1 / λ_k: whitened distance)
+    Eigen::VectorXd phases;     ///< expected curve phase of each key-frame (timing prior); may be empty
   };
   struct Options {
     int alignmentSamples = 0;  ///< curve samples for the DP; 0 = max(4 x knots, 120)
     int outputSamples = 100;   ///< synchronised samples at s_i = i / outputSamples
     double minSeparation = 0.02;  ///< least phase between consecutive matched key-frames (cyclic)
+    /// Timing prior: adds timingWeight x (cyclic phase gap to Reference::phases(k))² to each match's
+    /// cost. 0 (default) = none; needs Reference::phases.
+    double timingWeight = 0.0;
   };
 
   Synchroniser() = default;
