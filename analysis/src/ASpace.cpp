@@ -38,7 +38,7 @@ ASpace& ASpace::compute(const std::vector<const Eigen::MatrixXd*>& blocks,
     const Eigen::MatrixXd& X = *blocks[b];
     const ValidFlags* v = b < valid.size() ? valid[b] : nullptr;
     if (X.cols() != n || (v && v->size() != 0 && v->size() != X.rows())) {
-      status_ = Status::TooFewPostures;
+      status_ = Status::ShapeMismatch;
       return *this;
     }
     for (Eigen::Index r = 0; r < X.rows(); ++r) {
@@ -51,7 +51,7 @@ ASpace& ASpace::compute(const std::vector<const Eigen::MatrixXd*>& blocks,
       ++count;
     }
   }
-  if (count < 2 || count <= 0) {
+  if (count < 2) {
     status_ = Status::TooFewPostures;
     return *this;
   }

@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace aspace::analysis {
 
@@ -100,6 +101,10 @@ int CubicSpline::segment(double& t) const {
 }
 
 void CubicSpline::evaluate(double t, Eigen::Ref<Eigen::VectorXd> out) const {
+  if (status_ != Status::Ok) {  // never a silent number from an unfitted spline
+    out.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return;
+  }
   const int i = segment(t);
   const double h = knots_(i + 1) - knots_(i);
   const double a = knots_(i + 1) - t, b = t - knots_(i);
@@ -110,6 +115,10 @@ void CubicSpline::evaluate(double t, Eigen::Ref<Eigen::VectorXd> out) const {
 }
 
 void CubicSpline::derivative(double t, Eigen::Ref<Eigen::VectorXd> out) const {
+  if (status_ != Status::Ok) {  // never a silent number from an unfitted spline
+    out.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return;
+  }
   const int i = segment(t);
   const double h = knots_(i + 1) - knots_(i);
   const double a = knots_(i + 1) - t, b = t - knots_(i);
@@ -120,6 +129,10 @@ void CubicSpline::derivative(double t, Eigen::Ref<Eigen::VectorXd> out) const {
 }
 
 void CubicSpline::secondDerivative(double t, Eigen::Ref<Eigen::VectorXd> out) const {
+  if (status_ != Status::Ok) {  // never a silent number from an unfitted spline
+    out.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return;
+  }
   const int i = segment(t);
   const double h = knots_(i + 1) - knots_(i);
   const double a = knots_(i + 1) - t, b = t - knots_(i);

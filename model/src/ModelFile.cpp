@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "aspace/model.pb.h"
@@ -105,6 +106,8 @@ analysis::ActionModel ModelFile::decode(const std::string& bytes, const std::str
   if (present > length)
     throw ModelFileError(name, "trailing data: header announces " + std::to_string(length) +
                                    " payload bytes, file has " + std::to_string(present));
+  if (length > static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
+    throw ModelFileError(name, "payload of " + std::to_string(length) + " bytes exceeds the 2 GiB protobuf limit");
   proto::ActionModelFile file;
   if (!file.ParseFromArray(bytes.data() + kHeaderBytes, static_cast<int>(length)))
     throw ModelFileError(name, "payload is not a valid aspace.proto.ActionModelFile message");

@@ -75,5 +75,6 @@ TEST(ASpace, InvalidRowsAreSkippedAndBadInputReported) {
   EXPECT_EQ(a.postureCount(), X.rows() - 1);
   EXPECT_EQ(a.compute(X).info(), ASpace::Status::NonFinite);
   EXPECT_EQ(a.compute(X.topRows(1)).info(), ASpace::Status::TooFewPostures);
+  EXPECT_EQ(a.compute(X, valid.head(3)).info(), ASpace::Status::ShapeMismatch);
   EXPECT_EQ(a.compute(X, valid, 1.5).info(), ASpace::Status::InvalidThreshold);
 }

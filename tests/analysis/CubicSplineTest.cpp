@@ -75,6 +75,9 @@ TEST(CubicSpline, BadInputIsReported) {
   EXPECT_EQ(s.compute(t.head(1), v.topRows(1), CubicSpline::Boundary::Natural).info(), CubicSpline::Status::TooFewKnots);
   v(1, 0) = std::nan("");
   EXPECT_EQ(s.compute(t, v, CubicSpline::Boundary::Natural).info(), CubicSpline::Status::NonFinite);
+  Eigen::VectorXd out(1);
+  s.evaluate(0.3, out);  // a failed fit evaluates to NaN, not to a number
+  EXPECT_TRUE(std::isnan(out(0)));
 }
 
 TEST(ArcLength, CircleLengthAndUniformReparameterisation) {

@@ -9,7 +9,7 @@ namespace aspace::analysis {
 
 class ASpace {
  public:
-  enum class Status { Ok, NotComputed, TooFewPostures, NonFinite, InvalidThreshold };
+  enum class Status { Ok, NotComputed, TooFewPostures, NonFinite, InvalidThreshold, ShapeMismatch };
   using ValidFlags = Eigen::Array<bool, Eigen::Dynamic, 1>;
 
   ASpace() = default;

@@ -30,6 +30,7 @@ class CubicSpline {
 
   /// Value, first and second derivative at t into out (size d; no allocation).
   /// Periodic: t is wrapped into the period. Natural: outside [start, end] the end cubic extends.
+  /// Not computed (info() != Ok): out is NaN.
   void evaluate(double t, Eigen::Ref<Eigen::VectorXd> out) const;
   void derivative(double t, Eigen::Ref<Eigen::VectorXd> out) const;
   void secondDerivative(double t, Eigen::Ref<Eigen::VectorXd> out) const;
