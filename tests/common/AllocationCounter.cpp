@@ -7,7 +7,17 @@ thread_local long t_allocations = 0;
 thread_local int t_active = 0;
 }  // namespace
 
+// gcc says __SANITIZE_ADDRESS__; clang says __has_feature(address_sanitizer).
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define ASPACE_UNDER_ASAN 1
+#endif
+#endif
 #if defined(__SANITIZE_ADDRESS__)
+#define ASPACE_UNDER_ASAN 1
+#endif
+
+#if defined(ASPACE_UNDER_ASAN)
 namespace aspace::testing {
 bool allocationCountingAvailable() { return false; }
 }  // namespace aspace::testing
