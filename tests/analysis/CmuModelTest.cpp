@@ -77,6 +77,8 @@ Synchroniser synchronise(const ActionModel& m, const ASpace& a, const Stride& s)
 }
 }  // namespace
 
+// Golden figures of the current pipeline (body model, 30 Hz resampling, strides from the refined
+// Zeni detector, trainer). They change only when one of those changes on purpose: then re-pin them.
 TEST(CmuModel, GoldenFigures) {
   const ActionModel& m = model();
   EXPECT_EQ(m.stridesUsed, 43);
@@ -84,11 +86,11 @@ TEST(CmuModel, GoldenFigures) {
   EXPECT_EQ(m.files.size(), kSubject7.size() + kSubject35.size());
   EXPECT_EQ(m.dimension(), 37);
   EXPECT_EQ(m.m, 7);
-  EXPECT_NEAR(m.aspace().explainedVariance(), 0.9505621806, 1e-9);
+  EXPECT_NEAR(m.aspace().explainedVariance(), 0.9512592433, 1e-9);
   ASSERT_EQ(m.keyFrameCount(), 6);
-  const double p[6] = {0.0731619926, 0.192637511, 0.3424733179, 0.5104561407, 0.7153572334, 0.8814131712};
-  const double s[6] = {0.0, 0.1561646115, 0.3349446872, 0.4841194101, 0.6630198706, 0.8610077327};
-  const double percent[6] = {6.6407152633952773, 19.921881053841702, 33.876459247902055, 50.749081788116065, 71.276323848981306, 88.013728627939216};
+  const double p[6] = {0.0195161055, 0.1424870344, 0.2890835067, 0.4593606412, 0.6642071881, 0.8261651042};
+  const double s[6] = {0.0, 0.1581944077, 0.3328904026, 0.4841047403, 0.6637463778, 0.8573265502};
+  const double percent[6] = {1.4655887145, 14.8849857517, 28.5335081851, 45.5701256216, 66.1351939794, 82.5518451781};
   for (int k = 0; k < 6; ++k) {
     EXPECT_NEAR(m.keyFrames[k].p, p[k], 1e-8) << k;
     EXPECT_NEAR(m.keyFrames[k].arc, s[k], 1e-8) << k;
@@ -163,7 +165,7 @@ TEST(CmuModel, ResidualPhaseVarianceByAlignmentMethod) {
   syncBand.compute(synced);
   std::cout << "CMU 7+35 residual phase variance (aSpace units): linear " << linearBand.residualVariance()
             << " dtw " << dtwBand.residualVariance() << " key-frame " << syncBand.residualVariance() << "\n";
-  EXPECT_NEAR(linearBand.residualVariance(), 0.2102214784, 1e-8);
+  EXPECT_NEAR(linearBand.residualVariance(), 0.2127820224, 1e-8);
   EXPECT_LT(syncBand.residualVariance(), linearBand.residualVariance());
   EXPECT_LT(dtwBand.residualVariance(), linearBand.residualVariance());
 }
