@@ -2,30 +2,15 @@
 // the causal heading has settled, and no heap allocation per frame.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 
 #include "aspace/acquisition/RecordingReader.h"
 #include "aspace/analysis/MarkerSetCatalog.h"
 #include "aspace/analysis/PostureExtractor.h"
 #include "aspace/analysis/Resampler.h"
 #include "aspace/analysis/UpAxisDetector.h"
+#include "common/AllocationCounter.h"
 
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// Counts allocations made while g_counting is set (this test binary only).
-void* operator new(std::size_t n) {
-  if (g_counting) ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace aspace;
 using namespace aspace::analysis;
@@ -44,16 +29,21 @@ TEST(OnlinePosture, RealWalkAgreesWithOfflineAndAllocatesNothing) {
   double x[37];
   int valid = 0;
   double worst = 0.0;
-  g_allocations = 0;
+  long allocations = 0;
   for (int f = 0; f < m.frameCount(); ++f) {
-    g_counting = true;
-    const bool ok = online.extract(m.positions.row(f).data(), x);
-    g_counting = false;
+    bool ok;
+    {
+      aspace::testing::AllocationCounter counter;
+      ok = online.extract(m.positions.row(f).data(), x);
+      allocations += counter.count();
+    }
     valid += ok;
     if (!ok || f < 45 || !offline.valid[f]) continue;  // heading filter settles in ~1.5 s
     for (int i = 0; i < 37; ++i) worst = std::max(worst, std::abs(x[i] - offline.values(f, i)));
   }
-  EXPECT_EQ(g_allocations.load(), 0);
+  if (aspace::testing::allocationCountingAvailable()) {
+    EXPECT_EQ(allocations, 0);
+  }
   EXPECT_EQ(valid, m.frameCount());
   // Measured 0.074 rad: the causal and centred headings differ by a few degrees of yaw, which moves
   // latitude/longitude of the near-horizontal hip and shoulder limbs by as much.
