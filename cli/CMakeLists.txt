@@ -1,7 +1,15 @@
 # The `aspace` command: one file per subcommand, each registering itself.
 file(GLOB_RECURSE cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# The offline jobs behind train/compare (also used by the demo, tests and benchmarks) are a library.
+set(job_srcs TrainingJob.cpp ComparisonJob.cpp ModelSummary.cpp Progress.cpp)
+list(TRANSFORM job_srcs PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+list(REMOVE_ITEM cli_srcs ${job_srcs})
+add_library(aspace_cli_jobs STATIC ${job_srcs})
+target_include_directories(aspace_cli_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(aspace_cli_jobs PUBLIC aspace_report aspace_acquisition aspace_model aspace_analysis
+                      nlohmann_json::nlohmann_json)
 add_executable(aspace ${cli_srcs})
 target_include_directories(aspace PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(aspace PRIVATE aspace_replay aspace_stream aspace_acquisition aspace_model aspace_analysis
+target_link_libraries(aspace PRIVATE aspace_cli_jobs aspace_report aspace_replay aspace_stream aspace_acquisition aspace_model aspace_analysis
                       aspace_proto CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(aspace PRIVATE ASPACE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")

@@ -1,0 +1,72 @@
+// `aspace compare --model MODEL --a TRIAL... --b TRIAL... --out DIR [--label-a A] [--label-b B]
+// [--json]`: compares two walkers in the model's aSpace and writes summary.json, curves.csv and
+// report.html into DIR.
+#include <iostream>
+
+#include "ComparisonJob.h"
+#include "Command.h"
+#include "Progress.h"
+#include "aspace/model/ModelFile.h"
+#include "aspace/report/ReportWriter.h"
+
+namespace aspace::cli {
+namespace {
+
+struct CompareArgs {
+  std::string model;
+  std::vector<std::string> a, b;
+  std::string out;
+  ComparisonLabels labels;
+  ComparisonOptions options;
+  bool json = false;
+};
+
+int runCompare(CompareArgs args) {
+  const analysis::ActionModel model = model::ModelFile::load(args.model);
+  args.options.modelPath = args.model;
+  report::ComparisonResult r;
+  try {
+    r = compareWalkers(model, args.a, args.b, args.labels, args.out, args.options, terminalProgress("compare"));
+  } catch (const JobError& e) {
+    endProgress();
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  endProgress();
+  if (args.json) {
+    nlohmann::json j = report::ReportWriter::summary(r);
+    j["out"] = args.out;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << r.a.label << ": " << r.a.stridesSynchronised << " strides, " << r.b.label << ": "
+            << r.b.stridesSynchronised << " strides (synchronised to " << r.keyFrameArcs.size() << " key-frames)\n";
+  for (const auto* p : {&r.a, &r.b})
+    for (const auto& s : p->skipped) std::cout << "  left out (" << p->label << ") " << s.file << ": " << s.reason << "\n";
+  std::cout << "limbs by RMS difference (deg, share of cycle significant):\n";
+  for (const auto& l : r.ranking)
+    if (l.name != "u") std::printf("  %-14s %6.2f  (%3.0f %%)\n", l.name.c_str(), l.rmsDifference, 100 * l.significantShare);
+  std::cout << "residual phase variance:";
+  for (const auto& a : r.alignments) std::printf(" %s %.4f", a.method.c_str(), 0.5 * (a.residualVarianceA + a.residualVarianceB));
+  std::cout << "\nreport: " << args.out << "/report.html\n";
+  return 0;
+}
+
+}  // namespace
+
+ASPACE_REGISTER_COMMAND(compare, "compare", "Compare two walkers in a trained aSpace and write a report",
+                        [](CLI::App& sub) -> std::function<int()> {
+                          auto args = std::make_shared<CompareArgs>();
+                          sub.add_option("--model,-m", args->model, "model file (aspace train)")->required();
+                          sub.add_option("--a", args->a, "trials of performer A")->required();
+                          sub.add_option("--b", args->b, "trials of performer B")->required();
+                          sub.add_option("--out,-o", args->out, "output directory")->required();
+                          sub.add_option("--label-a", args->labels.a, "name of performer A");
+                          sub.add_option("--label-b", args->labels.b, "name of performer B");
+                          sub.add_option("--marker-set", args->options.markerSet, "marker-set preset (default: auto per file)");
+                          sub.add_option("--alpha", args->options.alpha, "FDR level of the pointwise test")->check(CLI::Range(1e-6, 0.5));
+                          sub.add_flag("--json", args->json, "print summary.json to stdout");
+                          return [args] { return runCompare(*args); };
+                        });
+
+}  // namespace aspace::cli

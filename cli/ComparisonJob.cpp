@@ -1,0 +1,293 @@
+#include "ComparisonJob.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "aspace/analysis/ActionModelTrainer.h"
+#include "aspace/analysis/CurveBand.h"
+#include "aspace/analysis/DtwAligner.h"
+#include "aspace/analysis/LinearTimeNormaliser.h"
+#include "aspace/analysis/StrideComparison.h"
+#include "aspace/analysis/StrideManifold.h"
+#include "aspace/analysis/Synchroniser.h"
+#include "aspace/report/ReportWriter.h"
+
+namespace aspace::cli {
+namespace {
+
+using namespace aspace::analysis;
+
+const char* manifoldReason(StrideManifold::Status s) {
+  switch (s) {
+    case StrideManifold::Status::TooFewValidFrames: return "too few valid frames for a manifold";
+    case StrideManifold::Status::EndpointInvalid: return "a foot-strike frame (first or last) is invalid";
+    case StrideManifold::Status::NonFinite: return "non-finite posture values";
+    default: return "manifold not computed";
+  }
+}
+
+const char* syncReason(Synchroniser::Status s) {
+  switch (s) {
+    case Synchroniser::Status::NoCorrespondence: return "no key-frame correspondence (no monotone match of the model's key-frames)";
+    case Synchroniser::Status::InvalidCurve: return "curve unusable for synchronisation";
+    case Synchroniser::Status::DimensionMismatch: return "aSpace dimension differs from the model's";
+    case Synchroniser::Status::InvalidReference: return "the model's key-frames are not a valid reference";
+    default: return "not synchronised";
+  }
+}
+
+struct Aligned {
+  std::vector<Eigen::MatrixXd> syncY, syncX;      // per stride: 100 x m, 100 x n
+  std::vector<Eigen::MatrixXd> linearY, linearX;  // per stride: 101 x m, 101 x n
+  std::vector<Stride> used;
+  Eigen::MatrixXd projections;                    // valid postures of the used strides, first 3 coords
+};
+
+Aligned alignPerformer(const ActionModel& model, const ASpace& space, const PerformerStrides& in,
+                       report::Performer& out, const ComparisonOptions& options) {
+  Aligned al;
+  Synchroniser sync(model.synchronisationReference());
+  StrideManifold g;
+  LinearTimeNormaliser lin;
+  const int n = model.dimension();
+  std::vector<Eigen::RowVectorXd> points;
+  int index = 0;
+  for (const Stride& s : in.strides) {
+    const std::string where = s.source + " stride " + std::to_string(index++);
+    if (s.postures.cols() != n) {
+      out.skipped.push_back({where, "posture dimension " + std::to_string(s.postures.cols()) + ", expected " + std::to_string(n)});
+      continue;
+    }
+    const Eigen::MatrixXd y = space.projectRows(s.postures);
+    if (g.compute(y, s.valid).info() != StrideManifold::Status::Ok) {
+      out.skipped.push_back({where, manifoldReason(g.info())});
+      continue;
+    }
+    if (sync.compute(g.spline()).info() != Synchroniser::Status::Ok) {
+      out.skipped.push_back({where, syncReason(sync.info())});
+      continue;
+    }
+    if (lin.compute(y, s.valid).info() != LinearTimeNormaliser::Status::Ok) {
+      out.skipped.push_back({where, "linear time normalisation failed"});
+      continue;
+    }
+    al.syncY.push_back(sync.samples());
+    al.syncX.push_back(space.backProjectRows(sync.samples()));
+    al.linearY.push_back(lin.samples());
+    al.linearX.push_back(space.backProjectRows(lin.samples()));
+    al.used.push_back(s);
+    for (int f = 0; f < y.rows(); ++f)
+      if (s.isValid(f)) points.push_back(y.row(f).head(std::min<int>(3, static_cast<int>(y.cols()))));
+  }
+  // Evenly thinned so the page stays light.
+  const int keep = std::min<int>(static_cast<int>(points.size()), options.maxPlottedPostures);
+  al.projections.resize(keep, points.empty() ? 0 : points.front().size());
+  for (int i = 0; i < keep; ++i) al.projections.row(i) = points[static_cast<size_t>(i) * points.size() / keep];
+  return al;
+}
+
+// Eqs. 16-17: the performer's own mean manifold, key-frames and p-action in the model's aSpace,
+// then that closed curve synchronised to the model's key-frames (Section 7).
+void ownPAction(const ActionModel& model, const ASpace& space, const std::vector<Stride>& strides,
+                report::Performer& out) {
+  ActionModelTrainer::Options o;
+  o.fixedSpace = space;
+  o.keyFrames = model.keyFrameRule;
+  o.keyFrames.minKeyFrames = 2;
+  o.variant = model.variant;
+  ActionModelTrainer trainer(o);
+  trainer.compute(strides);
+  if (trainer.info() != ActionModelTrainer::Status::Ok) {
+    out.ownPActionNote = "not built: " + trainer.message();
+    return;
+  }
+  const PAction f = trainer.model().pAction();
+  if (f.info() != PAction::Status::Ok) {
+    out.ownPActionNote = "not built: p-action through " + std::to_string(trainer.model().keyFrameCount()) + " key-frames failed";
+    return;
+  }
+  Synchroniser sync(model.synchronisationReference());
+  if (sync.compute(f.curve()).info() != Synchroniser::Status::Ok) {
+    out.ownPActionNote = std::string("not synchronised: ") + syncReason(sync.info());
+    return;
+  }
+  out.ownPAction = sync.samples();
+  out.ownPActionPosture = space.backProjectRows(sync.samples());
+  out.ownPActionNote = std::to_string(trainer.model().keyFrameCount()) + " own key-frames, synchronised to the model's " +
+                       std::to_string(model.keyFrameCount());
+}
+
+// % of gait cycle of synchronised sample s = i / U: piecewise linear through (s_k, % of key-frame k).
+Eigen::VectorXd phasePercent(const ActionModel& model, int U) {
+  const int K = model.keyFrameCount();
+  std::vector<double> s(K + 1), pct(K + 1);
+  for (int k = 0; k < K; ++k) {
+    s[k] = model.keyFrames[k].arc;
+    pct[k] = model.keyFrames[k].gaitCyclePercent;
+    if (k > 0) while (pct[k] <= pct[k - 1]) pct[k] += 100.0;  // unroll the circular means
+  }
+  s[K] = 1.0;
+  pct[K] = pct[0] + 100.0;
+  Eigen::VectorXd out(U);
+  for (int i = 0; i < U; ++i) {
+    const double si = double(i) / U;
+    int k = 0;
+    while (k + 1 < K && si >= s[k + 1]) ++k;
+    const double span = s[k + 1] - s[k];
+    double v = pct[k] + (span > 0 ? (si - s[k]) / span : 0.0) * (pct[k + 1] - pct[k]);
+    v = std::fmod(v, 100.0);
+    out(i) = v < 0 ? v + 100.0 : v;
+  }
+  return out;
+}
+
+StrideComparison::Options comparisonOptions(const std::vector<std::string>& names, double alpha) {
+  StrideComparison::Options o;
+  o.alpha = alpha;
+  for (const auto& name : names) {
+    o.angular.push_back(name != "u");
+    o.limbs.push_back(name.substr(0, name.find('.')));
+  }
+  return o;
+}
+
+double meanShare(const StrideComparison& c) {
+  double share = 0.0;
+  for (const auto& d : c.dimensions()) share += d.significantShare;
+  return c.dimensions().empty() ? 0.0 : share / c.dimensions().size();
+}
+
+std::string skippedSummary(const report::Performer& p) {
+  if (p.skipped.empty()) return "";
+  return " (" + std::to_string(p.skipped.size()) + " left out; first: " + p.skipped.front().file + ": " + p.skipped.front().reason + ")";
+}
+
+}  // namespace
+
+report::ComparisonResult compareStrides(const ActionModel& model, const PerformerStrides& a, const PerformerStrides& b,
+                                        const ComparisonOptions& options, const Progress& progress) {
+  if (model.keyFrameCount() < 2 || model.m <= 0) throw JobError("model has no usable key-frames / aSpace");
+  const ASpace space = model.aspace();
+  std::vector<std::string> names = model.dimensionNames;
+  if (static_cast<int>(names.size()) != model.dimension()) {
+    names.clear();
+    for (int i = 0; i < model.dimension(); ++i) names.push_back(i == 0 ? "u" : "x" + std::to_string(i));
+  }
+
+  report::ComparisonResult r;
+  r.modelPath = options.modelPath;
+  r.variant = model.variant;
+  r.m = model.m;
+  r.explainedVariance = space.explainedVariance();
+  for (const auto& k : model.keyFrames) {
+    r.keyFramePhasePercent.push_back(k.gaitCyclePercent);
+    r.keyFrameArcs.push_back(k.arc);
+    r.keyFrameManifoldP.push_back(k.p);
+    r.keyFrameMahalanobis.push_back(space.whitenedDistance(k.coords));
+  }
+  r.mahalanobisProfile = model.mahalanobisProfile;
+  r.meanManifold = model.meanManifold;
+  r.referenceKeyFrames = model.pActionControlPoints();
+  const PAction f = model.pAction();
+  const int U = 100;
+  r.referencePAction.resize(U, model.m);
+  if (f.info() == PAction::Status::Ok)
+    for (int i = 0; i < U; ++i) {
+      Eigen::VectorXd y(model.m);
+      f.evaluateAtArc(double(i) / U, y);
+      r.referencePAction.row(i) = y.transpose();
+    }
+  r.dimensionNames = names;
+  r.phasePercent = phasePercent(model, U);
+  r.alpha = options.alpha;
+
+  Aligned al[2];
+  const PerformerStrides* in[2] = {&a, &b};
+  report::Performer* out[2] = {&r.a, &r.b};
+  for (int side = 0; side < 2; ++side) {
+    report::Performer& p = *out[side];
+    p.label = in[side]->label;
+    p.files = in[side]->files;
+    p.stridesFound = static_cast<int>(in[side]->strides.size());
+    for (const auto& s : in[side]->skipped) p.skipped.push_back({s.file, s.reason});
+    if (progress) progress("synchronise", side, 2, p.label);
+    al[side] = alignPerformer(model, space, *in[side], p, options);
+    p.stridesSynchronised = static_cast<int>(al[side].used.size());
+    p.postureProjections = al[side].projections;
+    if (p.stridesSynchronised < 2)
+      throw JobError("performer " + p.label + ": " + std::to_string(p.stridesSynchronised) + " of " +
+                     std::to_string(p.stridesFound) + " strides synchronise to the model, expected at least 2" +
+                     skippedSummary(p));
+    ownPAction(model, space, al[side].used, p);
+  }
+  if (progress) progress("compare", 0, 3, "");
+
+  // Key-frame synchronisation: the main result.
+  StrideComparison main(comparisonOptions(names, options.alpha));
+  if (main.compute(al[0].syncX, al[1].syncX, names).info() != StrideComparison::Status::Ok)
+    throw JobError("comparison failed on the synchronised curves (non-finite values or shape mismatch)");
+  r.dimensions = main.dimensions();
+  r.ranking = main.limbRanking();
+
+  auto alignment = [&](const std::string& method, const std::vector<Eigen::MatrixXd>& yA,
+                       const std::vector<Eigen::MatrixXd>& yB, const std::vector<Eigen::MatrixXd>& xA,
+                       const std::vector<Eigen::MatrixXd>& xB) {
+    report::Alignment out;
+    out.method = method;
+    CurveBand bandA, bandB;
+    out.residualVarianceA = bandA.compute(yA).residualVariance();
+    out.residualVarianceB = bandB.compute(yB).residualVariance();
+    StrideComparison c(comparisonOptions(names, options.alpha));
+    if (c.compute(xA, xB, names).info() == StrideComparison::Status::Ok) {
+      out.meanSignificantShare = meanShare(c);
+      out.ranking = c.limbRanking();
+    }
+    return out;
+  };
+  r.alignments.push_back(alignment("keyframe", al[0].syncY, al[1].syncY, al[0].syncX, al[1].syncX));
+  if (progress) progress("compare", 1, 3, "linear");
+  r.alignments.push_back(alignment("linear", al[0].linearY, al[1].linearY, al[0].linearX, al[1].linearX));
+  if (progress) progress("compare", 2, 3, "dtw");
+  // DTW of each linearly normalised stride (whitened aSpace cost) against the pooled mean stride.
+  std::vector<Eigen::MatrixXd> pooled(al[0].linearY);
+  pooled.insert(pooled.end(), al[1].linearY.begin(), al[1].linearY.end());
+  CurveBand meanStride;
+  meanStride.compute(pooled);
+  DtwAligner dtw({options.dtwBand});
+  std::vector<Eigen::MatrixXd> dtwY[2], dtwX[2];
+  for (int side = 0; side < 2; ++side)
+    for (const auto& c : al[side].linearY) {
+      dtw.compute(meanStride.mean(), c, space.inverseEigenvalues());
+      dtwY[side].push_back(dtw.aligned());
+      dtwX[side].push_back(space.backProjectRows(dtw.aligned()));
+    }
+  r.alignments.push_back(alignment("dtw", dtwY[0], dtwY[1], dtwX[0], dtwX[1]));
+  if (progress) progress("compare", 3, 3, "");
+  return r;
+}
+
+report::ComparisonResult compareWalkers(const ActionModel& model, const std::vector<std::string>& filesA,
+                                        const std::vector<std::string>& filesB, const ComparisonLabels& labels,
+                                        const std::string& outDir, const ComparisonOptions& options,
+                                        const Progress& progress) {
+  if (filesA.empty() || filesB.empty()) throw JobError("each performer needs at least one trial (--a and --b)");
+  PostureVariant variant;
+  if (!variantFromTag(model.variant, variant))
+    throw JobError("model variant '" + model.variant + "' unknown; expected full-body-37 or lower-body-16");
+  TrialOptions to;
+  to.markerSet = options.markerSet;
+  PerformerStrides side[2];
+  const std::vector<std::string>* files[2] = {&filesA, &filesB};
+  for (int s = 0; s < 2; ++s) {
+    TrialStrides t = collectStrides(*files[s], to, progress, &variant);
+    side[s].label = s == 0 ? labels.a : labels.b;
+    side[s].files = *files[s];
+    side[s].strides = std::move(t.strides);
+    side[s].skipped = std::move(t.skipped);
+  }
+  report::ComparisonResult r = compareStrides(model, side[0], side[1], options, progress);
+  if (!outDir.empty()) report::ReportWriter::write(r, outDir);
+  return r;
+}
+
+}  // namespace aspace::cli

@@ -1,0 +1,51 @@
+#pragma once
+// cli — the comparison of two walkers in a trained model's aSpace, shared by `aspace compare` and
+// `aspace demo` (METHOD.md §7-8, paper Sections 7-8): every stride synchronised to the model's
+// key-frames by arc length; each performer's own p-action (Eqs. 16-17) synchronised likewise;
+// per limb x angle mean ± SD over strides, Welch/BH significance, RMS/max/ROM, limb ranking; and
+// the same comparison under linear time normalisation and DTW, with the phase variance each
+// alignment leaves. Strides that cannot be synchronised are reported, never dropped silently.
+#include <string>
+#include <vector>
+
+#include "TrainingJob.h"
+#include "aspace/analysis/ActionModel.h"
+#include "aspace/report/ComparisonResult.h"
+
+namespace aspace::cli {
+
+struct ComparisonLabels {
+  std::string a = "A";
+  std::string b = "B";
+};
+
+struct ComparisonOptions {
+  std::string markerSet;     ///< preset for reading the trials; empty = choose per file
+  double alpha = 0.05;       ///< FDR level of the pointwise test
+  double dtwBand = 0.1;      ///< Sakoe-Chiba half-width (fraction) of the DTW baseline
+  int maxPlottedPostures = 2500;  ///< per performer in the report's aSpace scatter (evenly thinned)
+  std::string modelPath;     ///< shown in the outputs
+};
+
+/// Strides of one performer, already cut (e.g. by collectStrides), with files left out so far.
+struct PerformerStrides {
+  std::string label;
+  std::vector<std::string> files;
+  std::vector<analysis::Stride> strides;
+  std::vector<SkippedInput> skipped;
+};
+
+/// Compares two performers' strides. Throws JobError when a performer has fewer than 2 strides
+/// that synchronise to the model (the message lists why strides were left out).
+report::ComparisonResult compareStrides(const analysis::ActionModel& model, const PerformerStrides& a,
+                                        const PerformerStrides& b, const ComparisonOptions& options = {},
+                                        const Progress& progress = {});
+
+/// Reads both performers' trials (in the model's posture variant), compares them and, when outDir
+/// is not empty, writes summary.json, curves.csv and report.html there. Throws JobError.
+report::ComparisonResult compareWalkers(const analysis::ActionModel& model, const std::vector<std::string>& filesA,
+                                        const std::vector<std::string>& filesB, const ComparisonLabels& labels,
+                                        const std::string& outDir, const ComparisonOptions& options = {},
+                                        const Progress& progress = {});
+
+}  // namespace aspace::cli

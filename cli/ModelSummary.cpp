@@ -1,0 +1,63 @@
+#include "ModelSummary.h"
+
+#include <cstdio>
+#include <string>
+
+namespace aspace::cli {
+
+nlohmann::json modelSummaryJson(const analysis::ActionModel& model) {
+  using nlohmann::json;
+  const analysis::ASpace a = model.aspace();
+  json j;
+  j["variant"] = model.variant;
+  j["dimension"] = model.dimension();
+  j["strides_used"] = model.stridesUsed;
+  j["postures"] = model.postureCount;
+  j["m"] = model.m;
+  j["variance_threshold"] = model.varianceThreshold;
+  j["explained_variance"] = a.explainedVariance();
+  j["eigenvalues"] = std::vector<double>(model.eigenvalues.data(), model.eigenvalues.data() + model.eigenvalues.size());
+  json kfs = json::array();
+  for (const auto& k : model.keyFrames)
+    kfs.push_back({{"phase_pct", k.gaitCyclePercent},
+                   {"phase_sd_pct", k.gaitCycleSpreadPercent},
+                   {"arc", k.arc},
+                   {"p", k.p},
+                   {"mahalanobis", a.whitenedDistance(k.coords)}});
+  j["keyframes"] = kfs;
+  j["keyframe_rule"] = {{"min_prominence", model.keyFrameRule.minProminence},
+                        {"min_separation", model.keyFrameRule.minSeparation},
+                        {"min_key_frames", model.keyFrameRule.minKeyFrames}};
+  j["files"] = model.files;
+  json skipped = json::array();
+  for (const auto& s : model.skipped) {
+    json e = {{"file", s.source}, {"reason", s.reason}};
+    if (s.index >= 0) e["stride_index"] = s.index;
+    skipped.push_back(e);
+  }
+  j["skipped"] = skipped;
+  return j;
+}
+
+void printModelSummary(const analysis::ActionModel& model, std::ostream& out) {
+  const analysis::ASpace a = model.aspace();
+  char line[256];
+  out << "variant " << model.variant << " (n = " << model.dimension() << ")\n";
+  std::snprintf(line, sizeof line, "aSpace: m = %d of %d, explained variance %.4f (threshold %.2f), %lld postures\n",
+                model.m, model.dimension(), a.explainedVariance(), model.varianceThreshold, model.postureCount);
+  out << line;
+  out << "strides used " << model.stridesUsed << " from " << model.files.size() << " file(s), skipped "
+      << model.skipped.size() << "\n";
+  out << "key-frames (" << model.keyFrameCount() << "):\n";
+  for (int k = 0; k < model.keyFrameCount(); ++k) {
+    const auto& kf = model.keyFrames[k];
+    std::snprintf(line, sizeof line, "  %d  %5.1f %% of gait cycle (SD %.1f)  arc %.3f  p %.3f\n", k,
+                  kf.gaitCyclePercent, kf.gaitCycleSpreadPercent, kf.arc, kf.p);
+    out << line;
+  }
+  for (const auto& s : model.skipped)
+    out << "skipped " << s.source << (s.index >= 0 ? " stride " + std::to_string(s.index) : std::string()) << ": "
+        << s.reason << "\n";
+}
+
+}  // namespace aspace::cli

@@ -1,0 +1,212 @@
+#include "TrainingJob.h"
+
+#include <algorithm>
+#include <cctype>
+#include <optional>
+
+#include "aspace/acquisition/ReadError.h"
+#include "aspace/acquisition/RecordingReader.h"
+#include "aspace/analysis/ActionModelTrainer.h"
+#include "aspace/analysis/MarkerSetCatalog.h"
+#include "aspace/analysis/TrialAnalyser.h"
+
+namespace aspace::cli {
+namespace {
+
+using analysis::PostureVariant;
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+// Right foot-strike times from the file's events (C3D EVENT "Foot Strike" / "Right").
+std::vector<double> rightStrikes(const acquisition::Recording& r) {
+  std::vector<double> times;
+  for (const auto& e : r.events)
+    if (lower(e.label) == "foot strike" && lower(e.context) == "right") times.push_back(e.time_s);
+  return times;
+}
+
+struct Analysed {
+  TrialReport report;
+  analysis::TrialAnalysis analysis;
+};
+
+Analysed analyseFile(const std::string& file, const analysis::MarkerSet* set) {
+  Analysed out;
+  out.report.file = file;
+  acquisition::Recording rec;
+  try {
+    rec = acquisition::readRecording(file);
+  } catch (const std::exception& e) {
+    out.report.error = std::string("unreadable: ") + e.what();
+    return out;
+  }
+  out.report.rateHz = rec.rate();
+  analysis::TrialAnalyser::Options o;
+  o.marker_set = set;
+  out.analysis = analysis::TrialAnalyser(o).analyse(rec.markers, rec.timeOfRow(0), rightStrikes(rec));
+  const auto& a = out.analysis;
+  if (!a.marker_set.set) {
+    out.report.error = "no marker set: none of the presets resolves the pelvis from its " +
+                       std::to_string(rec.markers.markerCount()) + " labels";
+    return out;
+  }
+  out.report.markerSet = a.marker_set.set->name();
+  if (!a.variant) {
+    out.report.error = "marker set " + out.report.markerSet + " resolves " + std::to_string(a.marker_set.resolved) +
+                       " joints, expected the 7 lower-body joints at least (pelvis, hips, knees, ankles)";
+    return out;
+  }
+  out.report.variant = std::string(analysis::BodyModel::variantName(*a.variant));
+  out.report.frames = a.postures.frameCount();
+  out.report.strides = static_cast<int>(a.strides.size());
+  out.report.strideSource = a.strides.empty() ? "" : a.strides.front().source;
+  if (a.strides.empty()) {
+    out.report.error = "no stride: fewer than two right foot strikes " +
+                       std::string(rightStrikes(rec).size() >= 2 ? "0.5-2.5 s apart in the file's events"
+                                                                  : "detected in " + std::to_string(a.postures.frameCount()) +
+                                                                        " frames at 30 Hz");
+    return out;
+  }
+  out.report.usable = true;
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> postureNames(PostureVariant variant) {
+  std::vector<std::string> names;
+  for (int i = 0; i < analysis::BodyModel::postureSize(variant); ++i)
+    names.push_back(analysis::BodyModel::entryName(variant, i));
+  return names;
+}
+
+std::string variantTag(PostureVariant variant) {
+  return variant == PostureVariant::FullBody ? "full-body-37" : "lower-body-16";
+}
+
+bool variantFromTag(const std::string& tag, PostureVariant& out) {
+  if (tag == "full-body-37" || tag == "full") out = PostureVariant::FullBody;
+  else if (tag == "lower-body-16" || tag == "lower") out = PostureVariant::LowerBody;
+  else return false;
+  return true;
+}
+
+TrialStrides collectStrides(const std::vector<std::string>& files, const TrialOptions& options,
+                            const Progress& progress, const PostureVariant* forced) {
+  const analysis::MarkerSet* set = nullptr;
+  if (!options.markerSet.empty()) {
+    set = analysis::MarkerSetCatalog::find(options.markerSet);
+    if (!set) {
+      std::string known;
+      for (const auto& p : analysis::MarkerSetCatalog::presets()) known += (known.empty() ? "" : ", ") + p.name();
+      throw JobError("--marker-set '" + options.markerSet + "' is not a preset; expected one of " + known);
+    }
+  }
+  std::optional<PostureVariant> wanted;
+  if (forced) {
+    wanted = *forced;
+  } else if (!options.variant.empty()) {
+    PostureVariant v;
+    if (options.variant != "full" && options.variant != "lower")
+      throw JobError("--variant '" + options.variant + "': expected full or lower");
+    variantFromTag(options.variant, v);
+    wanted = v;
+  }
+
+  std::vector<Analysed> analysed;
+  analysed.reserve(files.size());
+  for (size_t i = 0; i < files.size(); ++i) {
+    if (progress) progress("read", static_cast<int>(i), static_cast<int>(files.size()), files[i]);
+    analysed.push_back(analyseFile(files[i], set));
+  }
+  if (progress) progress("read", static_cast<int>(files.size()), static_cast<int>(files.size()), "");
+
+  TrialStrides out;
+  // Default variant: full body when every usable trial fills it (so no trial is lost), else lower.
+  if (wanted) {
+    out.variant = *wanted;
+  } else {
+    bool allFull = true, any = false;
+    for (const auto& a : analysed)
+      if (a.report.usable) {
+        any = true;
+        allFull = allFull && *a.analysis.variant == PostureVariant::FullBody;
+      }
+    out.variant = (any && !allFull) ? PostureVariant::LowerBody : PostureVariant::FullBody;
+  }
+  const std::vector<std::string> names = postureNames(out.variant);
+
+  for (auto& a : analysed) {
+    TrialReport& r = a.report;
+    if (r.usable && *a.analysis.variant == PostureVariant::LowerBody && out.variant == PostureVariant::FullBody) {
+      r.usable = false;
+      r.error = "variant full not fillable: marker set " + r.markerSet +
+                " covers the lower body only (no thorax/shoulders/elbows/wrists/head)";
+    }
+    if (!r.usable) {
+      out.skipped.push_back({r.file, r.error});
+      out.trials.push_back(r);
+      continue;
+    }
+    // Columns of the wanted layout inside the file's layout (lower ⊂ full), by entry name.
+    const std::vector<std::string> have = postureNames(*a.analysis.variant);
+    std::vector<int> columns;
+    for (const auto& n : names)
+      columns.push_back(static_cast<int>(std::find(have.begin(), have.end(), n) - have.begin()));
+    const auto& p = a.analysis.postures;
+    for (const auto& span : a.analysis.strides) {
+      const int F = span.last_frame - span.first_frame + 1;
+      analysis::Stride s;
+      s.source = r.file;
+      s.postures.resize(F, static_cast<Eigen::Index>(names.size()));
+      s.valid.resize(F);
+      for (int f = 0; f < F; ++f) {
+        for (size_t c = 0; c < columns.size(); ++c) s.postures(f, c) = p.values(span.first_frame + f, columns[c]);
+        s.valid(f) = p.valid[span.first_frame + f] != 0;
+      }
+      out.strides.push_back(std::move(s));
+    }
+    out.trials.push_back(r);
+  }
+  return out;
+}
+
+TrainingResult trainFromFiles(const std::vector<std::string>& files, const TrainingOptions& options,
+                              const Progress& progress) {
+  if (files.empty()) throw JobError("no trial given; expected at least one recording file");
+  TrialStrides collected = collectStrides(files, options, progress);
+  if (collected.strides.empty()) {
+    std::string why = "no usable stride in " + std::to_string(files.size()) + " file(s)";
+    if (!collected.skipped.empty()) why += " (first: " + collected.skipped.front().file + ": " + collected.skipped.front().reason + ")";
+    throw JobError(why);
+  }
+  if (progress) progress("train", 0, 1, std::to_string(collected.strides.size()) + " strides");
+  analysis::ActionModelTrainer::Options to;
+  to.varianceThreshold = options.varianceThreshold;
+  to.variant = variantTag(collected.variant);
+  to.dimensionNames = postureNames(collected.variant);
+  analysis::ActionModelTrainer trainer(to);
+  trainer.compute(collected.strides);
+  if (trainer.info() != analysis::ActionModelTrainer::Status::Ok) {
+    std::string why = "training failed: " + trainer.message();
+    if (!collected.skipped.empty()) why += "; " + std::to_string(collected.skipped.size()) + " file(s) skipped (first: " +
+                                           collected.skipped.front().file + ": " + collected.skipped.front().reason + ")";
+    throw JobError(why);
+  }
+  if (progress) progress("train", 1, 1, "");
+
+  TrainingResult result;
+  result.model = trainer.model();
+  result.trials = std::move(collected.trials);
+  result.skipped = collected.skipped;
+  // Provenance keeps whole files left out too: index -1 = the whole file (no stride of it used).
+  for (const auto& s : collected.skipped) result.model.skipped.push_back({-1, s.file, s.reason});
+  for (const auto& s : trainer.model().skipped) result.skipped.push_back({s.source, s.reason});
+  result.postures = result.model.postureCount;
+  return result;
+}
+
+}  // namespace aspace::cli

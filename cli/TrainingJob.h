@@ -1,0 +1,87 @@
+#pragma once
+// cli — the offline training path shared by `aspace train` and `aspace demo`: read each trial,
+// analyse it (marker set, up axis, 30 Hz postures, strides from events or detected), pool the
+// strides of one posture variant and train the action model (analysis::ActionModelTrainer).
+// Every file or stride that is not used is reported with the reason; nothing is dropped silently.
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "aspace/analysis/ActionModel.h"
+#include "aspace/analysis/BodyModel.h"
+#include "aspace/analysis/Stride.h"
+
+namespace aspace::cli {
+
+/// A training or comparison input that cannot be used at all (what was expected, what was found).
+class JobError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct TrialOptions {
+  std::string markerSet;  ///< preset name (MarkerSetCatalog); empty = choose per file
+  std::string variant;    ///< "full", "lower", or empty = full when every trial fills it, else lower
+};
+
+struct TrainingOptions : TrialOptions {
+  double varianceThreshold = 0.95;
+};
+
+/// What one input file gave.
+struct TrialReport {
+  std::string file;
+  bool usable = false;
+  std::string error;       ///< why the whole file is unusable (empty when usable)
+  std::string markerSet;   ///< preset used
+  std::string variant;     ///< "full" / "lower": the richest the file fills
+  std::string strideSource;  ///< "events" (file's foot strikes) or "detected"
+  double rateHz = 0.0;     ///< file's rate
+  int frames = 0;          ///< postures at 30 Hz
+  int strides = 0;         ///< strides cut from it (before the trainer's own screening)
+};
+
+/// A file or stride left out, and why.
+struct SkippedInput {
+  std::string file;
+  std::string reason;
+};
+
+struct TrialStrides {
+  analysis::PostureVariant variant = analysis::PostureVariant::FullBody;
+  std::vector<analysis::Stride> strides;  ///< source = file path
+  std::vector<TrialReport> trials;        ///< one per input file, input order
+  std::vector<SkippedInput> skipped;      ///< whole files left out
+};
+
+/// stage ("read", "train"), item done so far, total, current item.
+using Progress = std::function<void(const std::string& stage, int done, int total, const std::string& item)>;
+
+/// Reads and analyses files, returns the strides of one variant. `forced` (if set) imposes the
+/// variant (a model's); otherwise options.variant decides. Throws JobError if a forced or
+/// requested variant is unknown; files that cannot give strides are reported in `skipped`.
+TrialStrides collectStrides(const std::vector<std::string>& files, const TrialOptions& options,
+                            const Progress& progress = {},
+                            const analysis::PostureVariant* forced = nullptr);
+
+/// Posture entry names of a variant ("u", "hip.elevation", ...).
+std::vector<std::string> postureNames(analysis::PostureVariant variant);
+/// Variant tag stored in a model: "full-body-37" / "lower-body-16"; and back (false if unknown).
+std::string variantTag(analysis::PostureVariant variant);
+bool variantFromTag(const std::string& tag, analysis::PostureVariant& out);
+
+struct TrainingResult {
+  analysis::ActionModel model;
+  std::vector<TrialReport> trials;
+  /// Whole files and single strides left out (the model's provenance holds the same list).
+  std::vector<SkippedInput> skipped;
+  long long postures = 0;  ///< valid postures pooled
+};
+
+/// Reads, analyses and trains. Throws JobError: no usable stride, fewer than 2 strides, a variant
+/// the trials cannot fill, a training step that fails (message from the trainer).
+TrainingResult trainFromFiles(const std::vector<std::string>& files, const TrainingOptions& options,
+                              const Progress& progress = {});
+
+}  // namespace aspace::cli

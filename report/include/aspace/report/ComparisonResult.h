@@ -1,0 +1,66 @@
+#pragma once
+// aspace::report — writes what a comparison of two walkers found (summary.json, curves.csv and a
+// self-contained report.html with Chart.js embedded). ComparisonResult is the plain data the
+// writers take: the reference model's pictures (Mahalanobis profile, key-frames, p-action), each
+// performer's postures and own p-action in the aSpace, per limb x angle curves with bands, the
+// statistics of StrideComparison, and the same comparison under the three alignments.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "aspace/analysis/StrideComparison.h"
+
+namespace aspace::report {
+
+struct SkippedItem {
+  std::string file;
+  std::string reason;
+};
+
+struct Performer {
+  std::string label;
+  std::vector<std::string> files;
+  int stridesFound = 0;               ///< strides cut from the files
+  int stridesSynchronised = 0;        ///< strides that met every key-frame (used for bands and tests)
+  std::vector<SkippedItem> skipped;   ///< files and strides left out, with the reason
+  Eigen::MatrixXd postureProjections; ///< P x 2..3: first aSpace coordinates of the postures (Fig. 7)
+  Eigen::MatrixXd ownPAction;         ///< U x m: the performer's own p-action synchronised (Figs. 6, 8); may be empty
+  Eigen::MatrixXd ownPActionPosture;  ///< U x n: the same back-projected (Fig. 9 curves); may be empty
+  std::string ownPActionNote;         ///< why ownPAction is empty, or its key-frame count
+};
+
+/// One alignment method's figures (keyframe, linear, dtw).
+struct Alignment {
+  std::string method;
+  double residualVarianceA = 0.0, residualVarianceB = 0.0;  ///< CurveBand::residualVariance, aSpace units
+  double meanSignificantShare = 0.0;
+  std::vector<analysis::StrideComparison::Limb> ranking;
+};
+
+struct ComparisonResult {
+  std::string modelPath;
+  std::string variant;
+  int m = 0;
+  double explainedVariance = 0.0;
+  std::vector<double> keyFramePhasePercent;  ///< training % of gait cycle per key-frame
+  std::vector<double> keyFrameArcs;          ///< s_k
+  std::vector<double> keyFrameManifoldP;     ///< p_k on the mean manifold
+  std::vector<double> keyFrameMahalanobis;   ///< d at each key-frame
+  Eigen::VectorXd mahalanobisProfile;        ///< S values along the mean manifold, p = i / S (Fig. 5)
+  Eigen::MatrixXd meanManifold;              ///< S x m
+  Eigen::MatrixXd referencePAction;          ///< U x m, the model's p-action at s = i / U
+  Eigen::MatrixXd referenceKeyFrames;        ///< k x m
+
+  Performer a, b;
+  std::vector<std::string> dimensionNames;   ///< n posture entries
+  /// U values: % of gait cycle (0 = right foot strike) of each synchronised sample s_i = i / U,
+  /// mapped piecewise linearly through the key-frames' (s_k, training % of cycle).
+  Eigen::VectorXd phasePercent;
+  /// Key-frame synchronised per-stride statistics; dimensions in posture order, phase grid s = i / U.
+  std::vector<analysis::StrideComparison::Dimension> dimensions;
+  std::vector<analysis::StrideComparison::Limb> ranking;
+  std::vector<Alignment> alignments;  ///< keyframe, linear, dtw
+  double alpha = 0.05;
+};
+
+}  // namespace aspace::report
