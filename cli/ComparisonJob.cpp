@@ -29,7 +29,8 @@ const char* manifoldReason(StrideManifold::Status s) {
 const char* syncReason(Synchroniser::Status s) {
   switch (s) {
     case Synchroniser::Status::NoCorrespondence: return "no key-frame correspondence (no monotone match of the model's key-frames)";
-    case Synchroniser::Status::InvalidCurve: return "curve unusable for synchronisation";
+    case Synchroniser::Status::InvalidCurve:
+      return "no key-frame correspondence: its aSpace curve has no length (no movement) or is not finite";
     case Synchroniser::Status::DimensionMismatch: return "aSpace dimension differs from the model's";
     case Synchroniser::Status::InvalidReference: return "the model's key-frames are not a valid reference";
     default: return "not synchronised";

@@ -257,8 +257,8 @@ ul.skipped { margin: 4px 0; padding-left: 18px; font-size: 12.5px; }
 <h2>Which limbs differ</h2>
 <p class="note">Limbs ranked by RMS difference of the mean curves (degrees, over the key-frame synchronised cycle), with the
 share of the cycle where the difference is significant (Welch t per phase sample, Benjamini-Hochberg FDR &alpha; per limb angle).</p>
-<div class="grid2"><div class="panel"><canvas id="chart-ranking" height="260"></canvas></div>
-<div class="panel" style="overflow:auto"><table id="ranking-table"></table></div></div>
+<div class="panel"><canvas id="chart-ranking" height="300"></canvas></div>
+<div class="panel" style="overflow:auto; margin-top: 12px"><table id="ranking-table"></table></div>
 <h2>The action model</h2>
 <div class="grid2">
 <div class="panel"><h3>Mahalanobis distance along the mean manifold (paper Fig. 5)</h3><canvas id="chart-profile" height="240"></canvas>
@@ -321,13 +321,13 @@ performer's own p-action. Grey background: difference significant. 0 % = right f
   make('chart-ranking', {type: 'bar', data: {labels: S.ranking.map((l) => l.limb.replace('_', ' ')),
     datasets: [{label: 'RMS difference (°)', data: S.ranking.map((l) => l.rms_diff_deg), backgroundColor: '#8a5cd0'},
                {label: '% of cycle significant', data: S.ranking.map((l) => 100 * l.significant_share), backgroundColor: '#c9b6ea', xAxisID: 'x2'}]},
-    options: {indexAxis: 'y', scales: {x: {title: {display: true, text: 'RMS difference (°)'}, position: 'bottom'},
+    options: {indexAxis: 'y', scales: {y: {ticks: {autoSkip: false}}, x: {title: {display: true, text: 'RMS difference (°)'}, position: 'bottom'},
       x2: {position: 'top', min: 0, max: 100, grid: {display: false}, title: {display: true, text: '% of cycle significant'}}}}});
   const byLimb = {};
   S.limbs.forEach((e) => { (byLimb[e.limb] = byLimb[e.limb] || {})[e.angle] = e; });
   const maxRms = Math.max.apply(null, S.ranking.map((l) => l.rms_diff_deg).concat([1e-9]));
   let t = '<tr><th>limb</th><th>RMS °</th><th></th><th>signif.</th>' + ['elevation', 'latitude', 'longitude'].map((a) =>
-    '<th>' + a.slice(0, 4) + '. RMS / max °</th><th>ROM <span class="a">A</span> / <span class="b">B</span> °</th>').join('') + '</tr>';
+    '<th>' + a + ' RMS / max °</th><th>' + a + ' ROM <span class="a">' + esc(L[0]) + '</span> / <span class="b">' + esc(L[1]) + '</span> °</th>').join('') + '</tr>';
   S.ranking.forEach((l) => {
     t += '<tr><td>' + esc(l.limb.replace('_', ' ')) + '</td><td>' + fmt(l.rms_diff_deg, 2) + '</td><td style="width:90px"><span class="bar" style="width:' +
       Math.round(80 * l.rms_diff_deg / maxRms) + 'px"></span></td><td>' + fmt(100 * l.significant_share, 0) + '%</td>';

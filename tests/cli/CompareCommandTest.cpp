@@ -1,0 +1,123 @@
+// `aspace compare` end to end through the executable: outputs and their fields, errors, and the
+// report rendered in headless Chromium (every chart drawn, no script error, a screenshot).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "CliFixtures.h"
+#include "aspace/model/ModelFile.h"
+
+using namespace aspace;
+using namespace aspace::testing;
+
+namespace {
+
+const std::string& modelPath() {
+  static const std::string path = [] {
+    const std::string p = (std::filesystem::temp_directory_path() / "aspace_cmu_7_35.aspm").string();
+    model::ModelFile::save(cmuTraining().model, p);
+    return p;
+  }();
+  return path;
+}
+
+const std::string& reportDir() {
+  static const std::string dir = [] {
+    const std::string d = (std::filesystem::temp_directory_path() / "aspace_compare_7_35").string();
+    std::filesystem::remove_all(d);
+    const RunResult r = runAspace("compare --model " + modelPath() + " --a " + join(subject7()) + " --b " +
+                                      join(subject35()) + " --label-a 'CMU 07' --label-b 'CMU 35' --out " + d,
+                                  "compare");
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("report: " + d + "/report.html"), std::string::npos) << r.out;
+    return d;
+  }();
+  return dir;
+}
+
+std::string chromium() {
+  for (const char* p : {"/usr/bin/chromium", "/usr/bin/chromium-browser", "/usr/bin/google-chrome"})
+    if (std::filesystem::exists(p)) return p;
+  return "";
+}
+
+std::string attribute(const std::string& dom, const std::string& name) {
+  std::smatch m;
+  if (std::regex_search(dom, m, std::regex(name + "=\"([^\"]*)\""))) return m[1];
+  return "";
+}
+
+}  // namespace
+
+TEST(CompareCommand, WritesSummaryCurvesAndReport) {
+  const std::string dir = reportDir();
+  const auto j = nlohmann::json::parse(slurp(dir + "/summary.json"));
+  ASSERT_EQ(j["limbs"].size(), 36u);  // 12 limbs x elevation, latitude, longitude
+  for (const auto& e : j["limbs"])
+    for (const char* f : {"limb", "angle", "rms_diff_deg", "max_diff_deg", "rom_a_deg", "rom_b_deg"})
+      EXPECT_TRUE(e.contains(f)) << f;
+  EXPECT_EQ(j["ranking"].size(), 12u);
+  for (const char* m : {"keyframe", "linear", "dtw"}) {
+    ASSERT_TRUE(j["alignment"].contains(m)) << m;
+    EXPECT_GT(j["alignment"][m]["residual_phase_variance"].get<double>(), 0.0) << m;
+  }
+  EXPECT_EQ(j["performers"]["a"]["label"], "CMU 07");
+  EXPECT_EQ(j["performers"]["a"]["files"].size(), 11u);
+  // Same figures as the job computes in-process.
+  EXPECT_EQ(j["ranking"][0]["limb"], j["alignment"]["keyframe"]["ranking"][0]["limb"]);
+
+  const std::string csv = slurp(dir + "/curves.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "performer,limb,angle,phase_pct,mean,sd,strides");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 37 * 100);
+  EXPECT_NE(csv.find("\nCMU 07,right_arm,elevation,"), std::string::npos);
+
+  const std::string html = slurp(dir + "/report.html");
+  EXPECT_NE(html.find("Chart.js v4.6.3"), std::string::npos);   // embedded, not linked
+  EXPECT_EQ(html.find("<script src"), std::string::npos);
+  EXPECT_EQ(html.find("http://"), std::string::npos);
+  EXPECT_LT(html.size(), 2'000'000u);
+}
+
+TEST(CompareCommand, ClearErrors) {
+  RunResult r = runAspace("compare --model " + std::string(ASPACE_DATA_DIR) + "/amc/cmu/07.asf --a " + cmu("07_01.amc") +
+                              " --b " + cmu("35_01.amc") + " --out /tmp/aspace_err_out", "cmp_err_model");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("07.asf"), std::string::npos) << r.err;
+  // A performer with one stride cannot give a band or a test.
+  r = runAspace("compare --model " + modelPath() + " --a " + cmu("02_02.amc") + " --b " + cmu("35_01.amc") + " " +
+                    cmu("35_02.amc") + " --out /tmp/aspace_err_out", "cmp_err_one");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("performer A: 1 of 1 strides synchronise to the model, expected at least 2"), std::string::npos) << r.err;
+}
+
+TEST(CompareCommand, ReportRendersInHeadlessChromium) {
+  const std::string browser = chromium();
+  if (browser.empty()) GTEST_SKIP() << "chromium not installed (scripts/install-deps installs Debian's chromium)";
+  const std::string dir = reportDir();
+  const std::string profile = (std::filesystem::temp_directory_path() / "aspace_chromium_profile").string();
+  std::filesystem::remove_all(profile);
+  const std::string flags = " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
+                            " --disable-background-networking --disable-component-update --disable-sync"
+                            " --user-data-dir=" + profile + " --virtual-time-budget=10000 ";
+  const std::string url = "file://" + dir + "/report.html";
+  const std::string dom = dir + "/dom.html";
+  ASSERT_EQ(std::system((browser + flags + "--dump-dom " + url + " >" + dom + " 2>" + dir + "/chromium.log").c_str()), 0)
+      << slurp(dir + "/chromium.log");
+  const std::string page = slurp(dom);
+  const std::string charts = attribute(page, "data-charts");
+  std::cout << "charts " << charts << ", drawn " << attribute(page, "data-charts-drawn") << ", errors "
+            << attribute(page, "data-errors") << "\n";
+  EXPECT_EQ(attribute(page, "data-errors"), "0");
+  EXPECT_EQ(charts, "42");  // ranking, profile, postures, 2 p-actions, 37 limb angles (u included)
+  EXPECT_EQ(attribute(page, "data-charts-drawn"), charts);
+  EXPECT_EQ(attribute(page, "data-rendered"), "ok");
+
+  const std::string png = (std::filesystem::path(::testing::TempDir()) / "aspace_report.png").string();
+  std::filesystem::remove(png);
+  ASSERT_EQ(std::system((browser + flags + "--hide-scrollbars --window-size=1400,2400 --screenshot=" + png + " " + url +
+                         " >>" + dir + "/chromium.log 2>&1").c_str()), 0);
+  ASSERT_TRUE(std::filesystem::exists(png));
+  EXPECT_GT(std::filesystem::file_size(png), 50'000u);
+  std::cout << "screenshot: " << png << "\n";
+}

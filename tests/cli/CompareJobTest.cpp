@@ -1,0 +1,143 @@
+// `aspace compare` on real recordings: a walker against himself (strides split in two halves)
+// differs far less than two walkers; swapping A and B mirrors every difference; strides that
+// cannot be synchronised are reported with the reason; the outputs' fields and shapes.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "CliFixtures.h"
+#include "ComparisonJob.h"
+
+using namespace aspace;
+using namespace aspace::testing;
+
+namespace {
+
+const cli::TrialStrides& strides7() {
+  static const cli::TrialStrides s = cli::collectStrides(subject7(), {});
+  return s;
+}
+const cli::TrialStrides& strides35() {
+  static const cli::TrialStrides s = cli::collectStrides(subject35(), {});
+  return s;
+}
+
+cli::PerformerStrides performer(const std::string& label, const std::vector<analysis::Stride>& strides) {
+  cli::PerformerStrides p;
+  p.label = label;
+  p.strides = strides;
+  return p;
+}
+
+double meanLimbRms(const report::ComparisonResult& r) {
+  double sum = 0.0;
+  int n = 0;
+  for (const auto& l : r.ranking)
+    if (l.name != "u") { sum += l.rmsDifference; ++n; }
+  return sum / n;
+}
+
+double meanShare(const report::ComparisonResult& r) {
+  double sum = 0.0;
+  for (const auto& d : r.dimensions) sum += d.significantShare;
+  return sum / r.dimensions.size();
+}
+
+const report::ComparisonResult& sevenVersus35() {
+  static const report::ComparisonResult r = cli::compareStrides(
+      cmuTraining().model, performer("07", strides7().strides), performer("35", strides35().strides));
+  return r;
+}
+
+}  // namespace
+
+TEST(CompareJob, WalkerAgainstHimselfDiffersFarLessThanTwoWalkers) {
+  // Subject 35 split in two halves by alternate strides (each half spans all his trials).
+  std::vector<analysis::Stride> odd, even;
+  for (size_t i = 0; i < strides35().strides.size(); ++i) (i % 2 ? odd : even).push_back(strides35().strides[i]);
+  const report::ComparisonResult self = cli::compareStrides(cmuTraining().model, performer("35 even", even), performer("35 odd", odd));
+  const report::ComparisonResult& other = sevenVersus35();
+  std::cout << "mean limb RMS difference (deg): 35 vs 35 " << meanLimbRms(self) << ", 07 vs 35 " << meanLimbRms(other)
+            << "; mean share significant " << meanShare(self) << " vs " << meanShare(other) << "\n";
+  EXPECT_LT(meanLimbRms(self), 0.33 * meanLimbRms(other));
+  EXPECT_LT(meanShare(self), 0.25 * meanShare(other));
+  // Every limb: the self-comparison stays below the between-walker difference of that limb.
+  for (const auto& l : self.ranking) {
+    const auto it = std::find_if(other.ranking.begin(), other.ranking.end(), [&](const auto& o) { return o.name == l.name; });
+    ASSERT_NE(it, other.ranking.end());
+    if (l.name != "u") {
+      EXPECT_LT(l.rmsDifference, it->rmsDifference) << l.name;
+    }
+  }
+}
+
+TEST(CompareJob, SwappingPerformersMirrorsTheDifferences) {
+  const report::ComparisonResult& ab = sevenVersus35();
+  const report::ComparisonResult ba = cli::compareStrides(
+      cmuTraining().model, performer("35", strides35().strides), performer("07", strides7().strides));
+  ASSERT_EQ(ab.dimensions.size(), ba.dimensions.size());
+  for (size_t i = 0; i < ab.dimensions.size(); ++i) {
+    const auto &x = ab.dimensions[i], &y = ba.dimensions[i];
+    EXPECT_LT((x.difference + y.difference).cwiseAbs().maxCoeff(), 1e-9) << x.name;
+    EXPECT_NEAR(x.rmsDifference, y.rmsDifference, 1e-9) << x.name;
+    EXPECT_NEAR(x.rangeA, y.rangeB, 1e-12) << x.name;
+    EXPECT_NEAR(x.significantShare, y.significantShare, 1e-12) << x.name;
+  }
+  for (size_t i = 0; i < ab.ranking.size(); ++i) EXPECT_EQ(ab.ranking[i].name, ba.ranking[i].name);
+  for (size_t k = 0; k < ab.alignments.size(); ++k) {
+    EXPECT_NEAR(ab.alignments[k].residualVarianceA, ba.alignments[k].residualVarianceB, 1e-12);
+    EXPECT_NEAR(ab.alignments[k].residualVarianceB, ba.alignments[k].residualVarianceA, 1e-12);
+  }
+}
+
+TEST(CompareJob, UnsynchronisableStridesAreReportedNotDropped) {
+  std::vector<analysis::Stride> a = strides7().strides;
+  const size_t real = a.size();
+  // A walker frozen in one posture: its curve has no length, no key-frame can be matched.
+  analysis::Stride frozen = a[0];
+  for (int f = 1; f < frozen.frameCount(); ++f) frozen.postures.row(f) = frozen.postures.row(0);
+  frozen.source = "frozen.amc";
+  // A stride whose closing foot strike was lost (occluded): its cycle has no end.
+  analysis::Stride open = a[1];
+  open.valid(open.frameCount() - 1) = false;
+  open.source = "occluded.amc";
+  a.push_back(frozen);
+  a.push_back(open);
+  const report::ComparisonResult r = cli::compareStrides(cmuTraining().model, performer("07", a), performer("35", strides35().strides));
+  EXPECT_EQ(r.a.stridesFound, static_cast<int>(real) + 2);
+  EXPECT_EQ(r.a.stridesSynchronised, static_cast<int>(real));
+  ASSERT_EQ(r.a.skipped.size(), 2u);
+  EXPECT_EQ(r.a.skipped[0].file, "frozen.amc stride " + std::to_string(real));
+  EXPECT_NE(r.a.skipped[0].reason.find("no key-frame correspondence"), std::string::npos) << r.a.skipped[0].reason;
+  EXPECT_EQ(r.a.skipped[1].file, "occluded.amc stride " + std::to_string(real + 1));
+  EXPECT_EQ(r.a.skipped[1].reason, "a foot-strike frame (first or last) is invalid");
+  // A performer with nothing synchronisable is an error naming him and the reason.
+  try {
+    cli::compareStrides(cmuTraining().model, performer("statue", {frozen, frozen}), performer("35", strides35().strides));
+    FAIL() << "expected JobError";
+  } catch (const cli::JobError& e) {
+    EXPECT_NE(std::string(e.what()).find("performer statue: 0 of 2 strides synchronise to the model, expected at least 2"),
+              std::string::npos) << e.what();
+  }
+}
+
+TEST(CompareJob, CmuSevenVersusThirtyFiveFigures) {
+  const report::ComparisonResult& r = sevenVersus35();
+  EXPECT_EQ(r.a.stridesSynchronised, static_cast<int>(strides7().strides.size()));
+  EXPECT_EQ(r.b.stridesSynchronised, static_cast<int>(strides35().strides.size()));
+  ASSERT_EQ(r.alignments.size(), 3u);
+  std::cout << "07 vs 35 ranking:";
+  for (const auto& l : r.ranking) std::cout << " " << l.name << " " << l.rmsDifference;
+  std::cout << "\nresidual phase variance:";
+  for (const auto& a : r.alignments) std::cout << " " << a.method << " " << a.residualVarianceA << "/" << a.residualVarianceB;
+  std::cout << "\n";
+  // Ranking by descending RMS; the arms and forearms (upper body) differ most, as in the paper.
+  for (size_t i = 1; i < r.ranking.size(); ++i) EXPECT_GE(r.ranking[i - 1].rmsDifference, r.ranking[i].rmsDifference);
+  EXPECT_NE(r.ranking[0].name.find("arm"), std::string::npos) << r.ranking[0].name;
+  // Each performer's own p-action (Eqs. 16-17) is built and synchronised: 100 x m, finite.
+  for (const auto* p : {&r.a, &r.b}) {
+    EXPECT_EQ(p->ownPAction.rows(), 100) << p->label << ": " << p->ownPActionNote;
+    EXPECT_EQ(p->ownPActionPosture.cols(), 37) << p->label;
+    EXPECT_TRUE(p->ownPActionPosture.allFinite()) << p->label;
+  }
+}

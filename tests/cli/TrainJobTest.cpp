@@ -1,0 +1,169 @@
+// `aspace train` on real recordings: the training job on CMU subjects 7 and 35 (golden figures,
+// the aSpace's algebra on real postures, arc-length uniformity of the p-action), the command's
+// JSON, `aspace model show`, lossless save/load, and the errors for unusable inputs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "CliFixtures.h"
+#include "aspace/analysis/PAction.h"
+#include "aspace/model/ModelFile.h"
+
+using namespace aspace;
+using namespace aspace::testing;
+
+// Golden figures of the real data (docs/comparison.md). Key-frame % of cycle: circular means over
+// the 43 training strides of their synchronised positions.
+#define GOLDEN_STRIDES 43
+#define GOLDEN_POSTURES 1528
+#define GOLDEN_M 7
+#define GOLDEN_EXPLAINED 0.951259243259386
+#define GOLDEN_PCT {1.4655887144692512, 14.884985751675897, 28.533508185140672, 45.570125621584786, 66.13519397942729, 82.55184517813399}
+#define GOLDEN_ARC {0.0, 0.1581944076896421, 0.33289040258719327, 0.48410474025299793, 0.6637463777880197, 0.8573265502195593}
+#define GOLDEN35_STRIDES 30
+#define GOLDEN35_M 4
+
+TEST(TrainJob, CmuSubjects7And35GoldenFigures) {
+  const cli::TrainingResult& r = cmuTraining();
+  const analysis::ActionModel& m = r.model;
+  ASSERT_EQ(r.trials.size(), 25u);
+  for (const auto& t : r.trials) {
+    EXPECT_TRUE(t.usable) << t.file << ": " << t.error;
+    EXPECT_EQ(t.markerSet, "cmu-asf") << t.file;
+    EXPECT_EQ(t.variant, "full") << t.file;
+    EXPECT_EQ(t.strideSource, "detected") << t.file;  // AMC files carry no foot-strike events
+  }
+  EXPECT_TRUE(r.skipped.empty());
+  EXPECT_EQ(m.variant, "full-body-37");
+  EXPECT_EQ(m.dimension(), 37);
+  EXPECT_EQ(m.stridesUsed, GOLDEN_STRIDES);
+  EXPECT_EQ(m.postureCount, GOLDEN_POSTURES);
+  EXPECT_EQ(m.m, GOLDEN_M);
+  EXPECT_NEAR(m.aspace().explainedVariance(), GOLDEN_EXPLAINED, 1e-9);
+  const std::vector<double> pct = GOLDEN_PCT, arc = GOLDEN_ARC;
+  ASSERT_EQ(m.keyFrameCount(), static_cast<int>(pct.size()));
+  for (int k = 0; k < m.keyFrameCount(); ++k) {
+    EXPECT_NEAR(m.keyFrames[k].gaitCyclePercent, pct[k], 1e-6) << k;
+    EXPECT_NEAR(m.keyFrames[k].arc, arc[k], 1e-8) << k;
+  }
+}
+
+TEST(TrainJob, ASpaceAlgebraOnRealPostures) {
+  const analysis::ActionModel& m = cmuTraining().model;
+  const Eigen::MatrixXd& E = m.eigenvectors;
+  EXPECT_LT((E.transpose() * E - Eigen::MatrixXd::Identity(37, 37)).cwiseAbs().maxCoeff(), 1e-10);
+  for (int k = 1; k < 37; ++k) EXPECT_GE(m.eigenvalues(k - 1), m.eigenvalues(k)) << k;
+  // Reconstruction error with m components equals the discarded variance: the mean squared
+  // residual of the pooled training postures (divided by N − 1, as the covariance) = Σ_{k>m} λ_k.
+  const cli::TrialStrides pooled = cli::collectStrides(subjects7and35(), cli::TrialOptions{});
+  const analysis::ASpace a = m.aspace();
+  double residual = 0.0;
+  long long count = 0;
+  for (const auto& s : pooled.strides)
+    for (int f = 0; f < s.frameCount(); ++f) {
+      if (!s.isValid(f)) continue;
+      const Eigen::VectorXd x = s.postures.row(f).transpose();
+      residual += (x - a.backProject(a.project(x))).squaredNorm();
+      ++count;
+    }
+  ASSERT_EQ(count, m.postureCount);
+  const double discarded = m.eigenvalues.tail(37 - m.m).sum();
+  EXPECT_NEAR(residual / (count - 1), discarded, 1e-9 * m.eigenvalues.sum());
+  EXPECT_GT(discarded, 0.0);
+}
+
+TEST(TrainJob, PActionArcLengthParameterisationIsUniform) {
+  // Equal steps of the arc parameter are equal distances in the aSpace: 400 chords of the real
+  // model's p-action each within 1 % of their mean (chords of 1/400 of the loop match the arc to
+  // far better than 1 %).
+  const analysis::PAction f = cmuTraining().model.pAction();
+  ASSERT_EQ(f.info(), analysis::PAction::Status::Ok);
+  const int N = 400;
+  const int m = cmuTraining().model.m;
+  Eigen::VectorXd prev(m), cur(m), first(m);
+  f.evaluateAtArc(0.0, first);
+  prev = first;
+  std::vector<double> chord;
+  for (int i = 1; i <= N; ++i) {
+    if (i < N) f.evaluateAtArc(double(i) / N, cur);
+    else cur = first;
+    chord.push_back((cur - prev).norm());
+    prev = cur;
+  }
+  double mean = 0.0;
+  for (double c : chord) mean += c / N;
+  double worst = 0.0;
+  for (double c : chord) worst = std::max(worst, std::abs(c / mean - 1.0));
+  std::cout << "p-action chord uniformity: worst relative deviation " << worst << "\n";
+  EXPECT_LT(worst, 0.01);
+}
+
+TEST(TrainCommand, JsonSummaryModelShowAndLosslessFile) {
+  const std::string model = (std::filesystem::temp_directory_path() / "aspace_train_35.aspm").string();
+  const RunResult train = runAspace("train " + join(subject35()) + " --out " + model + " --json", "train35");
+  ASSERT_EQ(train.status, 0) << train.err;
+  const auto j = nlohmann::json::parse(train.out);
+  for (const char* field : {"strides_used", "postures", "m", "explained_variance", "keyframes", "skipped", "trials"})
+    EXPECT_TRUE(j.contains(field)) << field;
+  EXPECT_EQ(j["strides_used"], GOLDEN35_STRIDES);
+  EXPECT_EQ(j["m"], GOLDEN35_M);
+  EXPECT_EQ(j["trials"].size(), 14u);
+  EXPECT_TRUE(j["skipped"].empty());
+  ASSERT_GE(j["keyframes"].size(), 3u);
+  for (const auto& k : j["keyframes"]) {
+    EXPECT_GE(k["phase_pct"].get<double>(), 0.0);
+    EXPECT_LT(k["phase_pct"].get<double>(), 100.0);
+    EXPECT_GE(k["arc"].get<double>(), 0.0);
+    EXPECT_LT(k["arc"].get<double>(), 1.0);
+  }
+  EXPECT_EQ(j["keyframes"][0]["arc"], 0.0);
+
+  const RunResult show = runAspace("model show " + model + " --json", "show35");
+  ASSERT_EQ(show.status, 0) << show.err;
+  auto s = nlohmann::json::parse(show.out);
+  for (const char* field : {"strides_used", "postures", "m", "explained_variance", "keyframes", "skipped", "eigenvalues", "files"})
+    EXPECT_EQ(s[field], j[field]) << field;
+  const RunResult text = runAspace("model show " + model, "show35txt");
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("key-frames (" + std::to_string(j["keyframes"].size()) + ")"), std::string::npos) << text.out;
+
+  // Lossless: the file's bytes are what encoding the loaded model gives back.
+  const analysis::ActionModel loaded = model::ModelFile::load(model);
+  const std::string bytes = slurp(model);
+  EXPECT_EQ(model::ModelFile::encode(loaded), bytes);
+  EXPECT_EQ(loaded.files.size(), 14u);
+}
+
+TEST(TrainCommand, ClearErrorsForUnusableInputs) {
+  const std::string out = (std::filesystem::temp_directory_path() / "aspace_train_err.aspm").string();
+  const std::string data = ASPACE_DATA_DIR;
+  // No usable stride: an empty C3D file (no frames) is named with its problem.
+  RunResult r = runAspace("train " + data + "/c3d/btk/Empty.c3d --out " + out, "err_empty");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("no usable stride in 1 file(s)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("Empty.c3d"), std::string::npos) << r.err;
+  // Fewer than 2 strides: CMU 02_02 holds one right-foot cycle.
+  r = runAspace("train " + cmu("02_02.amc") + " --out " + out, "err_one");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("1 usable stride, expected at least 2"), std::string::npos) << r.err;
+  // A variant the trials cannot fill: full body from a lower-limb marker set.
+  const std::string lower = data + "/c3d/c3d.org/sample00_Vicon/pyCGM2_lower_limb_CGM24_Walking01.c3d";
+  r = runAspace("train " + lower + " --variant full --out " + out, "err_variant");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("variant full not fillable"), std::string::npos) << r.err;
+  // A missing file among good ones is skipped and reported, not fatal.
+  r = runAspace("train " + cmu("35_01.amc") + " " + cmu("35_02.amc") + " " + data + "/nope.c3d --out " + out + " --json",
+                "err_missing");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["skipped"].size(), 1u);
+  EXPECT_EQ(j["skipped"][0]["file"], data + "/nope.c3d");
+  EXPECT_NE(j["skipped"][0]["reason"].get<std::string>().find("unreadable"), std::string::npos);
+  // Bad option values are refused by the parser.
+  r = runAspace("train " + cmu("35_01.amc") + " --variant upper --out " + out, "err_opt");
+  EXPECT_NE(r.status, 0);
+  r = runAspace("model show " + data + "/amc/cmu/35.asf", "err_show");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("35.asf"), std::string::npos) << r.err;
+}
