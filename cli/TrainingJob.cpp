@@ -55,8 +55,9 @@ Analysed analyseFile(const std::string& file, const analysis::MarkerSet* set) {
   }
   out.report.markerSet = a.marker_set.set->name();
   if (!a.variant) {
-    out.report.error = "marker set " + out.report.markerSet + " resolves " + std::to_string(a.marker_set.resolved) +
-                       " joints, expected the 7 lower-body joints at least (pelvis, hips, knees, ankles)";
+    out.report.error = "no posture: marker set " + out.report.markerSet + " resolves " +
+                       std::to_string(a.marker_set.resolved) +
+                       " joints but never all 7 lower-body joints (pelvis, hips, knees, ankles) in one frame";
     return out;
   }
   out.report.variant = std::string(analysis::BodyModel::variantName(*a.variant));

@@ -141,3 +141,33 @@ TEST(CompareJob, CmuSevenVersusThirtyFiveFigures) {
     EXPECT_TRUE(p->ownPActionPosture.allFinite()) << p->label;
   }
 }
+
+TEST(CompareJob, LabWalkersOfDifferentMarkerSetsInALowerBodyModel) {
+  // Lab C3D/TRC walkers: plug-in-gait, helen-hayes, opensim and CMU skeletons pooled. Some fill
+  // only the lower body, so the default variant is lower-body-16; unusable files are reported.
+  const std::string c3d = std::string(ASPACE_DATA_DIR) + "/c3d/";
+  const std::vector<std::string> files = {
+      c3d + "c3d.org/sample00_MotionAnalysisCorporation/Walk1.c3d", c3d + "c3d.org/sample11/evart.c3d",
+      c3d + "c3d.org/sample06/MACsample.c3d", c3d + "c3d.org/sample06/newwalk.c3d", c3d + "c3d.org/sample03/gait-pig.c3d",
+      c3d + "btk/Gait.c3d", c3d + "btk/PiG_Motion-FlatFoot-Full.c3d", c3d + "btk/FunctionalWalk.c3d",
+      c3d + "c3d.org/sample23/Vicon_analysis.c3d", c3d + "opensim/walking2.c3d",
+      std::string(ASPACE_DATA_DIR) + "/trc/opensim/subject01_walk1.trc", cmu("02_01.amc")};
+  const cli::TrainingResult t = cli::trainFromFiles(files, {});
+  EXPECT_EQ(t.model.variant, "lower-body-16");
+  EXPECT_EQ(t.model.stridesUsed, 16);
+  EXPECT_EQ(t.model.m, 7);
+  EXPECT_EQ(t.model.keyFrameCount(), 5);
+  ASSERT_EQ(t.trials.size(), files.size());
+  EXPECT_FALSE(t.trials[2].usable);  // MACsample: never a full lower body in one frame
+  EXPECT_NE(t.trials[2].error.find("never all 7 lower-body joints"), std::string::npos) << t.trials[2].error;
+  EXPECT_EQ(t.trials[6].markerSet, "plug-in-gait");
+  EXPECT_EQ(t.trials[6].strideSource, "events");
+
+  const report::ComparisonResult r = cli::compareWalkers(t.model, {files[8]}, {files[6]}, {"sample23", "btk"}, "");
+  EXPECT_EQ(r.dimensions.size(), 16u);
+  EXPECT_EQ(r.ranking.size(), 6u);  // u + 5 lower limbs
+  // Strides whose foot-strike frame has no posture are left out with that reason, not dropped silently.
+  EXPECT_EQ(r.a.stridesFound, 4);
+  EXPECT_EQ(r.a.stridesSynchronised + static_cast<int>(r.a.skipped.size()), 4);
+  for (const auto& s : r.a.skipped) EXPECT_EQ(s.reason, "a foot-strike frame (first or last) is invalid");
+}
