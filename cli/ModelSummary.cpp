@@ -29,6 +29,7 @@ nlohmann::json modelSummaryJson(const analysis::ActionModel& model) {
                         {"min_separation", model.keyFrameRule.minSeparation},
                         {"min_key_frames", model.keyFrameRule.minKeyFrames}};
   j["files"] = model.files;
+  j["marker_sets"] = model.markerSets;
   json skipped = json::array();
   for (const auto& s : model.skipped) {
     json e = {{"file", s.source}, {"reason", s.reason}};
@@ -42,7 +43,9 @@ nlohmann::json modelSummaryJson(const analysis::ActionModel& model) {
 void printModelSummary(const analysis::ActionModel& model, std::ostream& out) {
   const analysis::ASpace a = model.aspace();
   char line[256];
-  out << "variant " << model.variant << " (n = " << model.dimension() << ")\n";
+  out << "variant " << model.variant << " (n = " << model.dimension() << "), marker sets";
+  for (const auto& s : model.markerSets) out << " " << s;
+  out << "\n";
   std::snprintf(line, sizeof line, "aSpace: m = %d of %d, explained variance %.4f (threshold %.2f), %lld postures\n",
                 model.m, model.dimension(), a.explainedVariance(), model.varianceThreshold, model.postureCount);
   out << line;

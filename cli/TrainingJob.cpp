@@ -207,6 +207,10 @@ TrainingResult trainFromFiles(const std::vector<std::string>& files, const Train
   for (const auto& s : collected.skipped) result.model.skipped.push_back({-1, s.file, s.reason});
   for (const auto& s : trainer.model().skipped) result.skipped.push_back({s.source, s.reason});
   result.postures = result.model.postureCount;
+  for (const auto& t : result.trials)
+    if (t.usable && std::find(result.model.markerSets.begin(), result.model.markerSets.end(), t.markerSet) ==
+                        result.model.markerSets.end())
+      result.model.markerSets.push_back(t.markerSet);
   return result;
 }
 

@@ -83,6 +83,7 @@ std::string ModelFile::encode(const analysis::ActionModel& model) {
     out->set_source(s.source);
     out->set_reason(s.reason);
   }
+  for (const auto& s : model.markerSets) file.add_marker_sets(s);
   std::string payload;
   if (!file.SerializeToString(&payload)) throw ModelFileError("(model)", "protobuf serialisation failed");
   std::string bytes(kMagic, 8);
@@ -161,6 +162,7 @@ analysis::ActionModel ModelFile::decode(const std::string& bytes, const std::str
   model.files.assign(file.files().begin(), file.files().end());
   model.stridesUsed = static_cast<int>(file.strides_used());
   for (const auto& s : file.skipped()) model.skipped.push_back({static_cast<int>(s.index()), s.source(), s.reason()});
+  model.markerSets.assign(file.marker_sets().begin(), file.marker_sets().end());
   return model;
 }
 

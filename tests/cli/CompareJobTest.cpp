@@ -154,6 +154,7 @@ TEST(CompareJob, LabWalkersOfDifferentMarkerSetsInALowerBodyModel) {
       std::string(ASPACE_DATA_DIR) + "/trc/opensim/subject01_walk1.trc", cmu("02_01.amc")};
   const cli::TrainingResult t = cli::trainFromFiles(files, {});
   EXPECT_EQ(t.model.variant, "lower-body-16");
+  EXPECT_EQ(t.model.markerSets.size(), 6u);
   EXPECT_EQ(t.model.stridesUsed, 16);
   EXPECT_EQ(t.model.m, 7);
   EXPECT_EQ(t.model.keyFrameCount(), 5);

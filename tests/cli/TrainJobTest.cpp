@@ -36,6 +36,7 @@ TEST(TrainJob, CmuSubjects7And35GoldenFigures) {
   }
   EXPECT_TRUE(r.skipped.empty());
   EXPECT_EQ(m.variant, "full-body-37");
+  EXPECT_EQ(m.markerSets, std::vector<std::string>{"cmu-asf"});
   EXPECT_EQ(m.dimension(), 37);
   EXPECT_EQ(m.stridesUsed, GOLDEN_STRIDES);
   EXPECT_EQ(m.postureCount, GOLDEN_POSTURES);
@@ -133,6 +134,8 @@ TEST(TrainCommand, JsonSummaryModelShowAndLosslessFile) {
   const std::string bytes = slurp(model);
   EXPECT_EQ(model::ModelFile::encode(loaded), bytes);
   EXPECT_EQ(loaded.files.size(), 14u);
+  EXPECT_EQ(loaded.markerSets, std::vector<std::string>{"cmu-asf"});
+  EXPECT_EQ(s["marker_sets"], nlohmann::json::array({"cmu-asf"}));
 }
 
 TEST(TrainCommand, ClearErrorsForUnusableInputs) {

@@ -47,6 +47,7 @@ struct ActionModel {
 
   // provenance
   std::vector<std::string> files;       ///< distinct sources of the strides used, in input order
+  std::vector<std::string> markerSets;  ///< marker-set presets the training files were read with (distinct)
   int stridesUsed = 0;
   std::vector<SkippedStride> skipped;
 
