@@ -3,11 +3,14 @@
 // JSON, `aspace model show`, lossless save/load, and the errors for unusable inputs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "CliFixtures.h"
+#include "aspace/analysis/ActionModelTrainer.h"
 #include "aspace/analysis/PAction.h"
+#include "aspace/analysis/StrideManifold.h"
 #include "aspace/model/ModelFile.h"
 
 using namespace aspace;
@@ -169,4 +172,59 @@ TEST(TrainCommand, ClearErrorsForUnusableInputs) {
   r = runAspace("model show " + data + "/amc/cmu/35.asf", "err_show");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("35.asf"), std::string::npos) << r.err;
+}
+
+namespace {
+double cyclicGap(double a, double b) {
+  double g = std::abs(a - b);
+  g -= std::floor(g);
+  return std::min(g, 1.0 - g);
+}
+}  // namespace
+
+TEST(TrainJob, KeyFramesInvariantToFileOrderAndPlaybackSpeed) {
+  const analysis::ActionModel& ref = cmuTraining().model;
+  // Files given in reverse order: the same model (sums in another order: 1e-9).
+  auto files = subjects7and35();
+  std::reverse(files.begin(), files.end());
+  const analysis::ActionModel reversed = cli::trainFromFiles(files, {}).model;
+  ASSERT_EQ(reversed.keyFrameCount(), ref.keyFrameCount());
+  for (int k = 0; k < ref.keyFrameCount(); ++k) {
+    EXPECT_NEAR(reversed.keyFrames[k].arc, ref.keyFrames[k].arc, 1e-9) << k;
+    EXPECT_NEAR(reversed.keyFrames[k].gaitCyclePercent, ref.keyFrames[k].gaitCyclePercent, 1e-7) << k;
+  }
+  // Every training stride replayed 20 % slower and faster (resampled by its own manifold).
+  const cli::TrialStrides pooled = cli::collectStrides(subjects7and35(), {});
+  for (double speed : {0.8, 1.2}) {
+    std::vector<analysis::Stride> changed;
+    for (const auto& s : pooled.strides) {
+      analysis::StrideManifold g;
+      ASSERT_EQ(g.compute(s.postures, s.valid).info(), analysis::StrideManifold::Status::Ok);
+      const int F = static_cast<int>(std::lround((s.frameCount() - 1) / speed)) + 1;
+      analysis::Stride out;
+      out.source = s.source;
+      out.postures.resize(F, s.postures.cols());
+      for (int f = 0; f < F; ++f) out.postures.row(f) = g.spline()(f / double(F - 1)).transpose();
+      changed.push_back(std::move(out));
+    }
+    analysis::ActionModelTrainer::Options o;
+    o.dimensionNames = ref.dimensionNames;
+    analysis::ActionModelTrainer trainer(o);
+    ASSERT_EQ(trainer.compute(changed).info(), analysis::ActionModelTrainer::Status::Ok) << trainer.message();
+    const analysis::ActionModel& m = trainer.model();
+    ASSERT_EQ(m.keyFrameCount(), ref.keyFrameCount()) << speed;
+    double worstP = 0.0, worstArc = 0.0, worstPct = 0.0;
+    for (int k = 0; k < m.keyFrameCount(); ++k) {
+      worstP = std::max(worstP, cyclicGap(m.keyFrames[k].p, ref.keyFrames[k].p));
+      worstArc = std::max(worstArc, std::abs(m.keyFrames[k].arc - ref.keyFrames[k].arc));
+      worstPct = std::max(worstPct, 100 * cyclicGap(m.keyFrames[k].gaitCyclePercent / 100, ref.keyFrames[k].gaitCyclePercent / 100));
+    }
+    std::cout << "speed " << speed << ": worst key-frame shift p " << worstP << ", arc " << worstArc << ", % of cycle "
+              << worstPct << "\n";
+    // Tolerances: 0.01 of the cycle in p (a third of a 30 Hz frame), 0.02 in arc, 1.5 % of the cycle in
+    // the key-frames' mean gait-cycle position (replayed at 1.2x a stride keeps ~28 frames).
+    EXPECT_LT(worstP, 0.01) << speed;
+    EXPECT_LT(worstArc, 0.02) << speed;
+    EXPECT_LT(worstPct, 1.5) << speed;
+  }
 }
