@@ -274,7 +274,7 @@ left after aligning (aSpace units, summed over coordinates, mean over the cycle)
 <div class="panel"><table id="alignment-table"></table></div>
 <h2>Limb angles over the gait cycle (paper Fig. 9)</h2>
 <p class="note">Mean &plusmn; SD over strides, each stride warped by its own key-frame warp; dashed: the curve back-projected from the
-performer's own p-action. Grey background: difference significant. 0 % = right foot strike.</p>
+performer's own p-action. Grey background: difference significant. Purple dotted: the model's key-frames. 0 % = right foot strike.</p>
 <div id="limbs"></div>
 </main>
 <script>
@@ -384,6 +384,9 @@ performer's own p-action. Grey background: difference significant. 0 % = right f
       const lo = i > 0 ? (ph[i - 1] + ph[i]) / 2 : ph[i], hi = i + 1 < ph.length ? (ph[i] + ph[i + 1]) / 2 : ph[i];
       ctx.fillRect(x.getPixelForValue(lo), area.top, Math.max(1, x.getPixelForValue(hi) - x.getPixelForValue(lo)), area.bottom - area.top);
     }
+    // Key-frames of the model (training % of cycle): thin purple verticals.
+    ctx.strokeStyle = 'rgba(138,92,208,0.55)'; ctx.setLineDash([2, 3]); ctx.lineWidth = 1;
+    kfPct.forEach((p) => { const px = x.getPixelForValue(p); ctx.beginPath(); ctx.moveTo(px, area.top); ctx.lineTo(px, area.bottom); ctx.stroke(); });
     ctx.restore();
   }};
   Chart.register(sigShade);
