@@ -14,6 +14,7 @@
 #include "aspace/acquisition/C3dReader.h"
 #include "aspace/acquisition/FileFrameSource.h"
 #include "aspace/acquisition/ReadError.h"
+#include "aspace/acquisition/RecordingReader.h"
 #include "aspace/acquisition/TrcReader.h"
 #include "aspace/stream/Endpoint.h"
 #include "aspace/stream/MonotonicClock.h"
@@ -44,14 +45,8 @@ struct CaptureOptions {
   bool quiet = false;
 };
 
-// TODO(integrator): use acquisition::readRecording (branch formats) once it exists; it adds AMC/BVH.
-acquisition::Recording loadRecording(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (ext == ".trc") return acquisition::TrcReader::read(path);
-  if (ext == ".c3d") return acquisition::C3dReader::read(path);
-  throw acquisition::ReadError(path, "unsupported recording type '" + ext + "', expected .trc or .c3d");
-}
+// Any supported recording (C3D, TRC, ASF/AMC, BVH): the online demo replays the CMU walks.
+acquisition::Recording loadRecording(const std::string& path) { return acquisition::readRecording(path); }
 
 /// Session id from a file stem: characters outside [A-Za-z0-9._-] become '_', at most 64.
 std::string sessionFromStem(const std::string& path) {

@@ -236,8 +236,8 @@ TEST(CaptureListen, BadInputIsAClearErrorNotACrash) {
   const std::string ep = std::to_string(port);
   const std::vector<Case> cases = {
       {{"capture", "/no/such/walk.trc", "--publish", ep}, "error: /no/such/walk.trc: cannot open file"},
-      {{"capture", std::string(ASPACE_DATA_DIR) + "/amc/cmu/02_01.amc", "--publish", ep},
-       "unsupported recording type '.amc', expected .trc or .c3d"},
+      {{"capture", std::string(ASPACE_DATA_DIR) + "/SOURCES.md", "--publish", ep},
+       "SOURCES.md: unsupported format; expected .c3d, .trc, .amc or .bvh"},
       {{"capture", std::string(ASPACE_DATA_DIR) + "/c3d/btk/Empty.c3d", "--publish", ep}, "Empty.c3d: file is empty"},
       {{"capture", kWalk1, kWalk1, "--publish", ep}, "session 'subject01_walk1' given twice"},
       {{"capture", kWalk1, "--session", "a", "--session", "b", "--publish", ep}, "--session given 2 times for 1 files"},

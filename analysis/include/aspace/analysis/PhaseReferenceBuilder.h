@@ -1,0 +1,35 @@
+#pragma once
+// aspace::analysis — what the online tracker needs from a trained ActionModel: the reference
+// cycle (mean manifold resampled to uniform gait phase, in aSpace coordinates), the weights of the
+// whitened distance (1/λ_k of the aSpace), the key-frames in cycle order, and the reference
+// postures (the back-projected cycle, for per-limb deviation). Also holds the tracker settings
+// calibrated by leaving one walker out (METHOD.md §9; docs/online.md gives the measurement).
+#include <Eigen/Core>
+
+#include "aspace/analysis/ActionModel.h"
+#include "aspace/analysis/PhaseReference.h"
+#include "aspace/analysis/PhaseTracker.h"
+
+namespace aspace::analysis {
+
+/// Tracker settings calibrated on walkers left out of training (never on training strides).
+struct TrackerCalibration {
+  double likelihood_scale = 0.2;   ///< multiplies the whitened distance in the likelihood
+  double min_stride_hz = 0.6;      ///< speed prior: slowest stride frequency
+  double max_stride_hz = 1.3;      ///< fastest
+  int phase_bins = 100;            ///< reference samples per cycle
+  /// The tracker configuration these values give at `frame_rate_hz`.
+  PhaseTrackerConfig trackerConfig(double frame_rate_hz = 30.0) const;
+};
+
+class PhaseReferenceBuilder {
+ public:
+  /// `bins` samples of the model's mean manifold at phase i / bins (cyclic linear interpolation of
+  /// its S rows), weights 1/λ_k, key-frames sorted by phase p. Throws std::invalid_argument when the
+  /// model has no mean manifold or no key-frames.
+  static PhaseReference build(const ActionModel& model, int bins);
+  /// bins x n reference postures: x̄ + E_m r(i / bins).
+  static Eigen::MatrixXd referencePostures(const ActionModel& model, const PhaseReference& reference);
+};
+
+}  // namespace aspace::analysis

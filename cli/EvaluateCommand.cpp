@@ -1,0 +1,122 @@
+// `aspace evaluate --model MODEL TRIAL... [--json]`: runs the online stage's SessionTracker causally
+// over each recording in-process, from its first frame, exactly as it would run live (frames from
+// FileFrameSource at 30 Hz), and scores it with PhaseAccuracy against the file's right foot strikes
+// (annotated events, else detected ones: "truth" says which). `--train FILE...` trains the model
+// in-process instead (leave one walker out: train on the others, evaluate the one left out).
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "Command.h"
+#include "WalkerTraining.h"
+#include "aspace/acquisition/FileFrameSource.h"
+#include "aspace/acquisition/RecordingReader.h"
+#include "aspace/analysis/PhaseAccuracy.h"
+#include "aspace/model/ModelFile.h"
+#include "aspace/stream/SessionTracker.h"
+
+namespace aspace::cli {
+namespace {
+
+using nlohmann::json;
+using namespace aspace::analysis;
+
+struct EvaluateOptions {
+  std::string model;
+  std::vector<std::string> train;
+  std::string save_model;
+  std::vector<std::string> trials;
+  bool json_lines = false;
+  TrackerCalibration calibration;
+};
+
+json evaluateTrial(const std::shared_ptr<const stream::OnlineModel>& model, const std::string& path) {
+  const acquisition::Recording recording = acquisition::readRecording(path);
+  const acquisition::FileFrameSource source(recording, 30.0);
+  stream::SessionTracker tracker(model, source.resampled().labels, recording.declared_up_axis, source.rate());
+  PhaseAccuracyInput in;
+  in.keyframe_count = static_cast<int>(model->reference.keyframe_phase.size());
+  proto::MarkerFrame frame;
+  std::vector<double> xyz(static_cast<std::size_t>(tracker.markerCount()) * 3);
+  for (int k = 0; k < source.framesPerPass(); ++k) {
+    source.fill(k, 0, frame);
+    for (int i = 0; i < static_cast<int>(xyz.size()); ++i) {
+      const bool missing = frame.missing_size() > i / 3 && frame.missing(i / 3);
+      xyz[i] = missing || i >= frame.xyz_size() ? NAN : frame.xyz(i);
+    }
+    const PhaseEstimate& e = tracker.process(xyz.data(), frame.time_s());
+    if (k == 0) in.first_frame_s = frame.time_s();
+    in.frame_time_s.push_back(frame.time_s());
+    in.frame_phase.push_back(e.phase);
+    for (const PhaseTrackerEvent& ev : tracker.events()) {
+      if (ev.kind == PhaseTrackerEvent::Kind::StrideCompleted) in.completion_times_s.push_back(ev.time_s);
+      if (ev.kind == PhaseTrackerEvent::Kind::KeyFrame) in.keyframe_sequence.push_back(ev.keyframe);
+      if (ev.kind == PhaseTrackerEvent::Kind::TrackingAcquired && in.acquired_s < 0) in.acquired_s = ev.time_s;
+    }
+  }
+  std::string truth;
+  in.annotated_strikes_s = rightFootStrikes(recording, truth);
+  const PhaseAccuracyResult r = PhaseAccuracy::compute(in);
+  return {{"trial", path},
+          {"truth", truth},
+          {"frames", source.framesPerPass()},
+          {"marker_set", tracker.markerSetName()},
+          {"phase_rmse_pct", r.phase_rmse_pct},
+          {"stride_start_error_ms", r.stride_start_error_ms},
+          {"missed_strides", r.missed_strides},
+          {"annotated_strikes", r.annotated_strikes},
+          {"stride_events", in.completion_times_s.size()},
+          {"frames_scored", r.frames_scored},
+          {"acquire_s", r.acquire_s},
+          {"keyframe_order_errors", r.keyframe_order_errors}};
+}
+
+int runEvaluate(const EvaluateOptions& o) {
+  if (o.model.empty() == o.train.empty())
+    throw std::invalid_argument("give exactly one of --model MODEL or --train FILE...");
+  const ActionModel action = o.model.empty() ? trainOnRecordings(o.train, &std::cerr) : model::ModelFile::load(o.model);
+  if (!o.save_model.empty()) model::ModelFile::save(action, o.save_model);
+  const auto model = stream::OnlineModel::fromActionModel(action, o.calibration);
+  int failures = 0;
+  for (const std::string& trial : o.trials) {
+    json j;
+    try {
+      j = evaluateTrial(model, trial);
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      ++failures;
+      continue;
+    }
+    if (o.json_lines) {
+      std::cout << j.dump() << "\n";
+    } else {
+      std::cout << trial << ": phase RMSE " << j["phase_rmse_pct"].get<double>() << " %, stride start error "
+                << j["stride_start_error_ms"].get<double>() << " ms (median), missed strides "
+                << j["missed_strides"].get<int>() << "/" << j["annotated_strikes"].get<int>() << ", acquire "
+                << j["acquire_s"].get<double>() << " s, key-frame order errors "
+                << j["keyframe_order_errors"].get<int>() << " (truth: " << j["truth"].get<std::string>() << ")\n";
+    }
+  }
+  return failures == 0 ? 0 : 1;
+}
+
+std::function<int()> configureEvaluate(CLI::App& sub) {
+  auto o = std::make_shared<EvaluateOptions>();
+  sub.add_option("trials", o->trials, "Recordings to track (any supported format)")->required();
+  sub.add_option("--model", o->model, "Trained model file");
+  sub.add_option("--train", o->train, "Train in-process on these recordings instead of --model")->expected(1, -1);
+  sub.add_option("--save-model", o->save_model, "Write the model used to this file");
+  sub.add_flag("--json", o->json_lines, "One JSON object per trial");
+  sub.add_option("--likelihood-scale", o->calibration.likelihood_scale, "Tracker likelihood scale (calibrated default)")
+      ->check(CLI::PositiveNumber);
+  sub.add_option("--min-stride-hz", o->calibration.min_stride_hz, "Speed prior: slowest stride frequency")->check(CLI::PositiveNumber);
+  sub.add_option("--max-stride-hz", o->calibration.max_stride_hz, "Speed prior: fastest stride frequency")->check(CLI::PositiveNumber);
+  return [o] { return runEvaluate(*o); };
+}
+
+}  // namespace
+
+ASPACE_REGISTER_COMMAND(evaluate, "evaluate", "Track recordings causally in-process and score phase accuracy", configureEvaluate);
+
+}  // namespace aspace::cli

@@ -1,0 +1,99 @@
+// `aspace online --model MODEL --frames ENDPOINT... --publish ENDPOINT [--state ENDPOINT]`: the
+// online stage (stream::OnlineStage). Connects to every capture, tracks every session, publishes
+// PhaseState per frame and PhaseEvents; the state endpoint serves the latest state of every
+// session at once. Stops cleanly on SIGINT / SIGTERM and prints its counters.
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "Command.h"
+#include "WalkerTraining.h"
+#include "aspace/model/ModelFile.h"
+#include "aspace/stream/MonotonicClock.h"
+#include "aspace/stream/OnlineStage.h"
+#include "aspace/stream/ShutdownSignal.h"
+
+namespace aspace::cli {
+namespace {
+
+using namespace aspace::stream;
+
+struct OnlineCommandOptions {
+  std::string model;
+  OnlineStageOptions stage;
+  analysis::TrackerCalibration calibration;
+  double seconds = 0;  // 0 = until a signal
+  double report_s = 0;
+  bool quiet = false;
+};
+
+int runOnline(OnlineCommandOptions& o) {
+  ShutdownSignal::install();
+  const auto model = OnlineModel::fromActionModel(model::ModelFile::load(o.model), o.calibration);
+  zmq::context_t context(1);
+  OnlineStage stage(context, model, o.stage);
+  if (!o.quiet)
+    std::cerr << "online: model " << o.model << " (m = " << model->m() << ", "
+              << model->reference.keyframe_phase.size() << " key-frames), frames from " << o.stage.frame_endpoints.size()
+              << " endpoint(s), publishing on " << stage.publishEndpoint() << ", state on " << stage.stateEndpoint()
+              << "\n";
+  const std::int64_t start = MonotonicClock::nowNs();
+  std::int64_t last_report = start;
+  while (!ShutdownSignal::requested()) {
+    stage.poll(100);
+    const std::int64_t now = MonotonicClock::nowNs();
+    if (o.seconds > 0 && now - start > static_cast<std::int64_t>(o.seconds * 1e9)) break;
+    if (o.report_s > 0 && now - last_report > static_cast<std::int64_t>(o.report_s * 1e9)) {
+      last_report = now;
+      for (const auto& line : stage.sessionSummaries()) std::cerr << "online: " << line << "\n";
+    }
+  }
+  const auto& c = stage.counters();
+  const auto& w = stage.wireCounters();
+  nlohmann::json stats = {{"type", "online-stats"},
+                          {"stopped_by_signal", ShutdownSignal::requested()},
+                          {"sessions", c.sessions},
+                          {"frames_received", c.frames_received},
+                          {"frames_processed", c.frames_processed},
+                          {"frames_without_info", c.frames_without_info},
+                          {"frames_unusable", c.frames_unusable},
+                          {"frames_stale", c.frames_stale},
+                          {"frames_lost", c.frames_lost},
+                          {"gaps", c.gaps},
+                          {"capture_restarts", c.capture_restarts},
+                          {"phase_published", c.phase_published},
+                          {"events_published", c.events_published},
+                          {"send_failures", stage.publisherCounters().send_failures},
+                          {"garbage", w.garbage},
+                          {"wrong_schema", w.wrong_schema}};
+  if (!o.quiet) {
+    for (const auto& line : stage.sessionSummaries()) std::cerr << "online: " << line << "\n";
+    std::cerr << "online: " << stats.dump() << "\n";
+  }
+  return 0;
+}
+
+std::function<int()> configureOnline(CLI::App& sub) {
+  auto o = std::make_shared<OnlineCommandOptions>();
+  sub.add_option("--model", o->model, "Trained model file")->required();
+  sub.add_option("--frames", o->stage.frame_endpoints, "Capture endpoints to connect to")->required()->expected(1, -1);
+  sub.add_option("--frames-state", o->stage.frame_state_endpoints,
+                 "State endpoints of the captures (default: each --frames port + 1; '-' for none)");
+  sub.add_option("--publish", o->stage.publish, "Endpoint to bind for phase and events")->required();
+  sub.add_option("--state", o->stage.state, "State endpoint to bind (default: publish port + 1; '-' for none)");
+  sub.add_option("--hwm", o->stage.hwm, "High-water mark, messages per peer")->default_val(10000)->check(CLI::Range(1, 10000000));
+  sub.add_option("--likelihood-scale", o->calibration.likelihood_scale, "Tracker likelihood scale")->check(CLI::PositiveNumber);
+  sub.add_option("--min-stride-hz", o->calibration.min_stride_hz, "Speed prior: slowest stride frequency")->check(CLI::PositiveNumber);
+  sub.add_option("--max-stride-hz", o->calibration.max_stride_hz, "Speed prior: fastest stride frequency")->check(CLI::PositiveNumber);
+  sub.add_option("--seconds", o->seconds, "Stop after S seconds (default: run until SIGINT/SIGTERM)");
+  sub.add_option("--report", o->report_s, "Print per-session status every S seconds");
+  sub.add_flag("--quiet", o->quiet, "No status lines on stderr");
+  return [o] { return runOnline(*o); };
+}
+
+}  // namespace
+
+ASPACE_REGISTER_COMMAND(online, "online", "Track gait phase of live sessions and publish phase states and events",
+                        configureOnline);
+
+}  // namespace aspace::cli

@@ -1,0 +1,39 @@
+#pragma once
+// OnlineModel: the read-only part of the online stage shared by every session: the posture
+// variant, the aSpace projection (x̄, E_mᵀ), the tracker's phase reference and configuration, the
+// reference postures for per-limb deviation, and which posture entries belong to which limb.
+// Built once from a trained ActionModel; SessionTrackers hold it by shared_ptr.
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "aspace/analysis/ActionModel.h"
+#include "aspace/analysis/BodyModel.h"
+#include "aspace/analysis/PhaseReferenceBuilder.h"
+
+namespace aspace::stream {
+
+struct OnlineModel {
+  analysis::PostureVariant variant = analysis::PostureVariant::FullBody;
+  Eigen::VectorXd mean;                 ///< x̄, n
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> projection;  ///< E_mᵀ, m x n
+  analysis::PhaseReference reference;
+  analysis::PhaseTrackerConfig tracker;
+  Eigen::MatrixXd reference_postures;   ///< bins x n
+  std::vector<std::string> limb_names;  ///< limbs of the variant, posture order
+  std::vector<std::vector<int>> limb_entries;  ///< posture entries of each limb
+
+  int dimension() const { return static_cast<int>(mean.size()); }
+  int m() const { return static_cast<int>(projection.rows()); }
+
+  /// Throws std::invalid_argument when the model's variant is unknown or its parts disagree.
+  static std::shared_ptr<const OnlineModel> fromActionModel(const analysis::ActionModel& model,
+                                                            const analysis::TrackerCalibration& calibration = {},
+                                                            double frame_rate_hz = 30.0);
+};
+
+/// "full-body-37" / "lower-body-16" (ActionModel::variant) -> variant; also accepts "full"/"lower".
+analysis::PostureVariant postureVariantOf(const std::string& model_variant);
+
+}  // namespace aspace::stream

@@ -1,0 +1,100 @@
+#pragma once
+// OnlineStage: the live middle of the pipeline. Subscribes (connects) to any number of frame
+// endpoints, runs one SessionTracker per session, and publishes (binds) on phase/<s> a PhaseState
+// for every frame and on events/<s> the PhaseEvents (key-frame passed, stride completed, tracking
+// changed, stride summary). A state endpoint (zguide Clone / last-value pattern) answers a late
+// joiner at once with the latest SessionInfo and PhaseState of every session.
+//
+// Sessions are created from SessionInfo (live on session/<s>, or fetched from the capture's state
+// endpoint when frames of an unknown session arrive); frames that arrive before their session's
+// SessionInfo are counted and dropped. Sequence gaps are counted per session and reported in
+// PhaseState; the tracker coasts short gaps and re-acquires after long ones; a capture restart
+// (new epoch) resets that session's tracker. Garbage and wrong-schema messages are counted and
+// skipped. Single-threaded: call poll() in a loop (run() does, until ShutdownSignal).
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+#include <zmq.hpp>
+
+#include "aspace/stream/OnlineModel.h"
+#include "aspace/stream/Publisher.h"
+#include "aspace/stream/SequenceTracker.h"
+#include "aspace/stream/SessionTracker.h"
+#include "aspace/stream/StateCache.h"
+#include "aspace/stream/StateServer.h"
+#include "aspace/stream/Subscriber.h"
+
+namespace aspace::stream {
+
+struct OnlineStageOptions {
+  std::vector<std::string> frame_endpoints;        ///< capture publishers to connect to
+  std::vector<std::string> frame_state_endpoints;  ///< their state endpoints; empty: each frame endpoint's port + 1
+  std::string publish;                             ///< endpoint to bind for phase/events/session
+  std::string state;                               ///< state endpoint to bind; empty: publish port + 1; "-": none
+  int hwm = 10000;
+  double snapshot_retry_s = 1.0;  ///< at most one state request per this interval for unknown sessions
+};
+
+struct OnlineStageCounters {
+  std::uint64_t frames_received = 0;
+  std::uint64_t frames_processed = 0;
+  std::uint64_t frames_without_info = 0;  ///< dropped: their session's SessionInfo had not arrived
+  std::uint64_t frames_unusable = 0;      ///< dropped: session's labels cannot give the posture
+  std::uint64_t frames_stale = 0;         ///< old or repeated sequence numbers
+  std::uint64_t frames_lost = 0;          ///< sequence numbers skipped (all sessions)
+  std::uint64_t gaps = 0;
+  std::uint64_t capture_restarts = 0;
+  std::uint64_t sessions = 0;
+  std::uint64_t phase_published = 0;
+  std::uint64_t events_published = 0;
+  std::uint64_t snapshot_requests = 0;
+};
+
+class OnlineStage {
+ public:
+  /// Binds publish (and state) endpoints and connects to the frame endpoints. Throws
+  /// std::runtime_error naming the endpoint that cannot be bound or connected.
+  OnlineStage(zmq::context_t& context, std::shared_ptr<const OnlineModel> model, OnlineStageOptions options);
+  ~OnlineStage();
+
+  /// Handles what arrives within timeout_ms (frames, session infos, state requests). Returns the
+  /// number of messages handled.
+  int poll(int timeout_ms);
+  /// poll() until ShutdownSignal::requested().
+  void run();
+
+  const OnlineStageCounters& counters() const { return counters_; }
+  const WireCounters& wireCounters() const { return subscriber_.counters(); }
+  const PublisherCounters& publisherCounters() const { return publisher_.counters(); }
+  const std::string& publishEndpoint() const { return publisher_.endpoint(); }
+  std::string stateEndpoint() const { return state_ ? state_->endpoint() : std::string(); }
+  std::uint64_t epoch() const { return epoch_; }
+  /// Status line per session (for logs): name, marker set, frames, strides, status.
+  std::vector<std::string> sessionSummaries() const;
+
+ private:
+  struct Session;
+  void handle(Envelope& envelope);
+  void onSessionInfo(const proto::SessionInfo& info);
+  void onFrame(const proto::MarkerFrame& frame, std::int64_t received_ns);
+  void requestSnapshots();
+  void publishEvents(Session& s, const proto::MarkerFrame& frame, std::int64_t received_ns);
+
+  zmq::context_t& context_;
+  std::shared_ptr<const OnlineModel> model_;
+  OnlineStageOptions options_;
+  Subscriber subscriber_;
+  Publisher publisher_;
+  std::unique_ptr<StateServer> state_;
+  StateCache cache_;
+  SequenceTracker sequences_;
+  std::unordered_map<std::string, std::unique_ptr<Session>> sessions_;
+  OnlineStageCounters counters_;
+  std::uint64_t epoch_ = 0;
+  std::int64_t last_snapshot_ns_ = 0;
+  Envelope envelope_;
+};
+
+}  // namespace aspace::stream

@@ -1,0 +1,77 @@
+#pragma once
+// SessionTracker: the online pipeline of one session, frame by frame: marker frame -> joints
+// (marker set bound to the session's labels) -> posture (causal PostureExtractor) -> aSpace
+// coordinates y = E_mᵀ(x − x̄) -> PhaseTracker -> events, plus per-limb deviation from the
+// reference at the tracked phase, summarised at each stride completion.
+//
+// No sockets here: the online stage feeds it from the wire, `aspace evaluate` from a file, with the
+// same code. Causal (uses frames up to the current one), constant work per frame, and after the
+// first frame with a usable posture (which fixes the up axis) it allocates nothing per frame.
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "aspace/analysis/MarkerSetCatalog.h"
+#include "aspace/analysis/PhaseTracker.h"
+#include "aspace/analysis/PostureExtractor.h"
+#include "aspace/analysis/StrideDeviation.h"
+#include "aspace/analysis/UpAxisDetector.h"
+#include "aspace/stream/OnlineModel.h"
+
+namespace aspace::stream {
+
+class SessionTracker {
+ public:
+  /// Binds the best marker-set preset to `labels`. `declared_up_axis`: 'x', 'y', 'z' or 0 (then
+  /// the up axis is found from the first frame where head and feet are visible). Throws
+  /// std::invalid_argument naming what is missing when the labels cannot give the model's posture.
+  SessionTracker(std::shared_ptr<const OnlineModel> model, const std::vector<std::string>& labels,
+                 char declared_up_axis, double rate_hz);
+
+  /// One frame: `xyz` holds markerCount() * 3 values in metres (NaN = missing), or nullptr when
+  /// the frame never arrived. Times must increase; gaps are bridged by the tracker.
+  const analysis::PhaseEstimate& process(const double* xyz, double time_s);
+  /// Events of the last process() call.
+  std::span<const analysis::PhaseTrackerEvent> events() const { return tracker_.events(); }
+  const analysis::PhaseEstimate& estimate() const { return tracker_.estimate(); }
+  /// aSpace coordinates of the last frame (valid when postureValid()).
+  const Eigen::VectorXd& aspace() const { return y_; }
+  bool postureValid() const { return posture_valid_; }
+
+  /// True when the last process() completed a stride while tracking: limbDeviation() then holds
+  /// the RMS deviation (radians, over the limb's three angles) of each limb over that stride.
+  bool strideSummaryReady() const { return summary_ready_; }
+  const Eigen::VectorXd& limbDeviation() const { return limb_deviation_; }
+  std::int64_t summaryStride() const { return summary_stride_; }
+
+  const OnlineModel& model() const { return *model_; }
+  const std::string& markerSetName() const { return marker_set_; }
+  int markerCount() const { return marker_count_; }
+  /// Up axis in use (nullopt until found).
+  const std::optional<analysis::UpAxis>& upAxis() const { return up_axis_; }
+  void reset();
+
+ private:
+  bool findUpAxis(const double* xyz);
+
+  std::shared_ptr<const OnlineModel> model_;
+  analysis::MarkerSetBinding binding_;
+  std::string marker_set_;
+  int marker_count_ = 0;
+  char declared_up_axis_ = 0;
+  double rate_hz_ = 30.0;
+  std::optional<analysis::UpAxis> up_axis_;
+  std::optional<analysis::PostureExtractor> extractor_;
+  analysis::PhaseTracker tracker_;
+  analysis::StrideDeviation deviation_;
+  analysis::JointFrame joints_{};
+  Eigen::VectorXd posture_, centred_, y_, rms_, limb_deviation_;
+  bool posture_valid_ = false;
+  bool summary_ready_ = false;
+  std::int64_t summary_stride_ = 0;
+};
+
+}  // namespace aspace::stream

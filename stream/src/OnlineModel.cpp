@@ -1,0 +1,56 @@
+#include "aspace/stream/OnlineModel.h"
+
+#include <stdexcept>
+
+namespace aspace::stream {
+
+using analysis::BodyModel;
+using analysis::PostureVariant;
+
+PostureVariant postureVariantOf(const std::string& v) {
+  if (v.find("lower") != std::string::npos) return PostureVariant::LowerBody;
+  if (v.find("full") != std::string::npos) return PostureVariant::FullBody;
+  throw std::invalid_argument("model variant '" + v + "': expected one naming 'full' or 'lower'");
+}
+
+std::shared_ptr<const OnlineModel> OnlineModel::fromActionModel(const analysis::ActionModel& model,
+                                                               const analysis::TrackerCalibration& calibration,
+                                                               double frame_rate_hz) {
+  auto out = std::make_shared<OnlineModel>();
+  const int n = model.dimension();
+  if (!model.variant.empty()) {
+    out->variant = postureVariantOf(model.variant);
+  } else if (n == BodyModel::postureSize(PostureVariant::LowerBody)) {
+    out->variant = PostureVariant::LowerBody;
+  } else {
+    out->variant = PostureVariant::FullBody;
+  }
+  if (n != BodyModel::postureSize(out->variant))
+    throw std::invalid_argument("action model: posture dimension " + std::to_string(n) + ", expected " +
+                                std::to_string(BodyModel::postureSize(out->variant)) + " for variant '" +
+                                model.variant + "'");
+  if (model.m < 1 || model.eigenvectors.rows() != n || model.eigenvectors.cols() < model.m)
+    throw std::invalid_argument("action model: eigenvectors " + std::to_string(model.eigenvectors.rows()) + " x " +
+                                std::to_string(model.eigenvectors.cols()) + ", expected " + std::to_string(n) +
+                                " x >= m = " + std::to_string(model.m));
+  out->mean = model.mean;
+  out->projection = model.eigenvectors.leftCols(model.m).transpose();
+  out->reference = analysis::PhaseReferenceBuilder::build(model, calibration.phase_bins);
+  out->tracker = calibration.trackerConfig(frame_rate_hz);
+  out->reference_postures = analysis::PhaseReferenceBuilder::referencePostures(model, out->reference);
+  // Group posture entries "<limb>.<angle>" by limb ("u" belongs to none).
+  for (int i = 0; i < n; ++i) {
+    const std::string name = BodyModel::entryName(out->variant, i);
+    const auto dot = name.find('.');
+    if (dot == std::string::npos) continue;
+    const std::string limb = name.substr(0, dot);
+    if (out->limb_names.empty() || out->limb_names.back() != limb) {
+      out->limb_names.push_back(limb);
+      out->limb_entries.emplace_back();
+    }
+    out->limb_entries.back().push_back(i);
+  }
+  return out;
+}
+
+}  // namespace aspace::stream

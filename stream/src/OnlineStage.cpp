@@ -1,0 +1,300 @@
+#include "aspace/stream/OnlineStage.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "aspace/stream/Endpoint.h"
+#include "aspace/stream/MonotonicClock.h"
+#include "aspace/stream/ShutdownSignal.h"
+#include "aspace/stream/StateClient.h"
+
+namespace aspace::stream {
+
+using analysis::PhaseTrackerEvent;
+using analysis::TrackingStatus;
+
+namespace {
+proto::TrackingStatus wireStatus(TrackingStatus s) {
+  switch (s) {
+    case TrackingStatus::Acquiring: return proto::TRACKING_ACQUIRING;
+    case TrackingStatus::Tracking: return proto::TRACKING_LOCKED;
+    case TrackingStatus::Coasting: return proto::TRACKING_COASTING;
+    case TrackingStatus::Lost: return proto::TRACKING_LOST;
+  }
+  return proto::TRACKING_UNSPECIFIED;
+}
+}  // namespace
+
+struct OnlineStage::Session {
+  std::string name;
+  proto::SessionInfo info;
+  bool has_info = false;
+  std::unique_ptr<SessionTracker> tracker;
+  std::string unusable;  // why the labels cannot be tracked ("" = usable)
+  std::vector<double> xyz;
+  proto::PhaseState state;
+  proto::PhaseEvent event;
+  std::string phase_topic, session_topic;
+  std::uint64_t phase_sequence = 0, event_sequence = 0;
+  std::uint64_t frames = 0;
+  double pass_duration_s = 0;  // one pass of a looping file, to keep the tracker's clock increasing
+  proto::TrackingStatus last_status = proto::TRACKING_ACQUIRING;
+};
+
+OnlineStage::OnlineStage(zmq::context_t& context, std::shared_ptr<const OnlineModel> model, OnlineStageOptions options)
+    : context_(context),
+      model_(std::move(model)),
+      options_(std::move(options)),
+      subscriber_(context, SubscriberOptions{options_.hwm}),
+      publisher_(context, options_.publish, PublisherOptions{options_.hwm, 200}) {
+  epoch_ = static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+  if (options_.state != "-")
+    state_ = std::make_unique<StateServer>(
+        context, options_.state.empty() ? Endpoint::withPortOffset(publisher_.endpoint(), 1) : options_.state);
+  if (options_.frame_state_endpoints.empty())
+    for (const auto& e : options_.frame_endpoints) options_.frame_state_endpoints.push_back(Endpoint::withPortOffset(e, 1));
+  subscriber_.subscribe(Topic::prefix(TopicKind::Frames));
+  subscriber_.subscribe(Topic::prefix(TopicKind::Session));
+  for (const auto& e : options_.frame_endpoints) subscriber_.connect(e);
+}
+
+OnlineStage::~OnlineStage() = default;
+
+void OnlineStage::requestSnapshots() {
+  last_snapshot_ns_ = MonotonicClock::nowNs();
+  StateClient client(context_);
+  std::vector<Envelope> entries;
+  for (const auto& e : options_.frame_state_endpoints) {
+    if (e.empty() || e == "-") continue;
+    ++counters_.snapshot_requests;
+    entries.clear();
+    client.fetch(e, "", 100, entries);
+    for (auto& entry : entries)
+      if (auto* info = std::get_if<proto::SessionInfo>(&entry.message)) onSessionInfo(*info);
+  }
+}
+
+void OnlineStage::onSessionInfo(const proto::SessionInfo& info) {
+  auto it = sessions_.find(info.session());
+  if (it == sessions_.end()) {
+    auto s = std::make_unique<Session>();
+    s->name = info.session();
+    s->phase_topic = Topic::build(TopicKind::Phase, s->name);
+    s->session_topic = Topic::build(TopicKind::Session, s->name);
+    s->state.set_session(s->name);
+    s->event.set_session(s->name);
+    it = sessions_.emplace(s->name, std::move(s)).first;
+    ++counters_.sessions;
+  }
+  Session& s = *it->second;
+  const bool same = s.has_info && s.info.epoch() == info.epoch() && s.info.labels_size() == info.labels_size() &&
+                    std::equal(s.info.labels().begin(), s.info.labels().end(), info.labels().begin());
+  s.info = info;
+  s.has_info = true;
+  s.pass_duration_s = info.rate_hz() > 0 && info.frame_count() > 0 ? info.frame_count() / info.rate_hz() : 0;
+  // Late joiners of our output see the session described as the capture described it.
+  std::string bytes;
+  proto::SessionInfo copy = info;
+  WireCodec::stamp(copy);
+  copy.SerializeToString(&bytes);
+  cache_.update(s.session_topic, bytes);
+  if (same && (s.tracker || !s.unusable.empty())) return;
+  std::vector<std::string> labels(info.labels().begin(), info.labels().end());
+  const char up = info.up_axis().size() == 1 ? info.up_axis()[0] : 0;
+  try {
+    s.tracker = std::make_unique<SessionTracker>(model_, labels, up, info.rate_hz() > 0 ? info.rate_hz() : 30.0);
+    s.unusable.clear();
+    s.xyz.assign(static_cast<std::size_t>(s.tracker->markerCount()) * 3, NAN);
+  } catch (const std::exception& e) {
+    s.tracker.reset();
+    s.unusable = e.what();
+  }
+  s.last_status = proto::TRACKING_ACQUIRING;
+}
+
+void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received_ns) {
+  ++counters_.frames_received;
+  auto it = sessions_.find(frame.session());
+  if (it == sessions_.end() || !it->second->has_info) {
+    ++counters_.frames_without_info;
+    if (MonotonicClock::nowNs() - last_snapshot_ns_ > static_cast<std::int64_t>(options_.snapshot_retry_s * 1e9))
+      requestSnapshots();
+    return;
+  }
+  Session& s = *it->second;
+  if (!s.tracker) {
+    ++counters_.frames_unusable;
+    return;
+  }
+  const SequenceTracker::Observation seen = sequences_.observe(s.name, frame.epoch(), frame.sequence());
+  switch (seen.verdict) {
+    case SequenceVerdict::Stale: ++counters_.frames_stale; return;
+    case SequenceVerdict::Restart:
+      ++counters_.capture_restarts;
+      s.tracker->reset();
+      break;
+    case SequenceVerdict::Gap:
+      ++counters_.gaps;
+      counters_.frames_lost += seen.lost;
+      break;
+    default: break;
+  }
+  const int values = static_cast<int>(s.xyz.size());
+  if (frame.xyz_size() != values) {
+    ++counters_.frames_unusable;  // disagrees with its SessionInfo: wrong marker count
+    return;
+  }
+  const int markers = values / 3;
+  for (int i = 0; i < values; ++i) s.xyz[i] = frame.xyz(i);
+  if (frame.missing_size() == markers)
+    for (int k = 0; k < markers; ++k)
+      if (frame.missing(k)) s.xyz[3 * k] = s.xyz[3 * k + 1] = s.xyz[3 * k + 2] = NAN;
+  // The tracker's clock must increase: a looping file restarts its own clock every pass.
+  const double offset = s.pass_duration_s * frame.pass();
+  const analysis::PhaseEstimate& e = s.tracker->process(s.xyz.data(), frame.time_s() + offset);
+  const std::int64_t computed_ns = MonotonicClock::nowNs();
+  ++counters_.frames_processed;
+  ++s.frames;
+
+  proto::PhaseState& st = s.state;
+  st.set_sequence(s.phase_sequence++);
+  st.set_epoch(epoch_);
+  st.set_frame(frame.frame());
+  st.set_frame_sequence(frame.sequence());
+  st.set_time_s(frame.time_s());
+  st.set_phase(e.phase);
+  st.set_arc_length(e.arc);
+  st.set_stride(static_cast<std::uint32_t>(e.stride_index));
+  st.set_phase_rate_hz(e.stride_hz);
+  st.set_cadence_steps_per_min(e.stride_hz * 120.0);
+  st.set_distance(e.distance);
+  st.set_confidence(e.confidence);
+  st.set_status(wireStatus(e.status));
+  const Eigen::VectorXd& y = s.tracker->aspace();
+  st.mutable_aspace()->Resize(static_cast<int>(y.size()), 0.0);
+  for (int k = 0; k < y.size(); ++k) st.set_aspace(k, s.tracker->postureValid() ? y[k] : NAN);
+  const SequenceStats* stats = sequences_.stats(s.name);
+  st.set_frames_lost(stats ? stats->lost : 0);
+  st.set_gaps(stats ? stats->gaps : 0);
+  auto* lat = st.mutable_latency();
+  lat->set_capture_ns(frame.capture_ns() ? frame.capture_ns() : frame.latency().capture_ns());
+  lat->set_received_ns(received_ns);
+  lat->set_computed_ns(computed_ns);
+  lat->set_published_ns(MonotonicClock::nowNs());
+  if (publisher_.publish(st)) ++counters_.phase_published;
+  cache_.update(s.phase_topic, publisher_.lastPayload());
+  publishEvents(s, frame, received_ns);
+}
+
+void OnlineStage::publishEvents(Session& s, const proto::MarkerFrame& frame, std::int64_t received_ns) {
+  const double offset = s.pass_duration_s * frame.pass();
+  proto::PhaseEvent& ev = s.event;
+  auto send = [&](double time_s) {
+    ev.set_sequence(s.event_sequence++);
+    ev.set_epoch(epoch_);
+    ev.set_frame(frame.frame());
+    ev.set_time_s(time_s);
+    auto* lat = ev.mutable_latency();
+    lat->set_capture_ns(frame.capture_ns());
+    lat->set_received_ns(received_ns);
+    lat->set_computed_ns(s.state.latency().computed_ns());
+    lat->set_published_ns(MonotonicClock::nowNs());
+    if (publisher_.publish(ev)) ++counters_.events_published;
+  };
+  for (const PhaseTrackerEvent& e : s.tracker->events()) {
+    const double t = e.time_s - offset;
+    switch (e.kind) {
+      case PhaseTrackerEvent::Kind::KeyFrame: {
+        auto* k = ev.mutable_keyframe();
+        k->set_index(static_cast<std::uint32_t>(e.keyframe));
+        k->set_time_s(t);
+        send(t);
+        break;
+      }
+      case PhaseTrackerEvent::Kind::StrideCompleted: {
+        auto* k = ev.mutable_stride();
+        k->set_stride(static_cast<std::uint32_t>(e.stride_index));
+        k->set_duration_s(e.stride_duration_s);
+        k->set_cadence_steps_per_min(e.stride_duration_s > 0 ? 120.0 / e.stride_duration_s : 0.0);
+        k->set_start_time_s(e.stride_duration_s > 0 ? t - e.stride_duration_s : t);
+        send(t);
+        break;
+      }
+      case PhaseTrackerEvent::Kind::TrackingAcquired:
+      case PhaseTrackerEvent::Kind::TrackingLost: {
+        const proto::TrackingStatus to =
+            e.kind == PhaseTrackerEvent::Kind::TrackingAcquired ? proto::TRACKING_LOCKED : proto::TRACKING_LOST;
+        auto* k = ev.mutable_tracking();
+        k->set_from(s.last_status);
+        k->set_to(to);
+        k->set_reason(to == proto::TRACKING_LOCKED ? "confident" : "confidence fell or gap too long");
+        s.last_status = to;
+        send(t);
+        break;
+      }
+    }
+  }
+  if (s.tracker->strideSummaryReady()) {
+    auto* k = ev.mutable_summary();
+    k->set_stride(static_cast<std::uint32_t>(s.tracker->summaryStride()));
+    const Eigen::VectorXd& d = s.tracker->limbDeviation();
+    k->mutable_limbs()->Reserve(static_cast<int>(d.size()));
+    while (k->limbs_size() < d.size()) k->add_limbs()->set_limb(model_->limb_names[k->limbs_size()]);
+    for (int l = 0; l < d.size(); ++l) k->mutable_limbs(l)->set_deviation(d[l]);
+    send(frame.time_s());
+  }
+}
+
+void OnlineStage::handle(Envelope& envelope) {
+  const std::int64_t received_ns = MonotonicClock::nowNs();
+  if (auto* frame = std::get_if<proto::MarkerFrame>(&envelope.message)) onFrame(*frame, received_ns);
+  else if (auto* info = std::get_if<proto::SessionInfo>(&envelope.message)) onSessionInfo(*info);
+}
+
+int OnlineStage::poll(int timeout_ms) {
+  if (last_snapshot_ns_ == 0) requestSnapshots();
+  zmq::pollitem_t items[2] = {{subscriber_.socket().handle(), 0, ZMQ_POLLIN, 0},
+                              {state_ ? state_->socket().handle() : nullptr, 0, ZMQ_POLLIN, 0}};
+  try {
+    zmq::poll(items, state_ ? 2 : 1, std::chrono::milliseconds(timeout_ms));
+  } catch (const zmq::error_t& e) {
+    if (e.num() == EINTR) return 0;
+    throw;
+  }
+  int handled = 0;
+  // Drain what is queued (bounded, so state requests are answered under load too).
+  for (int i = 0; i < 4096; ++i) {
+    if (subscriber_.receive(envelope_, 0) != ReceiveStatus::Message) break;
+    handle(envelope_);
+    ++handled;
+  }
+  if (state_) handled += state_->serve(cache_, 0);
+  publisher_.pollSubscriptions(0);
+  return handled;
+}
+
+void OnlineStage::run() {
+  while (!ShutdownSignal::requested()) poll(100);
+}
+
+std::vector<std::string> OnlineStage::sessionSummaries() const {
+  std::vector<std::string> out;
+  for (const auto& [name, s] : sessions_) {
+    std::ostringstream line;
+    line << name << ": ";
+    if (!s->tracker) {
+      line << (s->unusable.empty() ? "no SessionInfo" : s->unusable);
+    } else {
+      const SequenceStats* st = sequences_.stats(name);
+      line << "marker set " << s->tracker->markerSetName() << ", " << s->frames << " frames, "
+           << s->tracker->estimate().stride_index << " strides, lost " << (st ? st->lost : 0) << " in "
+           << (st ? st->gaps : 0) << " gaps";
+    }
+    out.push_back(line.str());
+  }
+  return out;
+}
+
+}  // namespace aspace::stream

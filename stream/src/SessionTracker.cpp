@@ -1,0 +1,121 @@
+#include "aspace/stream/SessionTracker.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace aspace::stream {
+
+using namespace aspace::analysis;
+
+namespace {
+std::string joinJoints(const std::vector<Joint>& joints) {
+  std::string s;
+  for (Joint j : joints) s += (s.empty() ? "" : ", ") + std::string(jointName(index(j)));
+  return s;
+}
+}  // namespace
+
+SessionTracker::SessionTracker(std::shared_ptr<const OnlineModel> model, const std::vector<std::string>& labels,
+                               char declared_up_axis, double rate_hz)
+    : model_(std::move(model)),
+      declared_up_axis_(declared_up_axis),
+      rate_hz_(rate_hz),
+      tracker_(model_->reference, model_->tracker),
+      deviation_(model_->reference_postures) {
+  if (!(rate_hz > 0)) throw std::invalid_argument("session rate " + std::to_string(rate_hz) + " Hz, expected > 0");
+  MarkerSetChoice choice = MarkerSetCatalog::choose(labels);
+  if (choice.set == nullptr)
+    throw std::invalid_argument("no marker-set preset matches the session's " + std::to_string(labels.size()) +
+                                " labels (not even the pelvis resolves)");
+  const bool covers = model_->variant == PostureVariant::FullBody ? choice.binding.coversFullBody()
+                                                                 : choice.binding.coversLowerBody();
+  if (!covers)
+    throw std::invalid_argument("marker set '" + choice.binding.setName() + "' on the session's labels cannot give the " +
+                                std::string(BodyModel::variantName(model_->variant)) +
+                                "-body posture the model needs; missing joints: " +
+                                joinJoints(choice.binding.missingJoints()));
+  binding_ = std::move(choice.binding);
+  marker_set_ = binding_.setName();
+  marker_count_ = binding_.markerCount();
+  const int n = model_->dimension();
+  posture_.resize(n);
+  centred_.resize(n);
+  y_.setZero(model_->m());
+  rms_.resize(n);
+  limb_deviation_.setZero(static_cast<Eigen::Index>(model_->limb_names.size()));
+}
+
+void SessionTracker::reset() {
+  tracker_.reset();
+  deviation_.finish(rms_);
+  if (extractor_) extractor_->reset();
+  posture_valid_ = false;
+  summary_ready_ = false;
+}
+
+bool SessionTracker::findUpAxis(const double* xyz) {
+  // One frame is enough: head (or thorax / shoulders / pelvis) above the feet by far more than any
+  // horizontal offset. The dominant component of that vector, with its sign, is the up axis.
+  binding_.computeJoints(xyz, joints_);
+  const Joint tops[] = {Joint::Head, Joint::Thorax, Joint::LeftShoulder, Joint::RightShoulder, Joint::Pelvis};
+  const Joint bottoms[] = {Joint::LeftAnkle, Joint::RightAnkle, Joint::LeftHeel, Joint::RightHeel};
+  for (Joint top : tops) {
+    if (!joints_.isValid(top)) continue;
+    Eigen::Vector3d feet = Eigen::Vector3d::Zero();
+    int count = 0;
+    for (Joint b : bottoms)
+      if (joints_.isValid(b)) {
+        feet += joints_.at(b);
+        ++count;
+      }
+    if (count == 0) return false;
+    const Eigen::Vector3d v = joints_.at(top) - feet / count;
+    Eigen::Index axis = 0;
+    v.cwiseAbs().maxCoeff(&axis);
+    if (!(std::fabs(v[axis]) > 0.1)) return false;  // under 10 cm: not a standing body
+    UpAxis up;
+    up.axis = static_cast<int>(axis);
+    up.sign = v[axis] > 0 ? 1 : -1;
+    up_axis_ = up;
+    PostureExtractor::Options options;
+    options.variant = model_->variant;
+    options.to_internal = up.toInternal();
+    extractor_.emplace(binding_, options, rate_hz_);
+    return true;
+  }
+  return false;
+}
+
+const PhaseEstimate& SessionTracker::process(const double* xyz, double time_s) {
+  posture_valid_ = false;
+  summary_ready_ = false;
+  if (xyz != nullptr && (extractor_ || findUpAxis(xyz)))
+    posture_valid_ = extractor_->extract(xyz, posture_.data());
+  if (posture_valid_) {
+    centred_ = posture_ - model_->mean;
+    y_.noalias() = model_->projection * centred_;
+  }
+  const PhaseEstimate& e = tracker_.update(posture_valid_ ? y_.data() : nullptr, time_s);
+  for (const PhaseTrackerEvent& ev : tracker_.events()) {
+    if (ev.kind != PhaseTrackerEvent::Kind::StrideCompleted) continue;
+    const int frames = deviation_.finish(rms_);
+    if (frames > 0 && e.status == TrackingStatus::Tracking) {
+      for (std::size_t l = 0; l < model_->limb_entries.size(); ++l) {
+        double sum = 0;
+        int count = 0;
+        for (int i : model_->limb_entries[l])
+          if (std::isfinite(rms_[i])) {
+            sum += rms_[i] * rms_[i];
+            ++count;
+          }
+        limb_deviation_[static_cast<Eigen::Index>(l)] = count ? std::sqrt(sum / count) : NAN;
+      }
+      summary_ready_ = true;
+      summary_stride_ = ev.stride_index;
+    }
+  }
+  if (posture_valid_ && e.status == TrackingStatus::Tracking) deviation_.add(posture_.data(), e.phase);
+  return e;
+}
+
+}  // namespace aspace::stream
