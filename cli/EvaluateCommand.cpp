@@ -84,7 +84,8 @@ int runEvaluate(const EvaluateOptions& o) {
     try {
       j = evaluateTrial(model, trial);
     } catch (const std::exception& e) {
-      std::cerr << "error: " << e.what() << "\n";
+      const std::string what = e.what();
+      std::cerr << "error: " << (what.starts_with(trial) ? what : trial + ": " + what) << "\n";
       ++failures;
       continue;
     }

@@ -241,7 +241,10 @@ void OnlineStage::publishEvents(Session& s, const proto::MarkerFrame& frame, std
     k->set_stride(static_cast<std::uint32_t>(s.tracker->summaryStride()));
     const Eigen::VectorXd& d = s.tracker->limbDeviation();
     k->mutable_limbs()->Reserve(static_cast<int>(d.size()));
-    while (k->limbs_size() < d.size()) k->add_limbs()->set_limb(model_->limb_names[k->limbs_size()]);
+    while (k->limbs_size() < d.size()) {
+      const std::size_t l = static_cast<std::size_t>(k->limbs_size());
+      k->add_limbs()->set_limb(model_->limb_names[l]);
+    }
     for (int l = 0; l < d.size(); ++l) k->mutable_limbs(l)->set_deviation(d[l]);
     send(frame.time_s());
   }

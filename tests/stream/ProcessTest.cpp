@@ -235,7 +235,7 @@ TEST(CaptureListen, BadInputIsAClearErrorNotACrash) {
   const int port = freePortPair();
   const std::string ep = std::to_string(port);
   const std::vector<Case> cases = {
-      {{"capture", "/no/such/walk.trc", "--publish", ep}, "error: /no/such/walk.trc: cannot open file"},
+      {{"capture", "/no/such/walk.trc", "--publish", ep}, "error: /no/such/walk.trc: no such file"},
       {{"capture", std::string(ASPACE_DATA_DIR) + "/SOURCES.md", "--publish", ep},
        "SOURCES.md: unsupported format; expected .c3d, .trc, .amc or .bvh"},
       {{"capture", std::string(ASPACE_DATA_DIR) + "/c3d/btk/Empty.c3d", "--publish", ep}, "Empty.c3d: file is empty"},

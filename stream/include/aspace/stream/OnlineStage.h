@@ -34,7 +34,7 @@ struct OnlineStageOptions {
   std::string publish;                             ///< endpoint to bind for phase/events/session
   std::string state;                               ///< state endpoint to bind; empty: publish port + 1; "-": none
   int hwm = 10000;
-  double snapshot_retry_s = 1.0;  ///< at most one state request per this interval for unknown sessions
+  double snapshot_retry_s = 0.2;  ///< at most one state request per this interval for unknown sessions
 };
 
 struct OnlineStageCounters {

@@ -1,0 +1,207 @@
+// The real `aspace capture`, `aspace online` and `aspace listen` processes over real TCP loopback
+// sockets, tracking CMU subject 35 with a model of subject 07 only: events in order per stride,
+// late join through the online stage's state endpoint, sequence gaps and garbage from a
+// misbehaving publisher, restarts of capture and online stage, clean stops on SIGINT / SIGTERM.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <set>
+#include <thread>
+#include <zmq.hpp>
+
+#include "OnlineFixture.h"
+#include "aspace/acquisition/FileFrameSource.h"
+#include "aspace/acquisition/RecordingReader.h"
+#include "aspace/stream/Publisher.h"
+
+using aspace::test::ChildProcess;
+using aspace::test::freePortPair;
+using aspace::test::lines;
+using nlohmann::json;
+
+namespace {
+const std::string kBinary = ASPACE_BINARY;
+
+std::vector<json> jsonLines(const std::string& text) {
+  std::vector<json> out;
+  for (const auto& line : lines(text))
+    if (line.starts_with("{")) out.push_back(json::parse(line));
+  return out;
+}
+json onlineStats(const ChildProcess& online) {
+  for (const auto& j : jsonLines([&] {
+         std::string s;
+         for (const auto& l : lines(online.err()))
+           if (auto at = l.find('{'); at != std::string::npos) s += l.substr(at) + "\n";
+         return s;
+       }()))
+    if (j["type"] == "online-stats") return j;
+  return json();
+}
+std::string ep(int port) { return "tcp://127.0.0.1:" + std::to_string(port); }
+}  // namespace
+
+TEST(OnlinePipeline, EventsComeInOrderOncePerStrideAndLateJoinersGetStateAtOnce) {
+  const std::string model = aspace::test::subject07Model();
+  ASSERT_FALSE(model.empty());
+  const int cap = freePortPair(), onl = freePortPair();
+  ChildProcess capture("capture", {kBinary, "capture", aspace::test::kCmu + "35_01.amc", "--publish", ep(cap), "--loop",
+                                   "--speed", "4", "--quiet"});
+  ChildProcess online("online", {kBinary, "online", "--model", model, "--frames", ep(cap), "--publish", ep(onl)});
+  ASSERT_TRUE(online.waitForErr("publishing on", 10000)) << online.err();
+  ChildProcess listen("listen", {kBinary, "listen", ep(onl), "--json", "--events-only", "--count", "80", "--timeout", "30"});
+  ASSERT_EQ(listen.wait(40000), 0) << listen.err();
+  const auto events = jsonLines(listen.out());
+  ASSERT_EQ(events.size(), 80u);
+  // Between two stride completions with no tracking change, the 5 key-frames in order, once each;
+  // each completion is followed by one summary of the same stride.
+  int clean = 0, summaries = 0;
+  std::vector<int> since_stride;
+  bool have_stride = false, tracking_changed = false;
+  std::int64_t last_stride = -1;
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    const json& e = events[i];
+    EXPECT_EQ(e["session"], "35_01");
+    if (e["type"] == "tracking") tracking_changed = true;
+    if (e["type"] == "keyframe") since_stride.push_back(e["keyframe"].get<int>());
+    if (e["type"] == "summary") {
+      ++summaries;
+      EXPECT_EQ(e["stride"].get<std::int64_t>(), last_stride);
+    }
+    if (e["type"] == "stride") {
+      const std::int64_t s = e["stride"].get<std::int64_t>();
+      if (last_stride >= 0) EXPECT_EQ(s, last_stride + 1);
+      last_stride = s;
+      if (have_stride && !tracking_changed) {
+        // The key-frame at phase 0 may land just after the completion: compare cyclically.
+        std::vector<int> expected{0, 1, 2, 3, 4};
+        std::vector<int> got = since_stride;
+        if (!got.empty() && got.front() != 0) std::rotate(got.begin(), got.begin() + (got.size() - 1), got.end());
+        EXPECT_EQ(got, expected) << "stride " << s;
+        ++clean;
+      }
+      have_stride = true;
+      tracking_changed = false;
+      since_stride.clear();
+    }
+  }
+  EXPECT_GE(clean, 3);
+  EXPECT_GE(summaries, 5);
+
+  // Late joiner: the snapshot holds SessionInfo and the latest PhaseState of the session.
+  ChildProcess late("late", {kBinary, "listen", ep(onl), "--json", "--count", "2", "--timeout", "5"});
+  ASSERT_EQ(late.wait(10000), 0) << late.err();
+  const auto got = jsonLines(late.out());
+  ASSERT_EQ(got.size(), 2u);
+  std::set<std::string> kinds;
+  for (const auto& j : got) {
+    EXPECT_TRUE(j.value("snapshot", false)) << j.dump();
+    kinds.insert(j["type"].get<std::string>());
+  }
+  EXPECT_EQ(kinds, (std::set<std::string>{"session", "phase"}));
+
+  online.signal(SIGINT);
+  ASSERT_EQ(online.wait(2000), 0) << online.err();
+  const json stats = onlineStats(online);
+  EXPECT_EQ(stats["stopped_by_signal"], true);
+  EXPECT_EQ(stats["frames_lost"], 0);
+  EXPECT_EQ(stats["garbage"], 0);
+  EXPECT_GT(stats["frames_processed"].get<int>(), 200);
+  capture.signal(SIGTERM);
+  EXPECT_EQ(capture.wait(2000), 0);
+}
+
+TEST(OnlinePipeline, GapsAndGarbageAreCountedAndSkipped) {
+  const std::string model = aspace::test::subject07Model();
+  ASSERT_FALSE(model.empty());
+  const int cap = freePortPair(), onl = freePortPair();
+  // A misbehaving capture: real frames of 35_02, with 9 frames dropped in 3 gaps, plus garbage.
+  zmq::context_t context(1);
+  aspace::stream::Publisher pub(context, ep(cap));
+  ChildProcess online("online", {kBinary, "online", "--model", model, "--frames", ep(cap), "--frames-state", "-",
+                                 "--publish", ep(onl)});
+  ASSERT_TRUE(online.waitForErr("publishing on", 10000)) << online.err();
+  ASSERT_GT(pub.pollSubscriptions(5000), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const auto rec = aspace::acquisition::readRecording(aspace::test::kCmu + "35_02.amc");
+  const aspace::acquisition::FileFrameSource src(rec, 30.0);
+  auto info = src.sessionInfo("walk", false);
+  info.set_epoch(7);
+  ASSERT_TRUE(pub.publish(info));
+  int sent = 0;
+  for (int k = 0; k < src.framesPerPass(); ++k) {
+    if (k == 20 || k == 21 || k == 40 || k == 41 || k == 42 || (k >= 60 && k < 64)) continue;
+    aspace::proto::MarkerFrame f;
+    src.fill(k, 0, f);
+    f.set_session("walk");
+    f.set_epoch(7);
+    f.set_sequence(k);
+    ASSERT_TRUE(pub.publish(f));
+    ++sent;
+    if (k % 25 == 0) {
+      pub.sendRaw("frames/walk", "not a protobuf \xff\xff");
+      aspace::proto::SessionInfo future = info;
+      future.mutable_schema()->set_major(2);
+      pub.sendRaw("session/walk", future.SerializeAsString());
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  online.signal(SIGTERM);
+  ASSERT_EQ(online.wait(2000), 0) << online.err();
+  const json stats = onlineStats(online);
+  EXPECT_EQ(stats["frames_processed"], sent) << online.err();
+  EXPECT_EQ(stats["gaps"], 3);
+  EXPECT_EQ(stats["frames_lost"], 9);
+  EXPECT_EQ(stats["garbage"], 5);
+  EXPECT_EQ(stats["wrong_schema"], 5);
+}
+
+TEST(OnlinePipeline, RestartsInAnyOrderRecover) {
+  const std::string model = aspace::test::subject07Model();
+  ASSERT_FALSE(model.empty());
+  const int cap = freePortPair(), onl = freePortPair();
+  const std::vector<std::string> capture_argv{kBinary, "capture", aspace::test::kCmu + "35_03.amc", "--publish",
+                                              ep(cap), "--loop", "--quiet"};
+  const std::vector<std::string> online_argv{kBinary, "online", "--model", model, "--frames", ep(cap), "--publish", ep(onl)};
+  // Listener first, then online, then capture: nothing has to start in order.
+  ChildProcess listen("listen", {kBinary, "listen", ep(onl), "--json", "--timeout", "30"});
+  auto online = std::make_unique<ChildProcess>("online", online_argv);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  auto capture = std::make_unique<ChildProcess>("capture", capture_argv);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // Capture restarts: the online stage sees a new epoch and resets that session.
+  capture->signal(SIGTERM);
+  ASSERT_EQ(capture->wait(2000), 0);
+  capture = std::make_unique<ChildProcess>("capture", capture_argv);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // Online stage restarts: the listener sees a new epoch of phase states.
+  online->signal(SIGTERM);
+  ASSERT_EQ(online->wait(2000), 0) << online->err();
+  const json first = onlineStats(*online);
+  EXPECT_EQ(first["capture_restarts"], 1) << online->err();
+  online = std::make_unique<ChildProcess>("online", online_argv);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  listen.signal(SIGINT);
+  ASSERT_EQ(listen.wait(2000), 0);
+  // Phase states of both runs of the online stage: its sequence starts again at 0.
+  int resets = 0, phases_after = 0;
+  std::int64_t previous = -1;
+  for (const auto& j : jsonLines(listen.out())) {
+    if (j["type"] != "phase") continue;
+    const std::int64_t seq = j["sequence"].get<std::int64_t>();
+    if (previous >= 0 && seq < previous) {
+      ++resets;
+      phases_after = 0;
+    }
+    previous = seq;
+    ++phases_after;
+  }
+  EXPECT_EQ(resets, 1);
+  EXPECT_GT(phases_after, 20);
+  EXPECT_GE(jsonLines(listen.err()).back()["restarts"].get<int>(), 1) << listen.err();
+  online->signal(SIGTERM);
+  EXPECT_EQ(online->wait(2000), 0);
+  capture->signal(SIGINT);
+  EXPECT_EQ(capture->wait(2000), 0);
+}

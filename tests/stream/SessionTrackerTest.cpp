@@ -1,0 +1,164 @@
+// SessionTracker in-process on real recordings: a walker left out of training (CMU 35, model of
+// CMU 07), the same numbers `aspace evaluate` reports, constant allocation-free work per frame,
+// and clear errors for labels that cannot give the posture.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "OnlineFixture.h"
+#include "aspace/acquisition/FileFrameSource.h"
+#include "aspace/acquisition/RecordingReader.h"
+#include "aspace/model/ModelFile.h"
+#include "aspace/stream/SessionTracker.h"
+#include "common/AllocationCounter.h"
+
+using namespace aspace;
+using namespace aspace::stream;
+using analysis::PhaseTrackerEvent;
+using analysis::TrackingStatus;
+
+namespace {
+std::shared_ptr<const OnlineModel> model07() {
+  static std::shared_ptr<const OnlineModel> m;
+  if (!m && !test::subject07Model().empty()) m = OnlineModel::fromActionModel(model::ModelFile::load(test::subject07Model()));
+  return m;
+}
+
+std::vector<double> framesOf(const acquisition::FileFrameSource& src, int k) {
+  proto::MarkerFrame f;
+  src.fill(k, 0, f);
+  std::vector<double> xyz(f.xyz().begin(), f.xyz().end());
+  return xyz;
+}
+}  // namespace
+
+TEST(OnlineModel, ReferenceFromTheSubject07Model) {
+  const auto m = model07();
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->dimension(), 37);
+  EXPECT_EQ(m->m(), 7);  // 95 % of the variance of subject 07's postures
+  EXPECT_EQ(m->reference.phaseBins(), 100);
+  EXPECT_EQ(m->reference.keyframe_phase.size(), 5u);
+  EXPECT_EQ(m->reference_postures.rows(), 100);
+  EXPECT_EQ(m->limb_names.size(), 12u);
+  EXPECT_EQ(m->limb_names.front(), "hip");
+  for (const auto& e : m->limb_entries) EXPECT_EQ(e.size(), 3u);
+  EXPECT_EQ(m->reference.validate(), "");
+}
+
+TEST(SessionTracker, TracksAWalkerLeftOutOfTrainingAndMatchesEvaluate) {
+  const auto m = model07();
+  ASSERT_TRUE(m);
+  const auto rec = acquisition::readRecording(test::kCmu + "35_02.amc");
+  const acquisition::FileFrameSource src(rec, 30.0);
+  SessionTracker tracker(m, src.resampled().labels, rec.declared_up_axis, 30.0);
+  EXPECT_EQ(tracker.markerSetName(), "cmu-asf");
+  std::vector<double> completions;
+  std::vector<int> keyframes;
+  int summaries = 0;
+  double acquired = -1;
+  for (int k = 0; k < src.framesPerPass(); ++k) {
+    const auto xyz = framesOf(src, k);
+    tracker.process(xyz.data(), k / 30.0);
+    EXPECT_TRUE(tracker.postureValid()) << k;
+    for (const auto& e : tracker.events()) {
+      if (e.kind == PhaseTrackerEvent::Kind::StrideCompleted) completions.push_back(e.time_s);
+      if (e.kind == PhaseTrackerEvent::Kind::KeyFrame) keyframes.push_back(e.keyframe);
+      if (e.kind == PhaseTrackerEvent::Kind::TrackingAcquired && acquired < 0) acquired = e.time_s;
+    }
+    if (tracker.strideSummaryReady()) {
+      ++summaries;
+      for (int l = 0; l < tracker.limbDeviation().size(); ++l) {
+        EXPECT_GT(tracker.limbDeviation()[l], 0.0);
+        EXPECT_LT(tracker.limbDeviation()[l], 0.6) << m->limb_names[l] << " deviates by more than 34 degrees";
+      }
+    }
+  }
+  ASSERT_TRUE(tracker.upAxis());
+  EXPECT_EQ(tracker.upAxis()->axis, 1);
+  EXPECT_EQ(tracker.upAxis()->sign, 1);
+  // The same run as `aspace evaluate --model <07> 35_02.amc` (golden values, this model).
+  EXPECT_NEAR(acquired, 0.23333333, 1e-6);
+  ASSERT_EQ(completions.size(), 3u);
+  for (std::size_t i = 1; i < keyframes.size(); ++i) EXPECT_EQ(keyframes[i], (keyframes[i - 1] + 1) % 5);
+  EXPECT_GE(summaries, 2);
+  EXPECT_EQ(tracker.estimate().status, TrackingStatus::Tracking);
+  EXPECT_GT(tracker.estimate().stride_hz, 0.7);
+  EXPECT_LT(tracker.estimate().stride_hz, 1.1);
+}
+
+TEST(SessionTracker, AllocatesNothingPerFrameAndCoastsWhenFramesAreMissing) {
+  const auto m = model07();
+  ASSERT_TRUE(m);
+  const auto rec = acquisition::readRecording(test::kCmu + "35_03.amc");
+  const acquisition::FileFrameSource src(rec, 30.0);
+  SessionTracker tracker(m, src.resampled().labels, 'y', 30.0);
+  std::vector<std::vector<double>> frames;
+  for (int k = 0; k < src.framesPerPass(); ++k) frames.push_back(framesOf(src, k));
+  tracker.process(frames[0].data(), 0.0);
+  if (!aspace::testing::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting unavailable";
+  aspace::testing::AllocationCounter counter;
+  for (int k = 1; k < static_cast<int>(frames.size()); ++k) {
+    // Every 10th frame never arrives; every 7th has no usable posture (all markers missing).
+    if (k % 10 == 0) continue;
+    if (k % 7 == 0) {
+      std::fill(frames[k].begin(), frames[k].end(), NAN);
+    }
+    tracker.process(frames[k].data(), k / 30.0);
+  }
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_EQ(tracker.estimate().status, TrackingStatus::Tracking);
+}
+
+TEST(SessionTracker, LabelsThatCannotGiveTheFullBodyAreAClearError) {
+  const auto m = model07();
+  ASSERT_TRUE(m);
+  // Joint centres without arms: the full-body model needs them.
+  const auto rec =
+      acquisition::readRecording(std::string(ASPACE_DATA_DIR) + "/trc/opensim/dataWithBlanksForMissingMarkers.trc");
+  try {
+    SessionTracker tracker(m, rec.markers.labels, 0, 30.0);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "marker set 'opensim-joint-centres' on the session's labels cannot give the full-body posture the model "
+              "needs; missing joints: left_shoulder, right_shoulder, left_elbow, right_elbow, left_wrist, right_wrist, "
+              "head");
+  }
+  try {
+    SessionTracker tracker(m, {"a", "b", "c"}, 0, 30.0);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no marker-set preset matches the session's 3 labels"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Evaluate, LeaveOneWalkerOutOnCmu35ReportsEveryMetric) {
+  std::vector<std::string> argv{ASPACE_BINARY, "evaluate", test::kCmu + "35_02.amc", test::kCmu + "02_01.amc", "--json",
+                                "--model", test::subject07Model()};
+  test::ChildProcess p("evaluate", argv);
+  ASSERT_EQ(p.wait(60000), 0) << p.err();
+  const auto out = test::lines(p.out());
+  ASSERT_EQ(out.size(), 2u) << p.out();
+  for (const auto& line : out) {
+    const auto j = nlohmann::json::parse(line);
+    for (const char* key : {"phase_rmse_pct", "stride_start_error_ms", "missed_strides", "acquire_s",
+                            "keyframe_order_errors", "truth"})
+      EXPECT_TRUE(j.contains(key)) << key;
+    EXPECT_EQ(j["truth"], "detected");  // CMU files carry no foot-strike events
+    EXPECT_LT(j["phase_rmse_pct"].get<double>(), 5.0) << line;
+    EXPECT_GE(j["acquire_s"].get<double>(), 0.0) << line;
+    EXPECT_LT(j["acquire_s"].get<double>(), 1.0) << line;
+    EXPECT_EQ(j["keyframe_order_errors"], 0) << line;
+  }
+  const auto first = nlohmann::json::parse(out[0]);
+  EXPECT_NEAR(first["phase_rmse_pct"].get<double>(), 2.2767532444362084, 1e-9);
+  EXPECT_NEAR(first["stride_start_error_ms"].get<double>(), 38.833621994848414, 1e-9);
+  EXPECT_EQ(first["missed_strides"], 0);
+
+  test::ChildProcess bad("evaluate", {ASPACE_BINARY, "evaluate", test::kCmu + "35_02.amc", "--model", "/no/such.model"});
+  EXPECT_EQ(bad.wait(10000), 1);
+  EXPECT_NE(bad.err().find("/no/such.model"), std::string::npos) << bad.err();
+}
