@@ -61,6 +61,7 @@ int runOnline(OnlineCommandOptions& o) {
                           {"frames_lost", c.frames_lost},
                           {"gaps", c.gaps},
                           {"capture_restarts", c.capture_restarts},
+                          {"pass_resets", c.pass_resets},
                           {"phase_published", c.phase_published},
                           {"events_published", c.events_published},
                           {"send_failures", stage.publisherCounters().send_failures},

@@ -40,6 +40,8 @@ struct OnlineStage::Session {
   std::uint64_t frames = 0;
   double pass_duration_s = 0;  // one pass of a looping file, to keep the tracker's clock increasing
   proto::TrackingStatus last_status = proto::TRACKING_ACQUIRING;
+  std::uint32_t last_pass = 0;
+  bool pass_reset = false;  // the last frame began a new loop pass: the tracker was reset
 };
 
 OnlineStage::OnlineStage(zmq::context_t& context, std::shared_ptr<const OnlineModel> model, OnlineStageOptions options)
@@ -134,6 +136,8 @@ void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received
     case SequenceVerdict::Restart:
       ++counters_.capture_restarts;
       s.tracker->reset();
+      s.frames = 0;
+      s.last_pass = frame.pass();
       break;
     case SequenceVerdict::Gap:
       ++counters_.gaps;
@@ -151,6 +155,14 @@ void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received
   if (frame.missing_size() == markers)
     for (int k = 0; k < markers; ++k)
       if (frame.missing(k)) s.xyz[3 * k] = s.xyz[3 * k + 1] = s.xyz[3 * k + 2] = NAN;
+  // A looping file jumps back to its first frame: a discontinuity of the recording, not of the
+  // walker, so the tracker starts afresh (the stride that straddled the seam is not reported).
+  s.pass_reset = frame.pass() != s.last_pass && s.frames > 0;
+  if (s.pass_reset) {
+    s.tracker->reset();
+    ++counters_.pass_resets;
+  }
+  s.last_pass = frame.pass();
   // The tracker's clock must increase: a looping file restarts its own clock every pass.
   const double offset = s.pass_duration_s * frame.pass();
   const analysis::PhaseEstimate& e = s.tracker->process(s.xyz.data(), frame.time_s() + offset);
@@ -203,6 +215,14 @@ void OnlineStage::publishEvents(Session& s, const proto::MarkerFrame& frame, std
     lat->set_published_ns(MonotonicClock::nowNs());
     if (publisher_.publish(ev)) ++counters_.events_published;
   };
+  if (s.pass_reset && s.last_status != proto::TRACKING_ACQUIRING) {
+    auto* k = ev.mutable_tracking();
+    k->set_from(s.last_status);
+    k->set_to(proto::TRACKING_ACQUIRING);
+    k->set_reason("recording looped: tracking starts again");
+    s.last_status = proto::TRACKING_ACQUIRING;
+    send(frame.time_s());
+  }
   for (const PhaseTrackerEvent& e : s.tracker->events()) {
     const double t = e.time_s - offset;
     switch (e.kind) {

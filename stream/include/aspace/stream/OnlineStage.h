@@ -46,6 +46,7 @@ struct OnlineStageCounters {
   std::uint64_t frames_lost = 0;          ///< sequence numbers skipped (all sessions)
   std::uint64_t gaps = 0;
   std::uint64_t capture_restarts = 0;
+  std::uint64_t pass_resets = 0;          ///< tracker restarts because a looping file began a new pass
   std::uint64_t sessions = 0;
   std::uint64_t phase_published = 0;
   std::uint64_t events_published = 0;

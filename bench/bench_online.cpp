@@ -1,0 +1,287 @@
+// The online stage's targets, measured side by side in one run (docs/online.md):
+//  BM_SessionTrackerFrame   per-frame cost of posture + aSpace projection + phase tracking (µs),
+//                           one real CMU 35 walk tracked with a model of CMU 07;
+//  BM_Relay30Hz             bare two-hop ZeroMQ relay (PUB -> relay process -> SUB), 30 Hz,
+//                           messages of the size of the real MarkerFrames used below;
+//  BM_Pipeline30Hz          capture (this process) -> online stage (own process, one thread)
+//                           -> subscriber (this process), 30 Hz, real frames; latency = arrival
+//                           of PhaseState - capture_ns; ratio_p50 = p50 / relay p50 of this run;
+//  BM_Capacity/N            N concurrent 30 Hz sessions into one online stage (one core), each
+//                           session's frame at its own offset within the 33 ms tick (independent
+//                           cameras are not synchronised); p99 latency and frames lost.
+// The model is trained once with `aspace evaluate --train` (the same binary the tests use).
+#include <arpa/inet.h>
+#include <benchmark/benchmark.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <thread>
+#include <vector>
+#include <zmq.hpp>
+
+#include "aspace/acquisition/FileFrameSource.h"
+#include "aspace/acquisition/RecordingReader.h"
+#include "aspace/model/ModelFile.h"
+#include "aspace/stream/MonotonicClock.h"
+#include "aspace/stream/OnlineStage.h"
+#include "aspace/stream/Pacer.h"
+#include "aspace/stream/Publisher.h"
+#include "aspace/stream/SessionTracker.h"
+#include "aspace/stream/Subscriber.h"
+
+using namespace aspace;
+using aspace::stream::MonotonicClock;
+
+namespace {
+
+const std::string kCmu = std::string(ASPACE_DATA_DIR) + "/amc/cmu/";
+
+std::string modelPath() {
+  static std::string path;
+  if (!path.empty()) return path;
+  path = "/tmp/aspace_bench_online_07_" + std::to_string(::getpid()) + ".aspace";
+  const std::string binary = (std::filesystem::read_symlink("/proc/self/exe").parent_path() / ".." / "cli" / "aspace").string();
+  std::string cmd = binary + " evaluate " + kCmu + "35_01.amc --json --save-model " + path + " --train";
+  for (int i = 1; i <= 11; ++i) cmd += " " + kCmu + (i < 10 ? "07_0" : "07_") + std::to_string(i) + ".amc";
+  if (std::system((cmd + " > /dev/null 2>&1").c_str()) != 0) throw std::runtime_error("training failed: " + cmd);
+  return path;
+}
+
+std::shared_ptr<const stream::OnlineModel> model() {
+  static auto m = stream::OnlineModel::fromActionModel(model::ModelFile::load(modelPath()));
+  return m;
+}
+
+const acquisition::FileFrameSource& walk() {
+  static acquisition::FileFrameSource src(acquisition::readRecording(kCmu + "35_01.amc"), 30.0);
+  return src;
+}
+
+int freePort() {
+  int s = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t len = sizeof addr;
+  ::bind(s, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
+  ::getsockname(s, reinterpret_cast<sockaddr*>(&addr), &len);
+  ::close(s);
+  return ntohs(addr.sin_port);
+}
+std::string endpoint(int port) { return "tcp://127.0.0.1:" + std::to_string(port); }
+
+double percentile(std::vector<double>& v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * v.size()))];
+}
+
+void stopChild(pid_t pid) {
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+}
+
+/// Forks a process running the online stage (frames from in_port, phase out on out_port).
+/// Called before this process creates its ZeroMQ context.
+pid_t startOnline(int in_port, int out_port) {
+  auto m = model();  // load before fork
+  const pid_t pid = ::fork();
+  if (pid != 0) return pid;
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  zmq::context_t context(1);
+  stream::OnlineStageOptions o;
+  o.frame_endpoints = {endpoint(in_port)};
+  o.frame_state_endpoints = {"-"};
+  o.publish = endpoint(out_port);
+  o.state = "-";
+  o.hwm = 1000000;
+  stream::OnlineStage stage(context, m, o);
+  for (;;) stage.poll(100);
+}
+
+pid_t startRelay(int in_port, int out_port) {
+  const pid_t pid = ::fork();
+  if (pid != 0) return pid;
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  zmq::context_t context(1);
+  zmq::socket_t in(context, zmq::socket_type::sub), out(context, zmq::socket_type::pub);
+  in.set(zmq::sockopt::subscribe, "");
+  in.connect(endpoint(in_port));
+  out.bind(endpoint(out_port));
+  try {
+    zmq::proxy(in, out);
+  } catch (...) {
+  }
+  ::_exit(0);
+}
+
+/// A real frame of 35_01 as capture would publish it, for session `name`.
+proto::MarkerFrame frameFor(const std::string& name, int k, std::uint64_t sequence) {
+  proto::MarkerFrame f;
+  walk().fill(k % walk().framesPerPass(), 0, f);
+  f.set_session(name);
+  f.set_epoch(1);
+  f.set_sequence(sequence);
+  return f;
+}
+
+double g_relay_p50 = NAN;
+
+void BM_SessionTrackerFrame(benchmark::State& state) {
+  stream::SessionTracker tracker(model(), walk().resampled().labels, 'y', 30.0);
+  const int F = walk().framesPerPass();
+  std::vector<std::vector<double>> frames;
+  for (int k = 0; k < F; ++k) {
+    auto f = frameFor("b", k, k);
+    frames.emplace_back(f.xyz().begin(), f.xyz().end());
+  }
+  std::int64_t k = 0;
+  for (auto _ : state) {
+    // Time increases through the repeated passes, so the tracker keeps working frame after frame.
+    benchmark::DoNotOptimize(tracker.process(frames[k % F].data(), k / 30.0));
+    ++k;
+  }
+  state.counters["phase_bins"] = model()->reference.phaseBins();
+  state.counters["m"] = model()->m();
+}
+
+void BM_Relay30Hz(benchmark::State& state) {
+  const int a = freePort(), b = freePort();
+  const pid_t relay = startRelay(a, b);
+  {
+    zmq::context_t context(1);
+    stream::Publisher pub(context, endpoint(a));
+    stream::Subscriber sub(context);
+    sub.subscribe("frames/");
+    sub.connect(endpoint(b));
+    proto::MarkerFrame f = frameFor("relay", 10, 0);
+    stream::Envelope env;
+    for (int t = 0; t < 500; ++t) {
+      pub.publish(f);
+      if (sub.receive(env, 20) == stream::ReceiveStatus::Message) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    while (sub.receive(env, 0) == stream::ReceiveStatus::Message) {
+    }
+    std::vector<double> lat;
+    stream::Pacer pacer(30.0);
+    pacer.start(MonotonicClock::nowNs() + 10'000'000);
+    std::uint64_t k = 0;
+    for (auto _ : state) {
+      state.PauseTiming();
+      pacer.sleepUntilDue(k);
+      state.ResumeTiming();
+      f.set_sequence(++k);
+      f.set_capture_ns(MonotonicClock::nowNs());  // same fields, same size as the pipeline's frames
+      pub.publish(f);
+      if (sub.receive(env, 1000) != stream::ReceiveStatus::Message) {
+        state.SkipWithError("relay: no message");
+        break;
+      }
+      lat.push_back((MonotonicClock::nowNs() - std::get<proto::MarkerFrame>(env.message).capture_ns()) / 1e3);
+    }
+    state.counters["payload_B"] = static_cast<double>(f.ByteSizeLong());
+    g_relay_p50 = percentile(lat, 0.5);
+    state.counters["p50_us"] = g_relay_p50;
+    state.counters["p99_us"] = percentile(lat, 0.99);
+  }
+  stopChild(relay);
+}
+
+/// `sessions` concurrent 30 Hz sessions for `ticks` ticks; fills latencies (µs) and counts.
+void runPipeline(benchmark::State& state, int sessions, bool staggered) {
+  const int a = freePort(), b = freePort();
+  const pid_t online = startOnline(a, b);
+  {
+    zmq::context_t context(1);
+    stream::Publisher pub(context, endpoint(a), stream::PublisherOptions{1000000, 0});
+    stream::Subscriber sub(context, stream::SubscriberOptions{1000000});
+    sub.subscribe("phase/");
+    sub.connect(endpoint(b));
+    std::vector<std::string> names;
+    std::vector<proto::MarkerFrame> frames;
+    for (int s = 0; s < sessions; ++s) {
+      names.push_back("s" + std::to_string(s));
+      frames.push_back(frameFor(names.back(), 0, 0));
+    }
+    stream::Envelope env;
+    // Session infos until the stage answers for session 0 (both connections up).
+    for (int t = 0; t < 500; ++t) {
+      auto info = walk().sessionInfo(names[0], true);
+      info.set_epoch(1);
+      pub.publish(info);
+      auto f = frameFor(names[0], 0, 0);
+      pub.publish(f);
+      if (sub.receive(env, 20) == stream::ReceiveStatus::Message) break;
+    }
+    for (int s = 0; s < sessions; ++s) {
+      auto info = walk().sessionInfo(names[s], true);
+      info.set_epoch(1);
+      pub.publish(info);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    while (sub.receive(env, 50) == stream::ReceiveStatus::Message) {
+    }
+    std::vector<double> lat;
+    lat.reserve(static_cast<std::size_t>(state.max_iterations) * sessions);
+    std::uint64_t sent = 0, received = 0;
+    const std::int64_t tick_ns = 33'333'333;
+    const std::int64_t start = MonotonicClock::nowNs() + 20'000'000;
+    std::uint64_t tick = 0;
+    auto drain = [&] {
+      while (sub.receive(env, 0) == stream::ReceiveStatus::Message) {
+        const auto& p = std::get<proto::PhaseState>(env.message);
+        lat.push_back((MonotonicClock::nowNs() - p.latency().capture_ns()) / 1e3);
+        ++received;
+      }
+    };
+    for (auto _ : state) {
+      for (int s = 0; s < sessions; ++s) {
+        const std::int64_t due = start + static_cast<std::int64_t>(tick) * tick_ns +
+                                 (staggered ? tick_ns * s / sessions : 0);
+        while (MonotonicClock::nowNs() < due) drain();
+        proto::MarkerFrame& f = frames[s];
+        const int k = static_cast<int>((tick + 1) % walk().framesPerPass());
+        walk().fill(k, 0, f);
+        f.set_sequence(tick + 1);
+        f.set_capture_ns(MonotonicClock::nowNs());
+        if (pub.publish(f)) ++sent;
+      }
+      ++tick;
+    }
+    const std::int64_t until = MonotonicClock::nowNs() + 500'000'000;
+    while (received < sent && MonotonicClock::nowNs() < until) {
+      drain();
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    state.counters["sessions"] = sessions;
+    state.counters["sent"] = static_cast<double>(sent);
+    state.counters["lost"] = static_cast<double>(sent - received);
+    state.counters["p50_us"] = percentile(lat, 0.5);
+    state.counters["p99_us"] = percentile(lat, 0.99);
+    state.counters["max_us"] = lat.empty() ? NAN : lat.back();
+    if (sessions == 1 && std::isfinite(g_relay_p50)) state.counters["ratio_p50"] = percentile(lat, 0.5) / g_relay_p50;
+  }
+  stopChild(online);
+}
+
+void BM_Pipeline30Hz(benchmark::State& state) { runPipeline(state, 1, false); }
+void BM_Capacity(benchmark::State& state) { runPipeline(state, static_cast<int>(state.range(0)), true); }
+
+}  // namespace
+
+BENCHMARK(BM_SessionTrackerFrame)->Unit(benchmark::kMicrosecond);
+// 30 Hz: 600 ticks = 20 s each; relay first so the pipeline can report its ratio.
+BENCHMARK(BM_Relay30Hz)->Iterations(600)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_Pipeline30Hz)->Iterations(600)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_Capacity)->Arg(100)->Arg(300)->Arg(1000)->Arg(2000)->Iterations(150)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_MAIN();

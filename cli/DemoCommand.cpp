@@ -1,0 +1,239 @@
+// `aspace demo [--seconds N]`: the whole live pipeline on bundled real data in one command. Loads
+// the demo model from the cache (or trains it from CMU subjects 07 and 35 and caches it), then
+// starts `aspace capture` (replaying CMU subject 02, a walker not in the model) and `aspace online`
+// as child processes of this binary on loopback TCP, listens to their phase states and events
+// here, prints them live and ends with a per-session summary.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <thread>
+
+#include "Command.h"
+#include "WalkerTraining.h"
+#include "aspace/model/ModelFile.h"
+#include "aspace/stream/MonotonicClock.h"
+#include "aspace/stream/ShutdownSignal.h"
+#include "aspace/stream/Subscriber.h"
+
+extern char** environ;
+
+namespace aspace::cli {
+namespace {
+
+using namespace aspace::stream;
+namespace fs = std::filesystem;
+
+struct DemoOptions {
+  double seconds = 20;
+  std::string data = ASPACE_DATA_DIR;
+  std::string model;
+  bool retrain = false;
+};
+
+fs::path cacheDir() {
+  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return fs::path(x) / "aspace";
+  if (const char* h = std::getenv("HOME"); h && *h) return fs::path(h) / ".cache" / "aspace";
+  return fs::temp_directory_path() / "aspace-cache";
+}
+
+/// A loopback port p with p and p + 1 free just now (publish + state).
+int freePortPair() {
+  for (int attempt = 0; attempt < 50; ++attempt) {
+    int a = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t len = sizeof addr;
+    const bool bound = ::bind(a, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0 &&
+                       ::getsockname(a, reinterpret_cast<sockaddr*>(&addr), &len) == 0;
+    const int port = ntohs(addr.sin_port);
+    int b = ::socket(AF_INET, SOCK_STREAM, 0);
+    addr.sin_port = htons(static_cast<uint16_t>(port + 1));
+    const bool ok = bound && port < 65534 && ::bind(b, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+    ::close(a);
+    ::close(b);
+    if (ok) return port;
+  }
+  throw std::runtime_error("demo: no free pair of loopback ports");
+}
+
+pid_t spawnSelf(std::vector<std::string> args) {
+  std::vector<char*> argv;
+  static std::string self = fs::read_symlink("/proc/self/exe").string();
+  argv.push_back(self.data());
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, self.c_str(), nullptr, nullptr, argv.data(), environ) != 0)
+    throw std::runtime_error("demo: cannot start " + self + " " + args[0]);
+  return pid;
+}
+
+int stopChild(pid_t pid) {
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  for (int i = 0; i < 300; ++i) {
+    if (::waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, &status, 0);
+  return -1;
+}
+
+std::string modelPath(const DemoOptions& o) {
+  if (!o.model.empty()) return o.model;
+  const fs::path path = cacheDir() / "demo-cmu-07-35.aspace";
+  if (!o.retrain && fs::exists(path)) {
+    std::cout << "demo: model " << path.string() << " (cached)\n";
+    return path.string();
+  }
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(fs::path(o.data) / "amc" / "cmu")) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() == ".amc" && (name.starts_with("07_") || name.starts_with("35_"))) files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  std::cout << "demo: training on " << files.size() << " CMU walks of subjects 07 and 35 ...\n";
+  const analysis::ActionModel model = trainOnRecordings(files);
+  fs::create_directories(path.parent_path());
+  model::ModelFile::save(model, path.string());
+  std::cout << "demo: model (m = " << model.m << ", " << model.keyFrameCount() << " key-frames, " << model.stridesUsed
+            << " strides) cached at " << path.string() << "\n";
+  return path.string();
+}
+
+struct SessionSummary {
+  std::uint64_t phases = 0, keyframes = 0, acquired = 0, lost = 0;
+  std::int64_t strides = 0;
+  double duration_sum = 0;
+  int durations = 0;
+  double last_phase = 0, last_confidence = 0;
+  std::string status;
+  std::vector<double> latency_us;
+  std::map<std::string, double> limb_sum;
+  int summaries = 0;
+};
+
+int runDemo(const DemoOptions& o) {
+  ShutdownSignal::install();
+  const std::string model = modelPath(o);
+  const std::string walk1 = (fs::path(o.data) / "amc" / "cmu" / "02_01.amc").string();
+  const std::string walk2 = (fs::path(o.data) / "amc" / "cmu" / "02_02.amc").string();
+  const int cap = freePortPair();
+  int onl = freePortPair();
+  while (onl == cap || onl == cap + 1 || onl + 1 == cap) onl = freePortPair();
+  const std::string cap_ep = "tcp://127.0.0.1:" + std::to_string(cap), onl_ep = "tcp://127.0.0.1:" + std::to_string(onl);
+  std::cout << "demo: capture replays CMU subject 02 (not in the model) on " << cap_ep << ", online stage on " << onl_ep
+            << ", for " << o.seconds << " s\n";
+
+  zmq::context_t context(1);
+  Subscriber sub(context);
+  sub.subscribe(Topic::prefix(TopicKind::Phase));
+  sub.subscribe(Topic::prefix(TopicKind::Events));
+  sub.connect(onl_ep);
+  const pid_t online = spawnSelf({"online", "--model", model, "--frames", cap_ep, "--publish", onl_ep, "--quiet"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const pid_t capture = spawnSelf({"capture", walk1, walk2, "--publish", cap_ep, "--loop", "--quiet"});
+
+  std::map<std::string, SessionSummary> sessions;
+  Envelope env;
+  const std::int64_t start = MonotonicClock::nowNs(), end = start + static_cast<std::int64_t>(o.seconds * 1e9);
+  std::int64_t next_print = start;
+  std::cout << std::fixed << std::setprecision(3);
+  while (!ShutdownSignal::requested() && MonotonicClock::nowNs() < end) {
+    if (sub.receive(env, 100) != ReceiveStatus::Message) continue;
+    const std::int64_t now = MonotonicClock::nowNs();
+    if (auto* p = std::get_if<proto::PhaseState>(&env.message)) {
+      SessionSummary& s = sessions[p->session()];
+      ++s.phases;
+      s.last_phase = p->phase();
+      s.last_confidence = p->confidence();
+      s.status = proto::TrackingStatus_Name(p->status());
+      if (p->latency().capture_ns() > 0) s.latency_us.push_back((now - p->latency().capture_ns()) / 1e3);
+      if (now >= next_print) {
+        next_print = now + 500'000'000;
+        for (const auto& [name, x] : sessions)
+          std::cout << "  phase " << std::setw(6) << name << "  " << std::setw(5) << x.last_phase << "  "
+                    << std::string(static_cast<int>(x.last_phase * 40), '=') << std::string(40 - static_cast<int>(x.last_phase * 40), ' ')
+                    << " conf " << x.last_confidence << "  " << x.status << "\n";
+      }
+    } else if (auto* e = std::get_if<proto::PhaseEvent>(&env.message)) {
+      SessionSummary& s = sessions[e->session()];
+      std::cout << "event " << e->session() << " t=" << e->time_s() << " ";
+      if (e->has_keyframe()) {
+        ++s.keyframes;
+        std::cout << "key-frame " << e->keyframe().index() << "\n";
+      } else if (e->has_stride()) {
+        s.strides = e->stride().stride() + 1;
+        if (e->stride().duration_s() > 0) {
+          s.duration_sum += e->stride().duration_s();
+          ++s.durations;
+        }
+        std::cout << "stride " << e->stride().stride() << " completed, " << e->stride().duration_s() << " s, "
+                  << e->stride().cadence_steps_per_min() << " steps/min\n";
+      } else if (e->has_tracking()) {
+        (e->tracking().to() == proto::TRACKING_LOCKED ? s.acquired : s.lost)++;
+        std::cout << "tracking " << proto::TrackingStatus_Name(e->tracking().to()) << " (" << e->tracking().reason() << ")\n";
+      } else if (e->has_summary()) {
+        ++s.summaries;
+        std::cout << "stride " << e->summary().stride() << " deviation from the reference (deg):";
+        for (const auto& l : e->summary().limbs()) {
+          s.limb_sum[l.limb()] += l.deviation() * 57.29577951308232;
+          std::cout << " " << l.limb() << "=" << std::setprecision(1) << l.deviation() * 57.29577951308232 << std::setprecision(3);
+        }
+        std::cout << "\n";
+      }
+    }
+  }
+  const int capture_rc = stopChild(capture);
+  const int online_rc = stopChild(online);
+  std::cout << "\ndemo summary (" << o.seconds << " s, model " << model << "):\n";
+  for (auto& [name, s] : sessions) {
+    std::sort(s.latency_us.begin(), s.latency_us.end());
+    auto pct = [&](double q) { return s.latency_us.empty() ? 0.0 : s.latency_us[std::min(s.latency_us.size() - 1, static_cast<std::size_t>(q * s.latency_us.size()))]; };
+    std::cout << "  " << name << ": " << s.phases << " phase states, " << s.strides << " strides";
+    if (s.durations) std::cout << " (mean " << s.duration_sum / s.durations << " s, " << 120.0 * s.durations / s.duration_sum << " steps/min)";
+    std::cout << ", " << s.keyframes << " key-frames, tracking acquired " << s.acquired << "x lost " << s.lost
+              << "x; capture->here latency p50 " << std::setprecision(0) << pct(0.5) << " us, p99 " << pct(0.99) << " us"
+              << std::setprecision(3) << "\n";
+    if (s.summaries) {
+      std::cout << "    mean limb deviation (deg):";
+      for (const auto& [limb, sum] : s.limb_sum) std::cout << " " << limb << "=" << std::setprecision(1) << sum / s.summaries;
+      std::cout << std::setprecision(3) << "\n";
+    }
+  }
+  if (sessions.empty()) {
+    std::cout << "  nothing received: is loopback TCP available?\n";
+    return 1;
+  }
+  return capture_rc == 0 && online_rc == 0 ? 0 : 1;
+}
+
+std::function<int()> configureDemo(CLI::App& sub) {
+  auto o = std::make_shared<DemoOptions>();
+  sub.add_option("--seconds", o->seconds, "How long to run the live pipeline")->default_val(20.0)->check(CLI::PositiveNumber);
+  sub.add_option("--data", o->data, "Bundled data directory (holds amc/cmu)")->default_val(ASPACE_DATA_DIR);
+  sub.add_option("--model", o->model, "Use this model instead of the cached demo model");
+  sub.add_flag("--retrain", o->retrain, "Train the demo model again even when cached");
+  return [o] { return runDemo(*o); };
+}
+
+}  // namespace
+
+ASPACE_REGISTER_COMMAND(demo, "demo", "Live pipeline on bundled data: capture, online stage and listener on loopback",
+                        configureDemo);
+
+}  // namespace aspace::cli
