@@ -274,12 +274,74 @@ void runPipeline(benchmark::State& state, int sessions, bool staggered) {
   stopChild(online);
 }
 
+double threadCpuUs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e6 + ts.tv_nsec / 1e3;
+}
+
+/// CPU time of the online stage's thread per frame, everything included (receive, decode,
+/// sequence accounting, tracking, encode, publish, state cache), with N sessions, in-process so
+/// the figure does not depend on how much of a core a loaded machine gives the stage.
+void BM_OnlineStageCpuPerFrame(benchmark::State& state) {
+  const int sessions = static_cast<int>(state.range(0));
+  const int a = freePort(), b = freePort();
+  zmq::context_t context(1);
+  stream::Publisher pub(context, endpoint(a), stream::PublisherOptions{1000000, 0});
+  stream::OnlineStageOptions o;
+  o.frame_endpoints = {endpoint(a)};
+  o.frame_state_endpoints = {"-"};
+  o.publish = endpoint(b);
+  o.state = "-";
+  o.hwm = 1000000;
+  stream::OnlineStage stage(context, model(), o);
+  stream::Subscriber sub(context, stream::SubscriberOptions{1000000});
+  sub.subscribe("phase/");
+  sub.connect(endpoint(b));
+  std::vector<proto::MarkerFrame> frames;
+  for (int s = 0; s < sessions; ++s) frames.push_back(frameFor("s" + std::to_string(s), 0, 0));
+  for (int t = 0; t < 200 && stage.counters().sessions < static_cast<std::uint64_t>(sessions); ++t) {
+    for (int s = 0; s < sessions; ++s) {
+      auto info = walk().sessionInfo(frames[s].session(), true);
+      info.set_epoch(1);
+      pub.publish(info);
+    }
+    stage.poll(20);
+  }
+  stream::Envelope env;
+  double cpu = 0;
+  std::uint64_t tick = 0, processed0 = stage.counters().frames_processed;
+  for (auto _ : state) {
+    ++tick;
+    for (auto& f : frames) {
+      walk().fill(static_cast<int>(tick % walk().framesPerPass()), 0, f);
+      f.set_sequence(tick);
+      f.set_capture_ns(MonotonicClock::nowNs());
+      pub.publish(f);
+    }
+    const std::uint64_t target = processed0 + tick * sessions;
+    for (int spins = 0; stage.counters().frames_processed < target && spins < 100000; ++spins) {
+      const double c0 = threadCpuUs();
+      stage.poll(0);
+      cpu += threadCpuUs() - c0;
+    }
+    while (sub.receive(env, 0) == stream::ReceiveStatus::Message) {
+    }
+  }
+  const double done = static_cast<double>(stage.counters().frames_processed - processed0);
+  state.counters["sessions"] = sessions;
+  state.counters["stage_cpu_us_per_frame"] = done > 0 ? cpu / done : NAN;
+  state.counters["sessions_per_core_at_30Hz"] = done > 0 ? 1e6 / 30.0 / (cpu / done) : NAN;
+  state.counters["frames_lost"] = static_cast<double>(stage.counters().frames_lost);
+}
+
 void BM_Pipeline30Hz(benchmark::State& state) { runPipeline(state, 1, false); }
 void BM_Capacity(benchmark::State& state) { runPipeline(state, static_cast<int>(state.range(0)), true); }
 
 }  // namespace
 
 BENCHMARK(BM_SessionTrackerFrame)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_OnlineStageCpuPerFrame)->Arg(1)->Arg(100)->Arg(2000)->Iterations(60)->Unit(benchmark::kMillisecond);
 // 30 Hz: 600 ticks = 20 s each; relay first so the pipeline can report its ratio.
 BENCHMARK(BM_Relay30Hz)->Iterations(600)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_Pipeline30Hz)->Iterations(600)->Unit(benchmark::kMicrosecond)->UseRealTime();

@@ -42,6 +42,7 @@ struct OnlineStage::Session {
   proto::TrackingStatus last_status = proto::TRACKING_ACQUIRING;
   std::uint32_t last_pass = 0;
   bool pass_reset = false;  // the last frame began a new loop pass: the tracker was reset
+  std::int64_t stride_base = 0;  // strides completed before the tracker's last reset
 };
 
 OnlineStage::OnlineStage(zmq::context_t& context, std::shared_ptr<const OnlineModel> model, OnlineStageOptions options)
@@ -135,6 +136,7 @@ void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received
     case SequenceVerdict::Stale: ++counters_.frames_stale; return;
     case SequenceVerdict::Restart:
       ++counters_.capture_restarts;
+      s.stride_base += s.tracker->estimate().stride_index;
       s.tracker->reset();
       s.frames = 0;
       s.last_pass = frame.pass();
@@ -159,6 +161,7 @@ void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received
   // walker, so the tracker starts afresh (the stride that straddled the seam is not reported).
   s.pass_reset = frame.pass() != s.last_pass && s.frames > 0;
   if (s.pass_reset) {
+    s.stride_base += s.tracker->estimate().stride_index;
     s.tracker->reset();
     ++counters_.pass_resets;
   }
@@ -178,7 +181,7 @@ void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received
   st.set_time_s(frame.time_s());
   st.set_phase(e.phase);
   st.set_arc_length(e.arc);
-  st.set_stride(static_cast<std::uint32_t>(e.stride_index));
+  st.set_stride(static_cast<std::uint32_t>(s.stride_base + e.stride_index));
   st.set_phase_rate_hz(e.stride_hz);
   st.set_cadence_steps_per_min(e.stride_hz * 120.0);
   st.set_distance(e.distance);
@@ -235,7 +238,7 @@ void OnlineStage::publishEvents(Session& s, const proto::MarkerFrame& frame, std
       }
       case PhaseTrackerEvent::Kind::StrideCompleted: {
         auto* k = ev.mutable_stride();
-        k->set_stride(static_cast<std::uint32_t>(e.stride_index));
+        k->set_stride(static_cast<std::uint32_t>(s.stride_base + e.stride_index));
         k->set_duration_s(e.stride_duration_s);
         k->set_cadence_steps_per_min(e.stride_duration_s > 0 ? 120.0 / e.stride_duration_s : 0.0);
         k->set_start_time_s(e.stride_duration_s > 0 ? t - e.stride_duration_s : t);
@@ -258,7 +261,7 @@ void OnlineStage::publishEvents(Session& s, const proto::MarkerFrame& frame, std
   }
   if (s.tracker->strideSummaryReady()) {
     auto* k = ev.mutable_summary();
-    k->set_stride(static_cast<std::uint32_t>(s.tracker->summaryStride()));
+    k->set_stride(static_cast<std::uint32_t>(s.stride_base + s.tracker->summaryStride()));
     const Eigen::VectorXd& d = s.tracker->limbDeviation();
     k->mutable_limbs()->Reserve(static_cast<int>(d.size()));
     while (k->limbs_size() < d.size()) {

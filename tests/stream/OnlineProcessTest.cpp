@@ -107,6 +107,7 @@ TEST(OnlinePipeline, EventsComeInOrderOncePerStrideAndLateJoinersGetStateAtOnce)
   EXPECT_EQ(stats["frames_lost"], 0);
   EXPECT_EQ(stats["garbage"], 0);
   EXPECT_GT(stats["frames_processed"].get<int>(), 200);
+  EXPECT_GE(stats["pass_resets"].get<int>(), 3) << "each loop of the file restarts tracking";
   capture.signal(SIGTERM);
   EXPECT_EQ(capture.wait(2000), 0);
 }
@@ -204,4 +205,35 @@ TEST(OnlinePipeline, RestartsInAnyOrderRecover) {
   EXPECT_EQ(online->wait(2000), 0);
   capture->signal(SIGINT);
   EXPECT_EQ(capture->wait(2000), 0);
+}
+
+TEST(OnlinePipeline, PythonSubscriberGetsPhaseStatesAndEventsOfTheLiveStage) {
+  const std::string model = aspace::test::subject07Model();
+  ASSERT_FALSE(model.empty());
+  const int cap = freePortPair(), onl = freePortPair();
+  ChildProcess capture("capture", {kBinary, "capture", aspace::test::kCmu + "35_02.amc", "--publish", ep(cap), "--loop",
+                                   "--speed", "2", "--quiet"});
+  ChildProcess online("online", {kBinary, "online", "--model", model, "--frames", ep(cap), "--publish", ep(onl)});
+  ASSERT_TRUE(online.waitForErr("publishing on", 10000)) << online.err();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the state endpoint has the session by now
+  ChildProcess python("python", {"/usr/bin/python3", std::string(ASPACE_SOURCE_DIR) + "/examples/python/subscribe.py",
+                                 ep(onl), "--count", "120", "--timeout", "20", "--proto", ASPACE_PROTO_PYTHON_DIR});
+  ASSERT_EQ(python.wait(30000), 0) << python.err();
+  const auto out = lines(python.out());
+  int snapshot = 0, phases = 0, keyframes = 0, strides = 0;
+  for (const auto& l : out) {
+    snapshot += l.starts_with("snapshot ");
+    phases += l.starts_with("phase 35_02 ");
+    keyframes += l.starts_with("event 35_02 keyframe ");
+    strides += l.starts_with("event 35_02 stride ");
+  }
+  EXPECT_EQ(snapshot, 1) << "SessionInfo from the online stage's state endpoint at once\n" << python.out();
+  EXPECT_GE(phases, 90);
+  EXPECT_GE(keyframes, 5);
+  EXPECT_GE(strides, 1);
+  EXPECT_NE(python.err().find("skipped garbage=0 wrong_schema=0"), std::string::npos) << python.err();
+  online.signal(SIGTERM);
+  EXPECT_EQ(online.wait(2000), 0);
+  capture.signal(SIGTERM);
+  EXPECT_EQ(capture.wait(2000), 0);
 }
