@@ -3,6 +3,7 @@
 // FileFrameSource at 30 Hz), and scores it with PhaseAccuracy against the file's right foot strikes
 // (annotated events, else detected ones: "truth" says which). `--train FILE...` trains the model
 // in-process instead (leave one walker out: train on the others, evaluate the one left out).
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -79,6 +80,9 @@ int runEvaluate(const EvaluateOptions& o) {
   if (!o.save_model.empty()) model::ModelFile::save(action, o.save_model);
   const auto model = stream::OnlineModel::fromActionModel(action, o.calibration);
   int failures = 0;
+  double sq = 0, frames = 0;
+  std::vector<double> starts;
+  int missed = 0, strikes = 0, order_errors = 0;
   for (const std::string& trial : o.trials) {
     json j;
     try {
@@ -89,6 +93,14 @@ int runEvaluate(const EvaluateOptions& o) {
       ++failures;
       continue;
     }
+    if (j["phase_rmse_pct"].get<double>() >= 0) {
+      sq += std::pow(j["phase_rmse_pct"].get<double>(), 2) * j["frames_scored"].get<int>();
+      frames += j["frames_scored"].get<int>();
+    }
+    if (j["stride_start_error_ms"].get<double>() >= 0) starts.push_back(j["stride_start_error_ms"].get<double>());
+    missed += j["missed_strides"].get<int>();
+    strikes += j["annotated_strikes"].get<int>();
+    order_errors += j["keyframe_order_errors"].get<int>();
     if (o.json_lines) {
       std::cout << j.dump() << "\n";
     } else {
@@ -99,6 +111,17 @@ int runEvaluate(const EvaluateOptions& o) {
                 << j["keyframe_order_errors"].get<int>() << " (truth: " << j["truth"].get<std::string>() << ")\n";
     }
   }
+  // Over all trials (stderr, so stdout stays one object per trial): frame-weighted RMSE and the
+  // median of the per-trial stride-start medians.
+  std::sort(starts.begin(), starts.end());
+  const json summary = {{"type", "evaluate-summary"},
+                        {"trials", o.trials.size() - failures},
+                        {"phase_rmse_pct", frames > 0 ? std::sqrt(sq / frames) : -1.0},
+                        {"stride_start_error_ms", starts.empty() ? -1.0 : starts[starts.size() / 2]},
+                        {"missed_strides", missed},
+                        {"annotated_strikes", strikes},
+                        {"keyframe_order_errors", order_errors}};
+  std::cerr << summary.dump() << "\n";
   return failures == 0 ? 0 : 1;
 }
 
