@@ -13,6 +13,7 @@ PhaseTrackerConfig TrackerCalibration::trackerConfig(double frame_rate_hz) const
   c.likelihood_scale = likelihood_scale;
   c.min_stride_hz = min_stride_hz;
   c.max_stride_hz = max_stride_hz;
+  c.frequency_bins = frequency_bins;
   return c;
 }
 

@@ -154,8 +154,8 @@ TEST(Evaluate, LeaveOneWalkerOutOnCmu35ReportsEveryMetric) {
     EXPECT_EQ(j["keyframe_order_errors"], 0) << line;
   }
   const auto first = nlohmann::json::parse(out[0]);
-  EXPECT_NEAR(first["phase_rmse_pct"].get<double>(), 2.2767532444362084, 1e-9);
-  EXPECT_NEAR(first["stride_start_error_ms"].get<double>(), 38.833621994848414, 1e-9);
+  EXPECT_NEAR(first["phase_rmse_pct"].get<double>(), 2.239663607832193, 1e-9);
+  EXPECT_NEAR(first["stride_start_error_ms"].get<double>(), 38.80991376124365, 1e-9);
   EXPECT_EQ(first["missed_strides"], 0);
 
   test::ChildProcess bad("evaluate", {ASPACE_BINARY, "evaluate", test::kCmu + "35_02.amc", "--model", "/no/such.model"});

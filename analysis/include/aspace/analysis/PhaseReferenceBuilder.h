@@ -18,6 +18,7 @@ struct TrackerCalibration {
   double min_stride_hz = 0.6;      ///< speed prior: slowest stride frequency
   double max_stride_hz = 1.3;      ///< fastest
   int phase_bins = 100;            ///< reference samples per cycle
+  int frequency_bins = 15;         ///< stride-frequency rows of the tracker's belief
   /// The tracker configuration these values give at `frame_rate_hz`.
   PhaseTrackerConfig trackerConfig(double frame_rate_hz = 30.0) const;
 };
