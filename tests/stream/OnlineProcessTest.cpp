@@ -237,3 +237,24 @@ TEST(OnlinePipeline, PythonSubscriberGetsPhaseStatesAndEventsOfTheLiveStage) {
   capture.signal(SIGTERM);
   EXPECT_EQ(capture.wait(2000), 0);
 }
+
+TEST(OnlineDemo, TrainsCachesAndRunsTheLivePipelineInOneCommand) {
+  const std::string cache = std::string(::testing::TempDir()) + "aspace_demo_cache_" + std::to_string(::getpid());
+  for (int run = 0; run < 2; ++run) {
+    ChildProcess demo("demo", {kBinary, "demo", "--seconds", "4"}, {"XDG_CACHE_HOME=" + cache});
+    ASSERT_EQ(demo.wait(60000), 0) << demo.out() << demo.err();
+    const std::string out = demo.out();
+    EXPECT_NE(out.find(run == 0 ? "demo: training on 25 CMU walks" : "(cached)"), std::string::npos) << out;
+    EXPECT_NE(out.find("demo summary"), std::string::npos) << out;
+    for (const char* session : {"  02_01: ", "  02_02: "}) {
+      const auto at = out.find(session);
+      ASSERT_NE(at, std::string::npos) << out;
+      const std::string line = out.substr(at, out.find('\n', at) - at);
+      EXPECT_EQ(line.find(" 0 strides"), std::string::npos) << line;
+      EXPECT_NE(line.find("phase states"), std::string::npos) << line;
+    }
+    EXPECT_NE(out.find("key-frame"), std::string::npos);
+  }
+  EXPECT_TRUE(std::filesystem::exists(cache + "/aspace/demo-cmu-07-35.aspace"));
+  std::filesystem::remove_all(cache);
+}
