@@ -11,11 +11,10 @@
 #include <thread>
 
 #include "Command.h"
-#include "aspace/acquisition/C3dReader.h"
+#include "UsbCaptureOptions.h"
 #include "aspace/acquisition/FileFrameSource.h"
 #include "aspace/acquisition/ReadError.h"
 #include "aspace/acquisition/RecordingReader.h"
-#include "aspace/acquisition/TrcReader.h"
 #include "aspace/stream/Endpoint.h"
 #include "aspace/stream/MonotonicClock.h"
 #include "aspace/stream/Pacer.h"
@@ -44,9 +43,6 @@ struct CaptureOptions {
   int hwm = 10000;
   bool quiet = false;
 };
-
-// Any supported recording (C3D, TRC, ASF/AMC, BVH): the online demo replays the CMU walks.
-acquisition::Recording loadRecording(const std::string& path) { return acquisition::readRecording(path); }
 
 /// Session id from a file stem: characters outside [A-Za-z0-9._-] become '_', at most 64.
 std::string sessionFromStem(const std::string& path) {
@@ -87,7 +83,7 @@ int runCapture(const CaptureOptions& o) {
       throw std::invalid_argument("session '" + s.name + "': expected 1-64 characters of A-Z a-z 0-9 . _ -");
     if (!names.insert(s.name).second)
       throw std::invalid_argument("session '" + s.name + "' given twice (" + o.files[i] + "); name them with --session");
-    s.source = std::make_unique<acquisition::FileFrameSource>(loadRecording(o.files[i]), o.rate);
+    s.source = std::make_unique<acquisition::FileFrameSource>(acquisition::readRecording(o.files[i]), o.rate);
     s.info = s.source->sessionInfo(s.name, o.loop);
     s.info.set_epoch(epoch);
     s.frames_topic = Topic::build(TopicKind::Frames, s.name);
@@ -205,7 +201,7 @@ int runCapture(const CaptureOptions& o) {
 
 std::function<int()> configureCapture(CLI::App& sub) {
   auto o = std::make_shared<CaptureOptions>();
-  sub.add_option("files", o->files, "Recordings to replay (.trc, .c3d); one session per file")->required();
+  sub.add_option("files", o->files, "Recordings to replay (C3D, TRC, AMC, BVH); one session per file (or --usb)");
   sub.add_option("--publish", o->publish, "Endpoint to bind: PORT (loopback), tcp://ADDR:PORT, ipc://PATH")->required();
   sub.add_option("--state", o->state, "State (snapshot) endpoint to bind; default: publish port + 1");
   sub.add_flag("--no-state", o->no_state, "Do not bind a state endpoint");
@@ -218,7 +214,17 @@ std::function<int()> configureCapture(CLI::App& sub) {
   sub.add_option("--info-interval", o->info_interval_s, "Seconds between SessionInfo messages")->default_val(1.0)->check(CLI::PositiveNumber);
   sub.add_option("--hwm", o->hwm, "Send high-water mark, messages per subscriber")->default_val(10000)->check(CLI::Range(1, 10000000));
   sub.add_flag("--quiet", o->quiet, "No progress lines on stderr");
-  return [o] { return runCapture(*o); };
+  auto usb = std::make_shared<stream::UsbCaptureOptions>();
+  addUsbCaptureOptions(sub, *usb);
+  return [o, usb] {
+    if (!usb->device.empty()) {  // shared options carry over; the USB loop lives in stream/UsbCapture
+      usb->publish = o->publish, usb->state = o->state, usb->no_state = o->no_state;
+      usb->info_interval_s = o->info_interval_s, usb->hwm = o->hwm, usb->quiet = o->quiet;
+      return runUsbCaptureCommand(*usb, o->files, o->sessions);
+    }
+    if (o->files.empty()) throw std::invalid_argument("capture: give recordings to replay (FILE...) or --usb VID:PID");
+    return runCapture(*o);
+  };
 }
 
 }  // namespace

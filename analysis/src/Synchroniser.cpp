@@ -29,6 +29,8 @@ Synchroniser& Synchroniser::compute(const CubicSpline& curve) {
   bool refOk = K >= 2 && reference_.arcs.size() == K && reference_.weights.size() == m &&
                reference_.arcs(0) == 0.0 && reference_.keyFrames.allFinite() &&
                (reference_.weights.array() > 0.0).all();
+  if (options_.timingWeight != 0.0)
+    refOk = refOk && options_.timingWeight > 0.0 && reference_.phases.size() == K && reference_.phases.allFinite();
   for (Eigen::Index k = 1; refOk && k < K; ++k)
     refOk = reference_.arcs(k) > reference_.arcs(k - 1) && reference_.arcs(k) < 1.0;
   if (!refOk) {
@@ -51,7 +53,9 @@ Synchroniser& Synchroniser::compute(const CubicSpline& curve) {
   }
   const int S = options_.alignmentSamples > 0 ? options_.alignmentSamples
                                               : std::max(4 * curve.knotCount(), 120);
-  if (S < 2 * K) {
+  // Consecutive key-frames at least `gap` samples apart: matches never collapse onto one posture.
+  const int gap = std::max(1, static_cast<int>(std::ceil(options_.minSeparation * S)));
+  if (S < 2 * K || gap * K > S) {
     status_ = Status::NoCorrespondence;
     return *this;
   }
@@ -61,9 +65,16 @@ Synchroniser& Synchroniser::compute(const CubicSpline& curve) {
   const double period = curve.end() - curve.start();
   for (int i = 0; i < S; ++i) {
     curve_.evaluate(curve.start() + period * i / S, y);
-    for (Eigen::Index k = 0; k < K; ++k)
+    for (Eigen::Index k = 0; k < K; ++k) {
       cost(i, k) = ((y.transpose() - reference_.keyFrames.row(k)).array().square() *
                     reference_.weights.transpose().array()).sum();
+      if (options_.timingWeight > 0.0) {
+        double gap = std::abs(static_cast<double>(i) / S - reference_.phases(k));
+        gap -= std::floor(gap);
+        gap = std::min(gap, 1.0 - gap);
+        cost(i, k) += options_.timingWeight * gap * gap;
+      }
+    }
   }
   // Cyclic monotone alignment: key-frame 0 at sample i0, the others strictly after it within one
   // cycle. For each start, DP with a running prefix minimum: O(S² K) in total.
@@ -78,15 +89,15 @@ Synchroniser& Synchroniser::compute(const CubicSpline& curve) {
     for (Eigen::Index k = 1; k < K; ++k) {
       double runMin = inf;
       int runArg = -1;
-      for (int j = 1; j < S; ++j) {  // j: offset from i0 in the unrolled cycle
-        if (D(j - 1, k - 1) < runMin) { runMin = D(j - 1, k - 1); runArg = j - 1; }
+      for (int j = gap; j < S; ++j) {  // j: offset from i0 in the unrolled cycle
+        if (D(j - gap, k - 1) < runMin) { runMin = D(j - gap, k - 1); runArg = j - gap; }
         if (runArg >= 0) {
           D(j, k) = runMin + cost((i0 + j) % S, k);
           from(j, k) = runArg;
         }
       }
     }
-    for (int j = 1; j < S; ++j)
+    for (int j = gap; j <= S - gap; ++j)  // the wrap back to key-frame 0 keeps the gap too
       if (D(j, K - 1) < best) {
         best = D(j, K - 1);
         int jj = j;
@@ -105,7 +116,8 @@ Synchroniser& Synchroniser::compute(const CubicSpline& curve) {
     const int j = bestPath[k];
     const double a = cost(((j - 1) % S + S) % S, k), b = cost(j % S, k), c = cost((j + 1) % S, k);
     const double denom = a - 2.0 * b + c;
-    const double offset = denom > 0.0 ? std::clamp(0.5 * (a - c) / denom, -0.5, 0.5) : 0.0;
+    // Clamped below half a sample so that refined matches stay strictly ordered.
+    const double offset = denom > 0.0 ? std::clamp(0.5 * (a - c) / denom, -0.45, 0.45) : 0.0;
     unrolled_(k) = (j + offset) / S;
   }
   const double shift = std::floor(unrolled_(0));
