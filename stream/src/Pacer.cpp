@@ -26,4 +26,11 @@ void Pacer::sleepUntilDue(std::uint64_t k) const {
   std::this_thread::sleep_until(MonotonicClock::fromNs(dueNs(k)));
 }
 
+std::int64_t Pacer::dueAfterNs(std::int64_t offset_ns) const {
+  if (speed_ == 1.0) return t0_ns_ + offset_ns;  // exact: the recorded spacing itself
+  return t0_ns_ + static_cast<std::int64_t>(std::llround(static_cast<long double>(offset_ns) / speed_));
+}
+
+void Pacer::sleepUntilNs(std::int64_t due_ns) { std::this_thread::sleep_until(MonotonicClock::fromNs(due_ns)); }
+
 }  // namespace aspace::stream

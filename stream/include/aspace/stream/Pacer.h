@@ -21,6 +21,14 @@ class Pacer {
   /// Sleeps (absolute deadline) until frame k is due; returns at once when late.
   void sleepUntilDue(std::uint64_t k) const;
 
+  // Schedules by recorded time rather than by frame count (the session replayer): an item recorded
+  // offset_ns after the start of what is replayed is due at t0 + offset_ns / speed.
+  std::int64_t dueAfterNs(std::int64_t offset_ns) const;
+  /// Sleeps (absolute deadline) until monotonic time due_ns; returns at once when it has passed.
+  static void sleepUntilNs(std::int64_t due_ns);
+  /// Moves the whole schedule later by ns (resuming after a pause of that length).
+  void shift(std::int64_t ns) { t0_ns_ += ns; }
+
   double rate() const { return rate_hz_; }
   double speed() const { return speed_; }
 

@@ -1,0 +1,79 @@
+// `aspace replay FILE --publish ENDPOINT`: republishes a recorded session on the live wire contract,
+// paced by the recorded receive times (stream::Pacer, as `aspace capture`). SIGUSR1 pauses/resumes.
+#include <iostream>
+#include <memory>
+
+#include "Command.h"
+#include "aspace/replay/SessionReplayer.h"
+#include "aspace/stream/MonotonicClock.h"
+#include "aspace/stream/ShutdownSignal.h"
+
+namespace aspace::cli {
+namespace {
+
+struct ReplayCliOptions {
+  std::string file;
+  std::string publish;
+  replay::ReplayOptions replay;
+  double wait_subscriber_s = 0.0;
+  int hwm = 100000;
+  bool quiet = false;
+};
+
+int runReplay(ReplayCliOptions& o) {
+  stream::ShutdownSignal::install();
+  for (const auto& w : replay::SessionFile(o.file).issues())
+    std::cerr << "warning: " << o.file << ": byte " << w.offset << ": " << w.what << "\n";
+  replay::SessionFile file(o.file);
+  replay::SessionReplayer replayer(file, o.replay);
+  zmq::context_t context(1);
+  stream::Publisher publisher(context, o.publish, stream::PublisherOptions{o.hwm, 1000});
+  if (o.wait_subscriber_s > 0) {
+    const std::int64_t until = stream::MonotonicClock::nowNs() + static_cast<std::int64_t>(o.wait_subscriber_s * 1e9);
+    while (publisher.counters().subscriptions == 0 && stream::MonotonicClock::nowNs() < until &&
+           !stream::ShutdownSignal::requested())
+      publisher.pollSubscriptions(20);
+    publisher.pollSubscriptions(50);  // let subscribers that connected together settle
+  }
+  if (!o.quiet)
+    std::cerr << "replay: " << o.file << " -> " << publisher.endpoint() << ", " << replayer.sessions().size()
+              << " session(s)" << (o.replay.max ? ", --max" : "") << (o.replay.paused ? ", paused (SIGUSR1 resumes)" : "")
+              << "\n";
+  const std::int64_t t0 = stream::MonotonicClock::nowNs();
+  const auto c = replayer.run(publisher);
+  const double elapsed = (stream::MonotonicClock::nowNs() - t0) * 1e-9;
+  if (stream::ShutdownSignal::requested()) publisher.socket().set(zmq::sockopt::linger, 100);
+  if (!o.quiet)
+    std::cerr << "replay: " << (stream::ShutdownSignal::requested() ? "stopped by signal" : "finished") << ", "
+              << c.frames << " frames, " << c.outputs << " outputs, " << c.passes << " pass(es) in " << elapsed
+              << " s (" << (elapsed > 0 ? c.frames / elapsed : 0.0) << " frames/s), max lateness "
+              << c.max_late_ns / 1000 << " us, send failures " << publisher.counters().send_failures << "\n";
+  return 0;
+}
+
+std::function<int()> configureReplay(CLI::App& sub) {
+  auto o = std::make_shared<ReplayCliOptions>();
+  sub.add_option("file", o->file, "Session file")->required();
+  sub.add_option("--publish", o->publish, "Endpoint to bind")->required();
+  auto* speed = sub.add_option("--speed", o->replay.speed, "Speed factor (2 = twice real time)")
+                    ->default_val(1.0)->check(CLI::PositiveNumber);
+  sub.add_flag("--max", o->replay.max, "No pacing: as fast as possible")->excludes(speed);
+  sub.add_flag("--loop", o->replay.loop, "Start again at the end");
+  sub.add_option("--start", o->replay.start_s, "Seek: seconds after the first frame")->default_val(0.0);
+  sub.add_option("--start-frame", o->replay.start_frame, "Seek: first frame numbered >= N");
+  sub.add_option("--start-stride", o->replay.start_stride, "Seek: the recorded start of stride N");
+  sub.add_option("--duration", o->replay.duration_s, "Seconds of recording to replay (default: all)")->default_val(0.0);
+  sub.add_option("--sessions", o->replay.sessions, "Sessions to replay (default: all)");
+  sub.add_flag("--outputs", o->replay.outputs, "Also publish the recorded phase states and events");
+  sub.add_flag("--paused", o->replay.paused, "Start paused; SIGUSR1 resumes (and pauses again)");
+  sub.add_option("--wait-subscriber", o->wait_subscriber_s, "Wait up to S seconds for a first subscriber")->default_val(0.0);
+  sub.add_option("--hwm", o->hwm, "Send high-water mark (messages per subscriber)")->default_val(100000);
+  sub.add_flag("--quiet", o->quiet, "No progress lines on stderr");
+  return [o] { return runReplay(*o); };
+}
+
+}  // namespace
+
+ASPACE_REGISTER_COMMAND(replay, "replay", "Republish a recorded session on the live wire contract", configureReplay);
+
+}  // namespace aspace::cli

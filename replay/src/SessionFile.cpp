@@ -1,0 +1,328 @@
+#include "aspace/replay/SessionFile.h"
+
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <nlohmann/json.hpp>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "aspace/replay/Crc32c.h"
+#include "aspace/replay/SessionError.h"
+
+namespace aspace::replay {
+
+namespace {
+using F = SessionFormat;
+
+std::string hex32(std::uint32_t v) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "0x%08X", v);
+  return buf;
+}
+
+bool parseIndex(std::string_view body, std::vector<IndexEntry>& out) {
+  if (body.size() < 4) return false;
+  const auto* p = reinterpret_cast<const std::uint8_t*>(body.data());
+  const std::uint32_t count = F::load<std::uint32_t>(p);
+  if (body.size() != 4 + std::size_t(count) * 24) return false;  // the count is checked before use
+  out.resize(count);
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const std::uint8_t* e = p + 4 + std::size_t(i) * 24;
+    out[i] = {F::load<std::uint64_t>(e), F::load<std::int64_t>(e + 8), F::load<std::uint64_t>(e + 16)};
+  }
+  return true;
+}
+}  // namespace
+
+SessionFile::SessionFile(const std::string& path) : path_(path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw SessionError(path, std::string("cannot open: ") + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw SessionError(path, "not a regular file");
+  }
+  size_ = static_cast<std::uint64_t>(st.st_size);
+  if (size_ > 0) {
+    void* m = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
+    if (m == MAP_FAILED) {
+      const int err = errno;
+      ::close(fd);
+      throw SessionError(path, std::string("cannot map: ") + std::strerror(err));
+    }
+    data_ = static_cast<const std::uint8_t*>(m);
+  }
+  ::close(fd);
+  try {
+    if (size_ < F::kHeaderSize)
+      throw SessionError(path, "expected a " + std::to_string(F::kHeaderSize) + "-byte session header, found " +
+                                   std::to_string(size_) + " bytes");
+    if (std::memcmp(data_, F::kMagic, sizeof F::kMagic) != 0)
+      throw SessionError(path, "not an aspace session file (expected magic \\x89ASR\\r\\n\\x1a\\n)");
+    if (Crc32c::of(data_, 28) != F::load<std::uint32_t>(data_ + 28))
+      throw SessionError(path, "session header checksum mismatch (header damaged)");
+    const auto major = F::load<std::uint16_t>(data_ + 8);
+    if (major != F::kMajor)
+      throw SessionError(path, "session format major " + std::to_string(major) + ", expected " + std::to_string(F::kMajor));
+    created_unix_ns_ = F::load<std::int64_t>(data_ + 16);
+    if (!readFooter()) recover();
+  } catch (...) {
+    if (data_) ::munmap(const_cast<std::uint8_t*>(data_), size_);
+    throw;
+  }
+}
+
+SessionFile::~SessionFile() {
+  if (data_) ::munmap(const_cast<std::uint8_t*>(data_), size_);
+}
+
+std::size_t SessionFile::validRecordAt(std::uint64_t pos, std::uint64_t end, std::string* why) const {
+  if (end - pos < F::kRecordHeadSize) {
+    if (why) *why = "record head cut short: " + std::to_string(end - pos) + " of 24 bytes";
+    return 0;
+  }
+  const std::uint8_t* head = data_ + pos;
+  const auto sync = F::load<std::uint32_t>(head);
+  if (sync != F::kSync) {
+    if (why) *why = "expected record sync " + hex32(F::kSync) + ", found " + hex32(sync);
+    return 0;
+  }
+  const auto length = F::load<std::uint32_t>(head + 4);
+  if (length > F::kMaxBody) {
+    if (why) *why = "record declares " + std::to_string(length) + " bytes, more than the limit";
+    return 0;
+  }
+  if (length > end - pos - F::kRecordHeadSize) {
+    if (why)
+      *why = "record declares " + std::to_string(length) + " bytes, only " +
+             std::to_string(end - pos - F::kRecordHeadSize) + " remain";
+    return 0;
+  }
+  const std::string_view body(reinterpret_cast<const char*>(head + F::kRecordHeadSize), length);
+  const auto stored = F::load<std::uint32_t>(head + 8);
+  const auto computed = F::recordCrc(head, body);
+  if (stored != computed) {
+    if (why) *why = "record checksum " + hex32(stored) + ", computed " + hex32(computed);
+    return 0;
+  }
+  const auto type = head[12];
+  if (type < 1 || type > 6) {
+    if (why) *why = "unknown record type " + std::to_string(type);
+    return 0;
+  }
+  return F::kRecordHeadSize + length;
+}
+
+std::uint64_t SessionFile::nextValidRecord(std::uint64_t from, std::uint64_t end) const {
+  std::uint8_t sync[4];
+  std::memcpy(sync, &F::kSync, 4);
+  for (std::uint64_t pos = from; pos + F::kRecordHeadSize <= end;) {
+    const void* hit = std::memchr(data_ + pos, sync[0], end - pos);
+    if (!hit) break;
+    pos = static_cast<std::uint64_t>(static_cast<const std::uint8_t*>(hit) - data_);
+    if (pos + F::kRecordHeadSize > end) break;
+    if (std::memcmp(data_ + pos, sync, 4) == 0 && validRecordAt(pos, end, nullptr) > 0) return pos;
+    ++pos;
+  }
+  return end;
+}
+
+bool SessionFile::readFooter() {
+  if (size_ < F::kHeaderSize + F::kFooterRecordSize) return false;
+  const std::uint64_t footer_pos = size_ - F::kFooterRecordSize;
+  if (validRecordAt(footer_pos, size_, nullptr) != F::kFooterRecordSize) return false;
+  const std::uint8_t* head = data_ + footer_pos;
+  if (head[12] != static_cast<std::uint8_t>(RecordType::Footer)) return false;
+  const std::uint8_t* body = head + F::kRecordHeadSize;
+  if (std::memcmp(body + 24, F::kFooterMagic, 8) != 0) return false;
+  const auto index_offset = F::load<std::uint64_t>(body);
+  const auto summary_offset = F::load<std::uint64_t>(body + 8);
+  const auto data_end = F::load<std::uint64_t>(body + 16);
+  if (data_end < F::kHeaderSize || index_offset < data_end || summary_offset <= index_offset ||
+      summary_offset >= footer_pos)
+    return false;
+  const std::size_t index_len = validRecordAt(index_offset, footer_pos, nullptr);
+  const std::size_t summary_len = validRecordAt(summary_offset, footer_pos, nullptr);
+  if (index_len == 0 || summary_len == 0 || data_[index_offset + 12] != static_cast<std::uint8_t>(RecordType::Index) ||
+      data_[summary_offset + 12] != static_cast<std::uint8_t>(RecordType::Summary))
+    return false;
+  auto bodyOf = [&](std::uint64_t pos, std::size_t len) {
+    return std::string_view(reinterpret_cast<const char*>(data_ + pos + F::kRecordHeadSize), len - F::kRecordHeadSize);
+  };
+  std::vector<IndexEntry> index;
+  if (!parseIndex(bodyOf(index_offset, index_len), index)) return false;
+  try {
+    statistics_ = SessionStatistics::fromJson(nlohmann::json::parse(bodyOf(summary_offset, summary_len)));
+  } catch (const std::exception&) {
+    return false;  // an unreadable summary is rebuilt by the scan
+  }
+  for (const auto& e : index)
+    if (e.offset < F::kHeaderSize || e.offset >= data_end) return false;
+  index_ = std::move(index);
+  data_end_ = data_end;
+  clean_ = true;
+  return true;
+}
+
+void SessionFile::recover() {
+  clean_ = false;
+  statistics_ = SessionStatistics{};
+  index_.clear();
+  std::uint64_t pos = kFirstRecord;
+  std::uint64_t last_data_end = kFirstRecord;
+  std::int64_t last_index_ns = 0;
+  std::uint64_t ordinal = 0;
+  stream::WireCodec codec;
+  stream::Envelope envelope;
+  std::string why;
+  while (pos < size_) {
+    const std::size_t len = validRecordAt(pos, size_, &why);
+    if (len == 0) {
+      const std::uint64_t next = nextValidRecord(pos + 1, size_);
+      if (next >= size_) {
+        torn_tail_bytes_ = size_ - pos;
+        issues_.push_back({pos, torn_tail_bytes_, "torn tail dropped (" + why + ")"});
+        break;
+      }
+      ++corrupt_records_;
+      issues_.push_back({pos, next - pos, "corrupt record skipped (" + why + ")"});
+      pos = next;
+      continue;
+    }
+    const std::uint8_t* head = data_ + pos;
+    const auto type = static_cast<RecordType>(head[12]);
+    const auto receive_ns = F::load<std::int64_t>(head + 16);
+    const std::string_view body(reinterpret_cast<const char*>(head + F::kRecordHeadSize), len - F::kRecordHeadSize);
+    if (type == RecordType::Message || type == RecordType::Attachment || type == RecordType::RecorderInfo) {
+      if (index_.empty() || receive_ns - last_index_ns >= F::kIndexStrideNs) {
+        index_.push_back({pos, receive_ns, ordinal});
+        last_index_ns = receive_ns;
+      }
+      ++ordinal;
+      statistics_.countRecord(len);
+      if (type == RecordType::Message) {
+        std::string_view topic, payload;
+        if (splitMessage(body, topic, payload) && codec.decode(topic, payload, envelope) == stream::DecodeStatus::Ok)
+          statistics_.observe(envelope, receive_ns);
+      } else if (type == RecordType::Attachment && body.size() >= 3) {
+        const auto name_len = F::load<std::uint16_t>(reinterpret_cast<const std::uint8_t*>(body.data()) + 1);
+        if (body.size() >= 3u + name_len)
+          statistics_.observeAttachment({static_cast<std::uint8_t>(body[0]), std::string(body.substr(3, name_len)), pos,
+                                         body.size() - 3 - name_len});
+      }
+      last_data_end = pos + len;
+    }
+    pos += len;
+  }
+  data_end_ = last_data_end;
+}
+
+void SessionFile::forEach(std::uint64_t from, const std::function<bool(const RecordView&)>& visit,
+                          std::vector<FileIssue>* issues) const {
+  std::uint64_t pos = std::max<std::uint64_t>(from, kFirstRecord);
+  std::string why;
+  while (pos < data_end_) {
+    const std::size_t len = validRecordAt(pos, data_end_, issues ? &why : nullptr);
+    if (len == 0) {
+      const std::uint64_t next = nextValidRecord(pos + 1, data_end_);
+      if (issues) issues->push_back({pos, next - pos, "corrupt record skipped (" + why + ")"});
+      pos = next;
+      continue;
+    }
+    const std::uint8_t* head = data_ + pos;
+    RecordView r;
+    r.offset = pos;
+    r.type = static_cast<RecordType>(head[12]);
+    r.receive_ns = F::load<std::int64_t>(head + 16);
+    r.body = std::string_view(reinterpret_cast<const char*>(head + F::kRecordHeadSize), len - F::kRecordHeadSize);
+    pos += len;
+    if (!visit(r)) return;
+  }
+}
+
+std::size_t SessionFile::verify() {
+  std::vector<FileIssue> found;
+  forEach(kFirstRecord, [](const RecordView&) { return true; }, &found);
+  for (auto& f : found) issues_.push_back(std::move(f));
+  corrupt_records_ += found.size();
+  return found.size();
+}
+
+std::uint64_t SessionFile::offsetAtOrBefore(std::int64_t receive_ns) const {
+  std::uint64_t best = kFirstRecord;
+  for (const auto& e : index_) {
+    if (e.receive_ns > receive_ns) break;
+    best = e.offset;
+  }
+  return best;
+}
+
+std::optional<std::string> SessionFile::attachment(std::uint8_t kind, std::string* name) const {
+  for (const auto& a : statistics_.attachments()) {
+    if (a.kind != kind) continue;
+    const std::size_t len = validRecordAt(a.offset, data_end_, nullptr);
+    if (len == 0 || data_[a.offset + 12] != static_cast<std::uint8_t>(RecordType::Attachment)) continue;
+    const std::uint8_t* body = data_ + a.offset + F::kRecordHeadSize;
+    const std::size_t body_len = len - F::kRecordHeadSize;
+    const auto name_len = F::load<std::uint16_t>(body + 1);
+    if (body_len < 3u + name_len) continue;
+    if (name) name->assign(reinterpret_cast<const char*>(body + 3), name_len);
+    return std::string(reinterpret_cast<const char*>(body + 3 + name_len), body_len - 3 - name_len);
+  }
+  return std::nullopt;
+}
+
+bool SessionFile::splitMessage(std::string_view body, std::string_view& topic, std::string_view& payload) {
+  if (body.empty()) return false;
+  const std::size_t n = static_cast<std::uint8_t>(body[0]);
+  if (body.size() < 1 + n) return false;
+  topic = body.substr(1, n);
+  payload = body.substr(1 + n);
+  return true;
+}
+
+std::uint64_t SessionFile::repair(const std::string& path) {
+  std::uint64_t data_end = 0;
+  std::vector<IndexEntry> index;
+  std::string summary;
+  {
+    SessionFile file(path);
+    if (file.closedCleanly()) return file.size();
+    data_end = file.dataEnd();
+    index = file.index();
+    nlohmann::json j;
+    file.statistics().toJson(j);
+    summary = j.dump();
+  }
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  if (fd < 0) throw SessionError(path, std::string("cannot open for repair: ") + std::strerror(errno));
+  std::string tail;
+  std::string index_body;
+  F::put<std::uint32_t>(index_body, static_cast<std::uint32_t>(index.size()));
+  for (const auto& e : index) {
+    F::put<std::uint64_t>(index_body, e.offset);
+    F::put<std::int64_t>(index_body, e.receive_ns);
+    F::put<std::uint64_t>(index_body, e.ordinal);
+  }
+  const std::uint64_t index_offset = data_end;
+  F::appendRecord(tail, RecordType::Index, 0, index_body);
+  const std::uint64_t summary_offset = data_end + tail.size();
+  F::appendRecord(tail, RecordType::Summary, 0, summary);
+  std::string footer;
+  F::put<std::uint64_t>(footer, index_offset);
+  F::put<std::uint64_t>(footer, summary_offset);
+  F::put<std::uint64_t>(footer, data_end);
+  footer.append(F::kFooterMagic, sizeof F::kFooterMagic);
+  F::appendRecord(tail, RecordType::Footer, 0, footer);
+  bool ok = ::ftruncate(fd, static_cast<off_t>(data_end)) == 0 &&
+            ::pwrite(fd, tail.data(), tail.size(), static_cast<off_t>(data_end)) == static_cast<ssize_t>(tail.size()) &&
+            ::fsync(fd) == 0;
+  const int err = errno;
+  ::close(fd);
+  if (!ok) throw SessionError(path, std::string("repair failed: ") + std::strerror(err));
+  return data_end + tail.size();
+}
+
+}  // namespace aspace::replay
