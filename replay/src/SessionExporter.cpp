@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 
@@ -124,9 +125,14 @@ acquisition::Recording SessionExporter::recording(const std::string& session) co
   // frame numbers), then the event's offset from that frame on the recording clock.
   std::size_t cursor = 0;
   for (const auto& e : events) {
-    std::size_t at = cursor;
-    while (at < frames.size() && frames[at].frame() != e.frame()) ++at;
-    if (at == frames.size()) continue;  // detected on a frame of another run or not recorded
+    auto find = [&](std::size_t from, std::size_t to) {
+      for (std::size_t i = from; i < to; ++i)
+        if (frames[i].frame() == e.frame()) return i;
+      return frames.size();
+    };
+    std::size_t at = find(cursor, frames.size());
+    if (at == frames.size()) at = find(0, cursor);  // events from several publishers need not arrive in frame order
+    if (at == frames.size()) continue;              // detected on a frame that was not recorded
     cursor = at;
     const double row_time = (rec.first_frame - 1 + static_cast<double>(frames[at].sequence() - seq0)) / rate;
     acquisition::RecordingEvent out;
@@ -141,6 +147,8 @@ acquisition::Recording SessionExporter::recording(const std::string& session) co
     }
     rec.events.push_back(out);
   }
+  std::stable_sort(rec.events.begin(), rec.events.end(),
+                   [](const acquisition::RecordingEvent& a, const acquisition::RecordingEvent& b) { return a.time_s < b.time_s; });
   return rec;
 }
 

@@ -1,0 +1,228 @@
+// `aspace export`: a recorded session (real C3D captured live, with stride-start and key-frame
+// events published on the bus) written as C3D, read back by the project's reader (identical
+// samples, events at the recorded times) and checked by an independent Python struct reader;
+// tidy CSV files with exact values.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+
+#include "ReplayTestSupport.h"
+#include "aspace/acquisition/C3dReader.h"
+#include "aspace/replay/SessionExporter.h"
+#include "aspace/replay/SessionFile.h"
+#include "aspace/stream/Publisher.h"
+
+namespace aspace::replay {
+namespace {
+
+using testing::Child;
+using testing::ScratchDir;
+using testing::dataFile;
+
+// PiG_Motion-FlatFoot-Full.c3d: 315 frames at 100 Hz from frame 148, 4 right foot strikes.
+const std::string kPig = "c3d/btk/PiG_Motion-FlatFoot-Full.c3d";
+
+class Export : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new ScratchDir("export");
+    original_ = new acquisition::Recording(acquisition::C3dReader::read(dataFile(kPig)));
+    const std::string capture_ep = dir_->endpoint("cap"), events_ep = dir_->endpoint("ev");
+    file_ = dir_->file("pig.asr");
+    Child recorder({"record", "--from", capture_ep, events_ep, "--out", file_, "--flush-interval", "0.2", "--quiet"},
+                   dir_->file("rec.log"));
+    testing::waitForFile(file_, 32);
+    EXPECT_EQ(testing::runAspace({"capture", dataFile(kPig), "--session", "pig", "--publish", capture_ep, "--no-state",
+                                  "--max", "--wait-subscriber", "10", "--quiet"},
+                                 dir_->file("cap.log")),
+              0);
+    // Stand-in for the online stage: stride starts at the file's own right foot strikes and a
+    // key-frame at each left foot strike, each on the first 30 Hz frame at or after it.
+    zmq::context_t context(1);
+    stream::Publisher events(context, events_ep);
+    for (int i = 0; i < 200 && events.counters().subscriptions == 0; ++i) events.pollSubscriptions(20);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    const double start = original_->timeOfRow(0);
+    std::uint64_t sequence = 0;
+    std::uint32_t stride = 0, keyframe = 0;
+    for (const auto& e : original_->events) {
+      if (e.label != "Foot Strike" || (e.context != "Right" && e.context != "Left")) continue;
+      proto::PhaseEvent pe;
+      pe.set_session("pig");
+      pe.set_sequence(sequence++);
+      pe.set_frame(static_cast<std::uint32_t>(std::ceil((e.time_s - start) * 30.0 - 1e-9)));
+      pe.set_time_s(e.time_s);
+      if (e.context == "Right") {
+        pe.mutable_stride()->set_stride(stride++);
+        pe.mutable_stride()->set_start_time_s(e.time_s);
+        expected_.push_back({"Foot Strike", "Right", e.time_s - start});
+      } else {
+        pe.mutable_keyframe()->set_index(keyframe++);
+        pe.mutable_keyframe()->set_time_s(e.time_s);
+        expected_.push_back({"Keyframe", "General", e.time_s - start});
+      }
+      events.publish(pe);
+    }
+    std::stable_sort(expected_.begin(), expected_.end(), [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    recorder.signal(SIGINT);
+    EXPECT_EQ(recorder.wait(10), 0);
+  }
+  static void TearDownTestSuite() {
+    delete original_;
+    delete dir_;
+  }
+  static ScratchDir* dir_;
+  static acquisition::Recording* original_;
+  static std::string file_;
+  static std::vector<acquisition::RecordingEvent> expected_;
+};
+ScratchDir* Export::dir_ = nullptr;
+acquisition::Recording* Export::original_ = nullptr;
+std::string Export::file_;
+std::vector<acquisition::RecordingEvent> Export::expected_;
+
+std::vector<proto::MarkerFrame> recordedFrames(const SessionFile& f) {
+  std::vector<proto::MarkerFrame> out;
+  stream::WireCodec codec;
+  stream::Envelope env;
+  f.forEach([&](const RecordView& r) {
+    std::string_view topic, payload;
+    if (SessionFile::splitMessage(r.body, topic, payload) && codec.decode(topic, payload, env) == stream::DecodeStatus::Ok)
+      if (auto* m = std::get_if<proto::MarkerFrame>(&env.message)) out.push_back(*m);
+    return true;
+  });
+  return out;
+}
+
+TEST_F(Export, C3dReadsBackIdenticallyWithTheProjectsReader) {
+  const std::string out = dir_->file("pig.c3d");
+  std::string log;
+  ASSERT_EQ(testing::runAspace({"export", file_, "--c3d", out}, dir_->file("exp.log"), &log), 0) << log;
+  SessionFile f(file_);
+  const auto frames = recordedFrames(f);
+  ASSERT_EQ(frames.size(), 95u);  // 3.14 s at 30 Hz: floor(314/100*30)+1
+  const auto back = acquisition::C3dReader::read(out);
+  EXPECT_TRUE(back.warnings.empty()) << back.warnings.front();
+  EXPECT_EQ(back.processor, "intel");
+  EXPECT_EQ(back.storage, "float");
+  EXPECT_EQ(back.units, "m");
+  EXPECT_EQ(back.rate(), 30.0);
+  EXPECT_EQ(back.first_frame, 1);
+  ASSERT_EQ(back.frameCount(), 95);
+  ASSERT_EQ(back.markers.labels, original_->markers.labels);
+  const int markers = back.markers.markerCount();
+  std::size_t valid = 0;
+  for (int k = 0; k < 95; ++k) {
+    for (int m = 0; m < markers; ++m) {
+      const bool missing = frames[k].missing(m);
+      ASSERT_EQ(back.markers.isMissing(k, m), missing) << k << " " << m;
+      if (missing) continue;
+      ++valid;
+      for (int c = 0; c < 3; ++c)  // float in, float stored, metres: bit-identical
+        ASSERT_EQ(back.markers.positions(k, 3 * m + c), static_cast<double>(frames[k].xyz(3 * m + c))) << k << " " << m;
+      // Residuals are stored in whole millimetres (POINT:SCALE -0.001).
+      ASSERT_NEAR(back.markers.residual(k, m), frames[k].residual(m), 0.0005 + 1e-7) << k << " " << m;
+    }
+  }
+  EXPECT_GT(valid, 95u * 100u);
+  ASSERT_EQ(back.events.size(), expected_.size());
+  ASSERT_EQ(expected_.size(), 7u);  // the file's 4 right and 3 left foot strikes
+  for (std::size_t i = 0; i < expected_.size(); ++i) {
+    EXPECT_EQ(back.events[i].label, expected_[i].label);
+    EXPECT_EQ(back.events[i].context, expected_[i].context);
+    EXPECT_NEAR(back.events[i].time_s, expected_[i].time_s, 2e-6) << i;  // float seconds
+  }
+}
+
+TEST_F(Export, C3dStructureCheckedByAnIndependentReader) {
+  const std::string out = dir_->file("pig2.c3d");
+  ASSERT_EQ(testing::runAspace({"export", file_, "--c3d", out, "--session", "pig"}, dir_->file("exp2.log")), 0);
+  const std::string cmd = "python3 " + std::string(ASPACE_SOURCE_DIR) + "/tests/replay/check_c3d.py " + out + " 2>&1";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string text;
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, pipe)) text.append(buf, n);
+  ASSERT_EQ(::pclose(pipe), 0) << text;
+  const auto j = nlohmann::json::parse(text);
+  SessionFile f(file_);
+  const auto frames = recordedFrames(f);
+  EXPECT_EQ(j["processor"], 84);
+  EXPECT_EQ(j["points"], original_->markers.markerCount());
+  EXPECT_EQ(j["first_frame"], 1);
+  EXPECT_EQ(j["last_frame"], 95);
+  EXPECT_EQ(j["rate"], 30.0);
+  EXPECT_FLOAT_EQ(j["scale"].get<float>(), -0.001f);
+  EXPECT_EQ(j["units"], nlohmann::json::array({"m"}));
+  EXPECT_EQ(j["groups"], nlohmann::json::array({"ANALOG", "EVENT", "MANUFACTURER", "POINT", "SUBJECTS"}));
+  EXPECT_EQ(j["labels"].get<std::vector<std::string>>(), original_->markers.labels);
+  ASSERT_EQ(j["events"].size(), expected_.size());
+  for (std::size_t i = 0; i < expected_.size(); ++i) {
+    EXPECT_EQ(j["events"][i]["label"], expected_[i].label);
+    EXPECT_EQ(j["events"][i]["context"], expected_[i].context);
+    EXPECT_NEAR(j["events"][i]["time_s"].get<double>(), expected_[i].time_s, 2e-6);
+  }
+  for (int m = 0; m < original_->markers.markerCount(); ++m) {
+    const auto& s = j["frame0"][m];
+    if (frames[0].missing(m)) {
+      EXPECT_EQ(s[3].get<double>(), -1.0) << m;
+    } else {
+      EXPECT_EQ(s[0].get<float>(), frames[0].xyz(3 * m)) << m;
+      EXPECT_EQ(s[2].get<float>(), frames[0].xyz(3 * m + 2)) << m;
+      EXPECT_GE(s[3].get<double>(), 0.0) << m;
+    }
+  }
+}
+
+TEST_F(Export, TidyCsvHoldsEveryFrameSampleAndEvent) {
+  const std::string out = dir_->file("csv");
+  ASSERT_EQ(testing::runAspace({"export", file_, "--csv", out}, dir_->file("csv.log")), 0);
+  auto lines = [](const std::string& path) {
+    std::vector<std::string> v;
+    std::ifstream in(path);
+    for (std::string l; std::getline(in, l);) v.push_back(l);
+    return v;
+  };
+  const auto frames = lines(out + "/frames.csv"), events = lines(out + "/events.csv"), phase = lines(out + "/phase.csv");
+  const int markers = original_->markers.markerCount();
+  ASSERT_EQ(frames.size(), 1u + 95u * markers);
+  EXPECT_EQ(frames[0], "session,epoch,sequence,frame,pass,time_s,receive_s,marker,x,y,z,missing,residual");
+  EXPECT_EQ(phase.size(), 1u);  // no online stage ran: header only
+  ASSERT_EQ(events.size(), 1u + 7u);
+  EXPECT_TRUE(events[0].starts_with("type,session,sequence,frame,keyframe,stride,time_s"));
+  // The first right foot strike: stride 0, its time exactly as published.
+  const auto first_stride = std::find_if(events.begin(), events.end(), [](const std::string& l) { return l.starts_with("stride,"); });
+  ASSERT_NE(first_stride, events.end());
+  double t = 0;
+  for (const auto& e : original_->events)
+    if (e.label == "Foot Strike" && e.context == "Right") {
+      t = e.time_s;
+      break;
+    }
+  char want[64];
+  std::snprintf(want, sizeof want, ",0,%.17g,", t);  // stride index, time_s
+  EXPECT_NE(first_stride->find(want), std::string::npos) << *first_stride << " vs " << want;
+  // A sample: frame 0, first valid marker, x formatted with 9 significant digits.
+  SessionFile f(file_);
+  const auto rec = recordedFrames(f);
+  int m = 0;
+  while (rec[0].missing(m)) ++m;
+  char x[32];
+  std::snprintf(x, sizeof x, "%.9g", static_cast<double>(rec[0].xyz(3 * m)));
+  const std::string& row = frames[1 + m];
+  EXPECT_NE(row.find("," + original_->markers.labels[m] + "," + x + ","), std::string::npos) << row;
+}
+
+TEST_F(Export, ErrorsNameTheFileAndTheProblem) {
+  std::string log;
+  EXPECT_EQ(testing::runAspace({"export", file_, "--c3d", dir_->file("x.c3d"), "--session", "nope"}, dir_->file("e.log"), &log), 1);
+  EXPECT_NE(log.find(file_ + ": no frames of session 'nope' recorded"), std::string::npos) << log;
+  EXPECT_EQ(testing::runAspace({"export", file_, "--model", dir_->file("m.bin")}, dir_->file("e2.log"), &log), 1);
+  EXPECT_NE(log.find("no model embedded"), std::string::npos) << log;
+}
+
+}  // namespace
+}  // namespace aspace::replay
