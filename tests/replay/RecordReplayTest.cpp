@@ -145,6 +145,39 @@ TEST(Record, ExistingFileUnwritablePathAndDiskFullExitNonZeroWithoutDamage) {
   EXPECT_NE(out.find("not an aspace session file"), std::string::npos) << out;
 }
 
+TEST(Record, ModelFileIsEmbeddedAndExportedByteForByte) {
+  ScratchDir dir("model");
+  // The model format belongs to the model stage; the recorder embeds its bytes opaquely, so any
+  // real file exercises it.
+  const std::string model = dataFile("trc/opensim/walk_free_01.trc");
+  const std::string out = dir.file("m.asr");
+  std::string log;
+  ASSERT_EQ(testing::runAspace({"record", "--from", dir.endpoint("m"), "--out", out, "--model", model, "--duration", "0.2"},
+                               dir.file("m.log"), &log), 0) << log;
+  ASSERT_EQ(testing::runAspace({"sessions", "info", out}, dir.file("i.log"), &log), 0);
+  EXPECT_NE(log.find("attachment: model walk_free_01.trc (101965 bytes)"), std::string::npos) << log;
+  ASSERT_EQ(testing::runAspace({"export", out, "--model", dir.file("model.out")}, dir.file("x.log"), &log), 0) << log;
+  EXPECT_EQ(testing::readBytes(dir.file("model.out")), testing::readBytes(model));
+  EXPECT_EQ(testing::runAspace({"record", "--from", dir.endpoint("m"), "--out", dir.file("n.asr"), "--model", dir.file("none")},
+                               dir.file("n.log"), &log), 1);
+  EXPECT_NE(log.find(dir.file("none") + ": cannot read model file"), std::string::npos) << log;
+}
+
+TEST(Record, SessionsRepairMakesAKilledRecordingClean) {
+  ScratchDir dir("repaircli");
+  const std::string file = recordCapture(dir, "r", SIGINT);
+  SessionFile clean(file);
+  const std::string bytes = testing::readBytes(file);
+  testing::writeBytes(dir.file("killed.asr"), bytes.substr(0, clean.dataEnd() - 10));
+  std::string log;
+  ASSERT_EQ(testing::runAspace({"sessions", "repair", dir.file("killed.asr")}, dir.file("rep.log"), &log), 0) << log;
+  EXPECT_NE(log.find("repaired"), std::string::npos) << log;
+  SessionFile f(dir.file("killed.asr"));
+  EXPECT_TRUE(f.closedCleanly());
+  EXPECT_EQ(f.statistics().totalFrames(), 221u);
+  EXPECT_EQ(f.verify(), 0u);
+}
+
 // The crash-safety contract: kill -9 the recorder at random moments of a live 30 Hz session.
 // Every frame published more than the flush interval before the kill must be in the recovered
 // file, contiguous, and bit-identical to what the publisher sent.
