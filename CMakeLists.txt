@@ -19,6 +19,11 @@ if(ASPACE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(ASPACE_FUZZ)
+  # Instrument the libraries too, so libFuzzer gets coverage from the parsers it drives. The same
+  # build runs the test suite under the sanitizers (one build in CI instead of two).
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -47,6 +52,7 @@ endfunction()
 
 add_subdirectory(proto)
 add_subdirectory(analysis)
+add_subdirectory(model)
 add_subdirectory(acquisition)
 add_subdirectory(stream)
 add_subdirectory(replay)
