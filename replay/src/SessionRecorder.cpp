@@ -136,6 +136,11 @@ bool SessionRecorder::step(int max_wait_ms) {
       ++counters_.filtered;
       continue;
     }
+    if (1 + topic.size() + payload.size() > SessionFormat::kMaxBody) {
+      ++counters_.rejected;  // far beyond any frame; refusing it keeps the record limit a corruption check
+      last_rejection_ = std::string(topic) + ": " + std::to_string(payload.size()) + "-byte payload exceeds the record limit";
+      continue;
+    }
     writer_.appendMessage(now, topic, payload, envelope_);
     ++counters_.recorded;
     if ((n & 63) == 63) flushIfDue(now);
