@@ -22,9 +22,8 @@ struct ReplayCliOptions {
 
 int runReplay(ReplayCliOptions& o) {
   stream::ShutdownSignal::install();
-  for (const auto& w : replay::SessionFile(o.file).issues())
-    std::cerr << "warning: " << o.file << ": byte " << w.offset << ": " << w.what << "\n";
   replay::SessionFile file(o.file);
+  for (const auto& w : file.issues()) std::cerr << "warning: " << o.file << ": byte " << w.offset << ": " << w.what << "\n";
   replay::SessionReplayer replayer(file, o.replay);
   zmq::context_t context(1);
   stream::Publisher publisher(context, o.publish, stream::PublisherOptions{o.hwm, 1000});

@@ -140,6 +140,8 @@ SessionReplayer::SessionReplayer(const SessionFile& file, ReplayOptions options)
       max_pass = std::max(max_pass, f->pass());
       any = true;
       last_ns_ = r.receive_ns;
+    } else if (options_.outputs && !std::holds_alternative<proto::SessionInfo>(m->message)) {
+      last_ns_ = r.receive_ns;  // outputs may trail the last frame (the online stage's latency)
     }
     return true;
   });

@@ -216,6 +216,68 @@ TEST_F(Export, TidyCsvHoldsEveryFrameSampleAndEvent) {
   EXPECT_NE(row.find("," + original_->markers.labels[m] + "," + x + ","), std::string::npos) << row;
 }
 
+// Replay with --outputs republishes the recorded events too (epoch replaced, everything else kept).
+TEST_F(Export, ReplayWithOutputsRepublishesTheRecordedEvents) {
+  const std::string ep = dir_->endpoint("out"), again = dir_->file("again.asr");
+  Child recorder({"record", "--from", ep, "--out", again, "--flush-interval", "0.2", "--quiet"}, dir_->file("again.log"));
+  testing::waitForFile(again, 32);
+  ASSERT_EQ(testing::runAspace({"replay", file_, "--publish", ep, "--max", "--outputs", "--wait-subscriber", "10"},
+                               dir_->file("again_p.log")), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  recorder.signal(SIGINT);
+  ASSERT_EQ(recorder.wait(10), 0);
+  auto eventsOf = [](const std::string& path) {
+    std::vector<proto::PhaseEvent> out;
+    SessionFile f(path);
+    stream::WireCodec codec;
+    stream::Envelope env;
+    f.forEach([&](const RecordView& r) {
+      std::string_view topic, payload;
+      if (SessionFile::splitMessage(r.body, topic, payload) && codec.decode(topic, payload, env) == stream::DecodeStatus::Ok)
+        if (auto* e = std::get_if<proto::PhaseEvent>(&env.message)) out.push_back(*e);
+      return true;
+    });
+    return out;
+  };
+  const auto before = eventsOf(file_), after = eventsOf(again);
+  ASSERT_EQ(before.size(), 7u);
+  ASSERT_EQ(after.size(), before.size());
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    proto::PhaseEvent a = before[i], b = after[i];
+    EXPECT_NE(a.epoch(), b.epoch());
+    a.clear_epoch();
+    b.clear_epoch();
+    EXPECT_EQ(a.SerializeAsString(), b.SerializeAsString()) << i;
+  }
+  SessionFile f(again);
+  EXPECT_EQ(f.statistics().sessions().at("pig").frames, 95u);
+  EXPECT_EQ(f.statistics().sessions().at("pig").stride_events, 4u);
+  EXPECT_EQ(f.statistics().sessions().at("pig").keyframe_events, 3u);
+}
+
+// Seek to a stride: the replay starts at the first frame at or after the recorded foot strike.
+TEST_F(Export, ReplaySeeksToTheRecordedStartOfAStride) {
+  const std::string ep = dir_->endpoint("stride"), again = dir_->file("stride.asr");
+  Child recorder({"record", "--from", ep, "--out", again, "--flush-interval", "0.2", "--quiet"}, dir_->file("stride.log"));
+  testing::waitForFile(again, 32);
+  ASSERT_EQ(testing::runAspace({"replay", file_, "--publish", ep, "--max", "--start-stride", "1", "--wait-subscriber", "10"},
+                               dir_->file("stride_p.log")), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  recorder.signal(SIGINT);
+  ASSERT_EQ(recorder.wait(10), 0);
+  SessionFile f(again);
+  const auto frames = recordedFrames(f);
+  ASSERT_FALSE(frames.empty());
+  std::vector<double> strikes;
+  for (const auto& e : original_->events)
+    if (e.label == "Foot Strike" && e.context == "Right") strikes.push_back(e.time_s);  // stride i = i-th published
+  const double start = original_->timeOfRow(0);
+  const auto first = static_cast<std::uint32_t>(std::ceil((strikes[1] - start) * 30.0 - 1e-9));
+  EXPECT_EQ(frames.front().frame(), first);
+  EXPECT_GE(frames.front().time_s(), strikes[1]);
+  EXPECT_EQ(frames.size(), 95u - first);
+}
+
 TEST_F(Export, ErrorsNameTheFileAndTheProblem) {
   std::string log;
   EXPECT_EQ(testing::runAspace({"export", file_, "--c3d", dir_->file("x.c3d"), "--session", "nope"}, dir_->file("e.log"), &log), 1);
