@@ -5,6 +5,7 @@
 
 #include "Command.h"
 #include "aspace/replay/SessionReplayer.h"
+#include "aspace/stream/Endpoint.h"
 #include "aspace/stream/MonotonicClock.h"
 #include "aspace/stream/ShutdownSignal.h"
 
@@ -15,6 +16,7 @@ struct ReplayCliOptions {
   std::string file;
   std::string publish;
   replay::ReplayOptions replay;
+  std::string state;  // "" = publish port + 1 for TCP, none otherwise; "-" = none
   double wait_subscriber_s = 0.0;
   int hwm = 100000;
   bool quiet = false;
@@ -27,6 +29,13 @@ int runReplay(ReplayCliOptions& o) {
   replay::SessionReplayer replayer(file, o.replay);
   zmq::context_t context(1);
   stream::Publisher publisher(context, o.publish, stream::PublisherOptions{o.hwm, 1000});
+  std::unique_ptr<stream::StateServer> state;
+  if (o.state != "-") {
+    std::string address = o.state;
+    if (address.empty() && stream::Endpoint::normalise(o.publish).starts_with("tcp://"))
+      address = stream::Endpoint::withPortOffset(o.publish, 1);  // as `aspace capture`
+    if (!address.empty()) state = std::make_unique<stream::StateServer>(context, address);
+  }
   if (o.wait_subscriber_s > 0) {
     const std::int64_t until = stream::MonotonicClock::nowNs() + static_cast<std::int64_t>(o.wait_subscriber_s * 1e9);
     while (publisher.counters().subscriptions == 0 && stream::MonotonicClock::nowNs() < until &&
@@ -36,10 +45,10 @@ int runReplay(ReplayCliOptions& o) {
   }
   if (!o.quiet)
     std::cerr << "replay: " << o.file << " -> " << publisher.endpoint() << ", " << replayer.sessions().size()
-              << " session(s)" << (o.replay.max ? ", --max" : "") << (o.replay.paused ? ", paused (SIGUSR1 resumes)" : "")
+              << " session(s)" << (state ? ", state on " + state->endpoint() : std::string()) << (o.replay.max ? ", --max" : "") << (o.replay.paused ? ", paused (SIGUSR1 resumes)" : "")
               << "\n";
   const std::int64_t t0 = stream::MonotonicClock::nowNs();
-  const auto c = replayer.run(publisher);
+  const auto c = replayer.run(publisher, state.get());
   const double elapsed = (stream::MonotonicClock::nowNs() - t0) * 1e-9;
   if (stream::ShutdownSignal::requested()) publisher.socket().set(zmq::sockopt::linger, 100);
   if (!o.quiet)
@@ -65,6 +74,7 @@ std::function<int()> configureReplay(CLI::App& sub) {
   sub.add_option("--sessions", o->replay.sessions, "Sessions to replay (default: all)");
   sub.add_flag("--outputs", o->replay.outputs, "Also publish the recorded phase states and events");
   sub.add_flag("--paused", o->replay.paused, "Start paused; SIGUSR1 resumes (and pauses again)");
+  sub.add_option("--state", o->state, "State (snapshot) endpoint to bind; default: publish port + 1 for TCP; '-' for none");
   sub.add_option("--wait-subscriber", o->wait_subscriber_s, "Wait up to S seconds for a first subscriber")->default_val(0.0);
   sub.add_option("--hwm", o->hwm, "Send high-water mark (messages per subscriber)")->default_val(100000);
   sub.add_flag("--quiet", o->quiet, "No progress lines on stderr");

@@ -11,6 +11,8 @@
 #include "aspace/stream/MonotonicClock.h"
 #include "aspace/stream/Pacer.h"
 #include "aspace/stream/ShutdownSignal.h"
+#include "aspace/stream/StateCache.h"
+#include "aspace/stream/Topic.h"
 
 namespace aspace::replay {
 
@@ -151,8 +153,21 @@ SessionReplayer::SessionReplayer(const SessionFile& file, ReplayOptions options)
   pass_span_ = max_pass + 1;
 }
 
-ReplayCounters SessionReplayer::run(stream::Publisher& publisher) {
+ReplayCounters SessionReplayer::run(stream::Publisher& publisher, stream::StateServer* state) {
   ReplayCounters counters;
+  stream::StateCache cache;
+  std::string topic_buffer;
+  // Publishes and, for state topics, keeps the exact bytes sent for snapshots.
+  auto send = [&](auto& message) {
+    publisher.publish(message);
+    if (state && stream::WireCodec::kindOf(message) != stream::TopicKind::Events) {
+      topic_buffer = stream::Topic::build(stream::WireCodec::kindOf(message), message.session());
+      cache.update(topic_buffer, publisher.lastPayload());
+    }
+  };
+  auto serve = [&](int timeout_ms) {
+    if (state) state->serve(cache, timeout_ms);
+  };
   installPauseSignal();
   if (options_.paused) pauseFlag().store(true);
   const std::uint64_t replay_epoch = static_cast<std::uint64_t>(
@@ -176,7 +191,7 @@ ReplayCounters SessionReplayer::run(stream::Publisher& publisher) {
     info.set_epoch(epochFor(info.epoch()));
     info.set_looping(options_.loop);
     info.set_published_ns(MonotonicClock::nowNs());
-    publisher.publish(info);
+    send(info);
     ++counters.session_infos;
   }
 
@@ -210,7 +225,8 @@ ReplayCounters SessionReplayer::run(stream::Publisher& publisher) {
       // Pause, then wait for the release time.
       while (pauseFlag().load() && !stream::ShutdownSignal::requested()) {
         const std::int64_t t = MonotonicClock::nowNs();
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        if (state) serve(10);
+        else std::this_thread::sleep_for(std::chrono::milliseconds(10));
         if (!options_.max) pacer.shift(MonotonicClock::nowNs() - t);
       }
       if (stream::ShutdownSignal::requested()) {
@@ -226,7 +242,10 @@ ReplayCounters SessionReplayer::run(stream::Publisher& publisher) {
             break;
           }
           // Sleep in slices so a signal (stop, pause) is seen within 100 ms.
-          stream::Pacer::sleepUntilNs(std::min(due, now + 100'000'000));
+          if (state && due - now > 2'000'000)
+            serve(static_cast<int>(std::min<std::int64_t>((due - now) / 1'000'000 - 1, 100)));
+          else
+            stream::Pacer::sleepUntilNs(std::min(due, now + 100'000'000));
           if (stream::ShutdownSignal::requested() || pauseFlag().load()) break;
         }
         if (stream::ShutdownSignal::requested()) {
@@ -245,30 +264,33 @@ ReplayCounters SessionReplayer::run(stream::Publisher& publisher) {
         frame.clear_latency();
         frame.mutable_latency()->set_capture_ns(now);
         frame.mutable_latency()->set_published_ns(MonotonicClock::nowNs());
-        publisher.publish(frame);
+        send(frame);
         ++counters.frames;
       } else if (is_info) {
         info = std::move(std::get<proto::SessionInfo>(envelope.message));
         info.set_epoch(epochFor(info.epoch()));
         info.set_looping(options_.loop);
         info.set_published_ns(now);
-        publisher.publish(info);
+        send(info);
         ++counters.session_infos;
       } else if (auto* p = std::get_if<proto::PhaseState>(&envelope.message)) {
         phase = std::move(*p);
         phase.set_epoch(epochFor(phase.epoch()));
         phase.set_sequence(phase.sequence() + seq_offset);
         phase.set_frame_sequence(phase.frame_sequence() + seq_offset);
-        publisher.publish(phase);
+        send(phase);
         ++counters.outputs;
       } else if (auto* e = std::get_if<proto::PhaseEvent>(&envelope.message)) {
         event = std::move(*e);
         event.set_epoch(epochFor(event.epoch()));
         event.set_sequence(event.sequence() + seq_offset);
-        publisher.publish(event);
+        send(event);
         ++counters.outputs;
       }
-      if (options_.max && (counters.frames & 255) == 0) publisher.pollSubscriptions(0);
+      if (options_.max && (counters.frames & 255) == 0) {
+        publisher.pollSubscriptions(0);
+        serve(0);
+      }
       return true;
     });
     ++counters.passes;

@@ -12,6 +12,7 @@
 
 #include "aspace/replay/SessionFile.h"
 #include "aspace/stream/Publisher.h"
+#include "aspace/stream/StateServer.h"
 
 namespace aspace::replay {
 
@@ -43,8 +44,10 @@ class SessionReplayer {
   /// session, a seek beyond the recording, or a stride that was never recorded.
   SessionReplayer(const SessionFile& file, ReplayOptions options);
 
-  /// Publishes until the window ends (or forever with loop) or ShutdownSignal is requested.
-  ReplayCounters run(stream::Publisher& publisher);
+  /// Publishes until the window ends (or forever with loop) or ShutdownSignal is requested. With
+  /// `state`, the last SessionInfo, frame and phase state of every session are served to late
+  /// joiners as `aspace capture` serves them (zguide Clone snapshot).
+  ReplayCounters run(stream::Publisher& publisher, stream::StateServer* state = nullptr);
 
   std::int64_t windowStartNs() const { return start_ns_; }
   std::int64_t windowEndNs() const { return end_ns_; }
