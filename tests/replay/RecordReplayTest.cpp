@@ -145,6 +145,26 @@ TEST(Record, ExistingFileUnwritablePathAndDiskFullExitNonZeroWithoutDamage) {
   EXPECT_NE(out.find("not an aspace session file"), std::string::npos) << out;
 }
 
+TEST(Record, SessionsFilterRecordsOnlyTheNamedSessions) {
+  ScratchDir dir("filter");
+  const std::string ep = dir.endpoint("f"), out = dir.file("f.asr");
+  Child recorder({"record", "--from", ep, "--out", out, "--sessions", "walk", "--flush-interval", "0.2"}, dir.file("r.log"));
+  ASSERT_TRUE(testing::waitForFile(out, 32));
+  ASSERT_EQ(testing::runAspace({"capture", dataFile(kGait), dataFile(kWalk), "--session", "walker", "--session", "walk",
+                                "--publish", ep, "--no-state", "--max", "--wait-subscriber", "10"},
+                               dir.file("c2.log")),
+            0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  recorder.signal(SIGINT);
+  ASSERT_EQ(recorder.wait(10), 0);
+  SessionFile f(out);
+  // "walker" shares the prefix "walk": ZeroMQ's prefix match lets it through, the recorder drops it.
+  ASSERT_EQ(f.statistics().sessions().size(), 1u);
+  EXPECT_EQ(f.statistics().sessions().at("walk").frames, 76u);
+  // walker: 146 frames + 1 SessionInfo dropped.
+  EXPECT_NE(recorder.output().find("147 of other sessions"), std::string::npos) << recorder.output();
+}
+
 TEST(Record, ModelFileIsEmbeddedAndExportedByteForByte) {
   ScratchDir dir("model");
   // The model format belongs to the model stage; the recorder embeds its bytes opaquely, so any
