@@ -11,6 +11,12 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 
+# ccache, when installed, makes rebuilds in a fresh clone cheap (scripts/build sets its base dir).
+find_program(ASPACE_CCACHE ccache)
+if(ASPACE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${ASPACE_CCACHE})
+endif()
+
 option(ASPACE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ASPACE_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(ASPACE_BENCH "Build Google Benchmark targets" ON)
