@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -49,6 +50,7 @@ void expectBoneLengthsPreserved(const Recording& r, const AsfSkeleton& s) {
       const double measured = (r.markers.position(f, int(b) + 1) - r.markers.position(f, parentMarker)).norm();
       worst = std::max(worst, std::abs(measured - bone.length * s.metresPerUnit()));
     }
+  std::printf("[ figure ] %s: largest bone length error %.2e m\n", r.file.c_str(), worst);
   EXPECT_LT(worst, 1e-12) << r.file;
 }
 
@@ -125,6 +127,8 @@ TEST(AmcReader, Cmu07_06Golden) {
   EXPECT_DOUBLE_EQ(r.markers.position(416, 0).z(), 35.6713 * kUnit);
   // SOURCES.md: the root travels 76.4 units (about 4.3 m) along +Z in a straight line.
   const Eigen::Vector3d travel = (r.markers.position(416, 0) - r.markers.position(0, 0)) / kUnit;
+  std::printf("[ figure ] 07_06 root travel %.2f %.2f %.2f units = %.3f m\n", travel.x(), travel.y(), travel.z(),
+              travel.norm() * kUnit);
   EXPECT_NEAR(travel.z(), 76.4, 0.5);
   EXPECT_LT(std::abs(travel.x()), 3.0);
   EXPECT_NEAR(travel.z() * kUnit, 4.3, 0.05);
@@ -148,6 +152,8 @@ TEST(AmcReader, StanceFootNearFloorAndWrongSkeletonDetectable) {
   // With 12.asf they float about 1.4 units higher (y about 2.0-2.3).
   const Recording wrong = AmcReader::read(kCmu + "02_01.amc", kCmu + "12.asf");
   const double wrongHeight = stanceFootHeight(wrong);
+  std::printf("[ figure ] 02_01 median stance foot/toe height: 02.asf %.3f units, 12.asf %.3f units\n", height,
+              wrongHeight);
   EXPECT_GT(wrongHeight - height, 1.2);
   EXPECT_GT(wrongHeight, 2.0);
   EXPECT_LT(wrongHeight, 2.45);
@@ -157,6 +163,7 @@ TEST(AmcReader, Cmu35_03RootTravel) {
   const Recording r = AmcReader::read(kCmu + "35_03.amc");
   EXPECT_EQ(r.frameCount(), 427);
   const Eigen::Vector3d travel = (r.markers.position(426, 0) - r.markers.position(0, 0)) / kUnit;
+  std::printf("[ figure ] 35_03 root travel along z %.2f units\n", travel.z());
   EXPECT_NEAR(travel.z(), 79.0, 0.5);  // SOURCES.md: 79.0 units along +Z
 }
 
@@ -219,6 +226,7 @@ TEST(AmcReader, Errors) {
               HasSubstr("x.amc: line 6: expected a number for lowerback, found \"-2.6O946\""));
   EXPECT_THAT(amcError(amc.substr(0, amc.rfind("lfemur"))), HasSubstr("frame 417 lacks lfemur"));
   EXPECT_THAT(amcError(replaced(amc, "\n2\n", "\n1000000000000\n")), HasSubstr("frame number out of range"));
+  EXPECT_THAT(amcError(replaced(amc, ":DEGREES", ":SAMPLES-PER-SECOND 0")), HasSubstr("x.amc: line 3: expected a positive rate"));
   EXPECT_THAT(amcError(replaced(amc, ":DEGREES", "garbage here")), HasSubstr("line 3: expected a frame number or a :KEYWORD"));
 
   // Missing skeleton: an AMC alone in a directory.
@@ -245,4 +253,19 @@ TEST(AsfSkeleton, Errors) {
   EXPECT_THAT(asfError(replaced(asf, "length 0.45", "length abc")), HasSubstr("line 7: expected a number for length"));
   EXPECT_THAT(asfError(replaced(asf, "axis XYZ", "axis XXZ")), HasSubstr("expected an axis order such as XYZ"));
   EXPECT_THAT(asfError("just some text\n"), HasSubstr("expected :root and :bonedata sections"));
+}
+
+TEST(AmcReader, RadianSkeletonAndSamplesPerSecond) {
+  // The same chain with `angle rad` (axis of "lower" 90 deg written in radians) must pose identically.
+  std::string radiansAsf = replaced(kChainAsf, "angle deg", "angle rad");
+  radiansAsf = replaced(radiansAsf, "axis 0 0 90 XYZ", "axis 0 0 1.5707963267948966 XYZ");
+  const AsfSkeleton deg = AsfSkeleton::parse(kChainAsf, "deg.asf");
+  const AsfSkeleton rad = AsfSkeleton::parse(radiansAsf, "rad.asf");
+  EXPECT_FALSE(rad.anglesInDegrees());
+  EXPECT_TRUE(rad.bones()[1].axis.isApprox(deg.bones()[1].axis, 1e-15));
+  // AMC values follow :RADIANS/:DEGREES of the AMC; the rate follows :SAMPLES-PER-SECOND.
+  const Recording r = AmcReader::parse(":SAMPLES-PER-SECOND 100\n:RADIANS\n1\nroot 0 0 0 0 0 0\nupper 0 0\nlower 1.5707963267948966\n",
+                                       "vicon.amc", rad);
+  EXPECT_EQ(r.rate(), 100.0);
+  EXPECT_LT((r.markers.position(0, 2) / kUnit - Eigen::Vector3d(1, 0, -2)).norm(), 1e-12);
 }
