@@ -70,7 +70,9 @@ TEST(OnlinePipeline, EventsComeInOrderOncePerStrideAndLateJoinersGetStateAtOnce)
     }
     if (e["type"] == "stride") {
       const std::int64_t s = e["stride"].get<std::int64_t>();
-      if (last_stride >= 0) EXPECT_EQ(s, last_stride + 1);
+      if (last_stride >= 0) {
+        EXPECT_EQ(s, last_stride + 1);
+      }
       last_stride = s;
       if (have_stride && !tracking_changed) {
         // The key-frame at phase 0 may land just after the completion: compare cyclically.
