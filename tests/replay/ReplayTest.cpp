@@ -2,6 +2,8 @@
 // numbers) at --max and paced, the schedule kept at a speed factor, seeks, loop, pause.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <map>
 
 #include "ReplayTestSupport.h"
@@ -113,17 +115,27 @@ TEST_F(Replay, PacedReplayKeepsTheRecordedScheduleAtSpeedOneAndTwo) {
   for (double speed : {1.0, 2.0}) {
     const auto again = framesOf(rerecord("speed" + std::to_string(int(speed)), paced_, {"--speed", std::to_string(speed)})).at("walk");
     ASSERT_EQ(again.size(), 76u);
-    double sum_error = 0, max_error = 0;
+    // Each frame released at its recorded offset / speed. The machine is shared (2 cores, many
+    // builds): single frames may be a scheduling quantum late, the schedule as a whole may not.
+    // Errors are taken against the median offset, so one late anchor frame does not shift them all.
+    std::vector<double> offset(again.size());
     for (std::size_t i = 0; i < again.size(); ++i) {
       ASSERT_TRUE(sameContent(original[i].second, again[i].second)) << i;
-      // Each frame released at its recorded offset / speed. The machine is shared (2 cores, many
-      // builds): single frames may be a scheduling quantum late, the schedule as a whole may not.
       const double want = (original[i].first - original[0].first) * 1e-9 / speed;
       const double got = (again[i].first - again[0].first) * 1e-9;
-      sum_error += std::abs(got - want);
-      max_error = std::max(max_error, std::abs(got - want));
-      ASSERT_NEAR(got, want, 0.060) << "speed " << speed << " frame " << i;
+      offset[i] = got - want;
     }
+    std::vector<double> sorted = offset;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double median = sorted[sorted.size() / 2];
+    double sum_error = 0, max_error = 0;
+    for (std::size_t i = 0; i < offset.size(); ++i) {
+      const double e = std::abs(offset[i] - median);
+      sum_error += e;
+      max_error = std::max(max_error, e);
+      ASSERT_LT(e, 0.060) << "speed " << speed << " frame " << i;
+    }
+    EXPECT_LT(std::abs(median), 0.060) << "speed " << speed;
     EXPECT_LT(sum_error / again.size(), 0.005) << "speed " << speed;
     std::cerr << "replay --speed " << speed << ": mean |release error| " << sum_error / again.size() * 1e3
               << " ms, max " << max_error * 1e3 << " ms over 76 frames\n";
