@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "Command.h"
+#include "ComparisonJob.h"
 #include "WalkerTraining.h"
 #include "aspace/model/ModelFile.h"
 #include "aspace/stream/MonotonicClock.h"
@@ -40,6 +41,7 @@ struct DemoOptions {
   std::string data = ASPACE_DATA_DIR;
   std::string model;
   bool retrain = false;
+  bool no_report = false;
 };
 
 fs::path cacheDir() {
@@ -93,6 +95,16 @@ int stopChild(pid_t pid) {
   return -1;
 }
 
+std::vector<std::string> cmuWalks(const DemoOptions& o, const std::string& subject) {
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(fs::path(o.data) / "amc" / "cmu")) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() == ".amc" && name.starts_with(subject + "_")) files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
 std::string modelPath(const DemoOptions& o) {
   if (!o.model.empty()) return o.model;
   const fs::path path = cacheDir() / "demo-cmu-07-35.aspace";
@@ -100,12 +112,8 @@ std::string modelPath(const DemoOptions& o) {
     std::cout << "demo: model " << path.string() << " (cached)\n";
     return path.string();
   }
-  std::vector<std::string> files;
-  for (const auto& e : fs::directory_iterator(fs::path(o.data) / "amc" / "cmu")) {
-    const std::string name = e.path().filename().string();
-    if (e.path().extension() == ".amc" && (name.starts_with("07_") || name.starts_with("35_"))) files.push_back(e.path().string());
-  }
-  std::sort(files.begin(), files.end());
+  std::vector<std::string> files = cmuWalks(o, "07");
+  for (const auto& f : cmuWalks(o, "35")) files.push_back(f);
   std::cout << "demo: training on " << files.size() << " CMU walks of subjects 07 and 35 ...\n";
   const analysis::ActionModel model = trainOnRecordings(files);
   fs::create_directories(path.parent_path());
@@ -130,6 +138,15 @@ struct SessionSummary {
 int runDemo(const DemoOptions& o) {
   ShutdownSignal::install();
   const std::string model = modelPath(o);
+  if (!o.no_report) {
+    // The offline comparison first (METHOD.md §7-8): CMU subject 07 against 35 in the model's aSpace.
+    const fs::path out = cacheDir() / "demo-report-07-vs-35";
+    ComparisonOptions co;
+    co.modelPath = model;
+    compareWalkers(model::ModelFile::load(model), cmuWalks(o, "07"), cmuWalks(o, "35"), ComparisonLabels{"07", "35"},
+                   out.string(), co);
+    std::cout << "demo: comparison report of CMU subjects 07 vs 35: " << (out / "report.html").string() << "\n";
+  }
   const std::string walk1 = (fs::path(o.data) / "amc" / "cmu" / "02_01.amc").string();
   const std::string walk2 = (fs::path(o.data) / "amc" / "cmu" / "02_02.amc").string();
   const int cap = freePortPair();
@@ -228,6 +245,7 @@ std::function<int()> configureDemo(CLI::App& sub) {
   sub.add_option("--data", o->data, "Bundled data directory (holds amc/cmu)")->default_val(ASPACE_DATA_DIR);
   sub.add_option("--model", o->model, "Use this model instead of the cached demo model");
   sub.add_flag("--retrain", o->retrain, "Train the demo model again even when cached");
+  sub.add_flag("--no-report", o->no_report, "Skip the 07 vs 35 comparison report");
   return [o] { return runDemo(*o); };
 }
 

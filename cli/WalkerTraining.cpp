@@ -5,6 +5,7 @@
 
 #include "aspace/acquisition/GaitEvents.h"
 #include "aspace/acquisition/RecordingReader.h"
+#include "TrainingJob.h"
 #include "aspace/analysis/ActionModelTrainer.h"
 #include "aspace/analysis/TrialAnalyser.h"
 
@@ -13,37 +14,18 @@ namespace aspace::cli {
 using namespace aspace::analysis;
 
 ActionModel trainOnRecordings(const std::vector<std::string>& files, std::ostream* log) {
-  std::vector<Stride> strides;
-  for (const std::string& file : files) {
-    const acquisition::Recording r = acquisition::readRecording(file);
-    const TrialAnalysis a = TrialAnalyser().analyse(r.markers, r.timeOfRow(0), acquisition::footStrikeTimes(r, true));
-    if (!a.marker_set.set) throw std::runtime_error(file + ": no marker-set preset matches its labels");
-    if (a.variant != PostureVariant::FullBody)
-      throw std::runtime_error(file + ": its markers do not give the full-body posture the online model uses");
-    int used = 0;
-    for (const StrideSpan& span : a.strides) {
-      Stride s;
-      const int F = span.last_frame - span.first_frame + 1;
-      s.postures = a.postures.values.middleRows(span.first_frame, F);
-      s.valid.resize(F);
-      for (int f = 0; f < F; ++f) s.valid(f) = a.postures.valid[span.first_frame + f] != 0;
-      s.source = file;
-      strides.push_back(std::move(s));
-      ++used;
-    }
-    if (log) *log << "train: " << file << ": " << used << " strides (" << (a.strides.empty() ? "none" : a.strides.front().source) << ")\n";
+  // The shared training job (`aspace train`), full-body: the online model's posture.
+  TrainingOptions options;
+  options.variant = "full";
+  TrainingResult result = trainFromFiles(files, options);
+  if (log) {
+    for (const TrialReport& t : result.trials)
+      *log << "train: " << t.file << ": " << (t.usable ? std::to_string(t.strides) + " strides (" + t.strideSource + ")" : t.error)
+           << "\n";
+    *log << "train: " << result.model.stridesUsed << " strides used, m = " << result.model.m << ", "
+         << result.model.keyFrameCount() << " key-frames\n";
   }
-  if (strides.empty()) throw std::runtime_error("training: no strides in the " + std::to_string(files.size()) + " files");
-  ActionModelTrainer::Options o;
-  o.variant = "full-body-" + std::to_string(BodyModel::postureSize(PostureVariant::FullBody));
-  for (int i = 0; i < BodyModel::postureSize(PostureVariant::FullBody); ++i)
-    o.dimensionNames.push_back(BodyModel::entryName(PostureVariant::FullBody, i));
-  ActionModelTrainer trainer(o);
-  if (trainer.compute(strides).info() != ActionModelTrainer::Status::Ok)
-    throw std::runtime_error("training failed: " + trainer.message());
-  if (log) *log << "train: " << trainer.model().stridesUsed << " strides used, m = " << trainer.model().m << ", "
-                << trainer.model().keyFrameCount() << " key-frames\n";
-  return trainer.model();
+  return std::move(result.model);
 }
 
 std::vector<double> rightFootStrikes(const acquisition::Recording& recording, std::string& source) {

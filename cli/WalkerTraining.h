@@ -1,7 +1,7 @@
 #pragma once
-// Training and truth for the online commands (`aspace evaluate --train`, `aspace demo`) until
-// cli/TrainingJob (branch train) is merged: recordings -> TrialAnalyser strides -> ActionModel,
-// and the right foot strikes a trial is scored against (the file's events, else detected ones).
+// Training and truth for the online commands (`aspace evaluate --train`, `aspace demo`): a
+// full-body model through the shared training job (cli/TrainingJob), and the right foot strikes
+// a trial is scored against (the file's events, else detected ones).
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -11,8 +11,7 @@
 
 namespace aspace::cli {
 
-/// Trains a full-body model on every stride of `files`. Throws std::runtime_error naming the
-/// file (no marker set, no full-body posture, no strides) or the trainer's failure.
+/// Trains a full-body model on every stride of `files` (trainFromFiles). Throws JobError.
 analysis::ActionModel trainOnRecordings(const std::vector<std::string>& files, std::ostream* log = nullptr);
 
 /// Right foot strikes to score a trial against, on the file clock; `source` says "events"
