@@ -129,8 +129,9 @@ TEST(PublisherSubscriber, SlowSubscriberLosesFramesAsCountedGapsAndNeverBlocksTh
   ASSERT_EQ(publisher.counters().subscriptions, 1u);
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
 
-  // The subscriber reads nothing while 20000 frames go out: far beyond both high-water marks.
-  constexpr int kSent = 20000;
+  // The subscriber reads nothing while 100000 frames (~80 MB) go out: far beyond both high-water
+  // marks and the loopback socket buffers, however the machine schedules the I/O threads.
+  constexpr int kSent = 100000;
   proto::MarkerFrame frame;
   frame.set_session("walk");
   frame.set_epoch(9);
