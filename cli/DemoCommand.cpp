@@ -220,7 +220,10 @@ int runDemo(const DemoOptions& o) {
   std::cout << "\ndemo summary (" << o.seconds << " s, model " << model << "):\n";
   for (auto& [name, s] : sessions) {
     std::sort(s.latency_us.begin(), s.latency_us.end());
-    auto pct = [&](double q) { return s.latency_us.empty() ? 0.0 : s.latency_us[std::min(s.latency_us.size() - 1, static_cast<std::size_t>(q * s.latency_us.size()))]; };
+    const auto& latency = s.latency_us;  // clang 14 cannot capture a structured binding
+    auto pct = [&latency](double q) {
+      return latency.empty() ? 0.0 : latency[std::min(latency.size() - 1, static_cast<std::size_t>(q * latency.size()))];
+    };
     std::cout << "  " << name << ": " << s.phases << " phase states, " << s.strides << " strides";
     if (s.durations) std::cout << " (mean " << s.duration_sum / s.durations << " s, " << 120.0 * s.durations / s.duration_sum << " steps/min)";
     std::cout << ", " << s.keyframes << " key-frames, tracking acquired " << s.acquired << "x lost " << s.lost
