@@ -27,6 +27,8 @@
 #include <vector>
 #include <zmq.hpp>
 
+#include "LoopbackPorts.h"
+
 #include "aspace/acquisition/FileFrameSource.h"
 #include "aspace/acquisition/RecordingReader.h"
 #include "aspace/model/ModelFile.h"
@@ -65,18 +67,8 @@ const acquisition::FileFrameSource& walk() {
   return src;
 }
 
-int freePort() {
-  int s = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t len = sizeof addr;
-  ::bind(s, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
-  ::getsockname(s, reinterpret_cast<sockaddr*>(&addr), &len);
-  ::close(s);
-  return ntohs(addr.sin_port);
-}
-std::string endpoint(int port) { return "tcp://127.0.0.1:" + std::to_string(port); }
+int freePort() { return aspace::bench::freeLoopbackPort(); }
+std::string endpoint(int port) { return aspace::bench::loopbackEndpoint(port); }
 
 double percentile(std::vector<double>& v, double q) {
   if (v.empty()) return NAN;

@@ -21,6 +21,8 @@
 #include <vector>
 #include <zmq.hpp>
 
+#include "LoopbackPorts.h"
+
 #include "aspace/acquisition/FileFrameSource.h"
 #include "aspace/acquisition/TrcReader.h"
 #include "aspace/stream/MonotonicClock.h"
@@ -31,19 +33,8 @@ using aspace::stream::MonotonicClock;
 
 namespace {
 
-int freePort() {
-  int s = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t len = sizeof addr;
-  ::bind(s, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
-  ::getsockname(s, reinterpret_cast<sockaddr*>(&addr), &len);
-  ::close(s);
-  return ntohs(addr.sin_port);
-}
-
-std::string endpoint(int port) { return "tcp://127.0.0.1:" + std::to_string(port); }
+int freePort() { return aspace::bench::freeLoopbackPort(); }
+std::string endpoint(int port) { return aspace::bench::loopbackEndpoint(port); }
 
 /// Serialized size of a real frame: the payload size every benchmark message has.
 std::size_t markerFramePayloadSize() {
