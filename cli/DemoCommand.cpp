@@ -109,8 +109,18 @@ std::string modelPath(const DemoOptions& o) {
   if (!o.model.empty()) return o.model;
   const fs::path path = cacheDir() / "demo-cmu-07-35.aspace";
   if (!o.retrain && fs::exists(path)) {
-    std::cout << "demo: model " << path.string() << " (cached)\n";
-    return path.string();
+    // A cache written before model file 1.2 has no heel peaks: train again rather than track
+    // without them. An unreadable cache is retrained too.
+    bool current = false;
+    try {
+      current = model::ModelFile::load(path.string()).rightHeelPeak.known();
+    } catch (const std::exception&) {
+    }
+    if (current) {
+      std::cout << "demo: model " << path.string() << " (cached)\n";
+      return path.string();
+    }
+    std::cout << "demo: cached model " << path.string() << " predates heel peaks; retraining\n";
   }
   std::vector<std::string> files = cmuWalks(o, "07");
   for (const auto& f : cmuWalks(o, "35")) files.push_back(f);

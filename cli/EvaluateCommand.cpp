@@ -5,6 +5,7 @@
 // in-process instead (leave one walker out: train on the others, evaluate the one left out).
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -29,10 +30,19 @@ struct EvaluateOptions {
   std::string save_model;
   std::vector<std::string> trials;
   bool json_lines = false;
+  std::string trace;  ///< per-frame CSV (for plotting where the phase error comes from)
   TrackerCalibration calibration;
 };
 
-json evaluateTrial(const std::shared_ptr<const stream::OnlineModel>& model, const std::string& path) {
+/// Truth phase at t: linear between consecutive strikes; NaN outside annotated strides.
+double truthPhase(const std::vector<double>& strikes, double t) {
+  for (std::size_t s = 0; s + 1 < strikes.size(); ++s)
+    if (t >= strikes[s] && t < strikes[s + 1]) return (t - strikes[s]) / (strikes[s + 1] - strikes[s]);
+  return NAN;
+}
+
+json evaluateTrial(const std::shared_ptr<const stream::OnlineModel>& model, const std::string& path,
+                   std::ostream* trace) {
   const acquisition::Recording recording = acquisition::readRecording(path);
   const acquisition::FileFrameSource source(recording, 30.0);
   stream::SessionTracker tracker(model, source.resampled().labels, recording.declared_up_axis, source.rate());
@@ -40,6 +50,7 @@ json evaluateTrial(const std::shared_ptr<const stream::OnlineModel>& model, cons
   in.keyframe_count = static_cast<int>(model->reference.keyframe_phase.size());
   proto::MarkerFrame frame;
   std::vector<double> xyz(static_cast<std::size_t>(tracker.markerCount()) * 3);
+  std::vector<PhaseEstimate> estimates;
   for (int k = 0; k < source.framesPerPass(); ++k) {
     source.fill(k, 0, frame);
     for (int i = 0; i < static_cast<int>(xyz.size()); ++i) {
@@ -50,6 +61,7 @@ json evaluateTrial(const std::shared_ptr<const stream::OnlineModel>& model, cons
     if (k == 0) in.first_frame_s = frame.time_s();
     in.frame_time_s.push_back(frame.time_s());
     in.frame_phase.push_back(e.phase);
+    if (trace != nullptr) estimates.push_back(e);
     for (const PhaseTrackerEvent& ev : tracker.events()) {
       if (ev.kind == PhaseTrackerEvent::Kind::StrideCompleted) in.completion_times_s.push_back(ev.time_s);
       if (ev.kind == PhaseTrackerEvent::Kind::KeyFrame) in.keyframe_sequence.push_back(ev.keyframe);
@@ -59,6 +71,9 @@ json evaluateTrial(const std::shared_ptr<const stream::OnlineModel>& model, cons
   std::string truth;
   in.annotated_strikes_s = rightFootStrikes(recording, truth);
   const PhaseAccuracyResult r = PhaseAccuracy::compute(in);
+  for (const PhaseEstimate& e : estimates)
+    *trace << path << ',' << e.time_s << ',' << e.phase << ',' << truthPhase(in.annotated_strikes_s, e.time_s) << ','
+           << e.confidence << ',' << static_cast<int>(e.status) << ',' << e.stride_hz << ',' << e.distance << '\n';
   return {{"trial", path},
           {"truth", truth},
           {"frames", source.framesPerPass()},
@@ -79,6 +94,12 @@ int runEvaluate(const EvaluateOptions& o) {
   const ActionModel action = o.model.empty() ? trainOnRecordings(o.train, &std::cerr) : model::ModelFile::load(o.model);
   if (!o.save_model.empty()) model::ModelFile::save(action, o.save_model);
   const auto model = stream::OnlineModel::fromActionModel(action, o.calibration);
+  std::ofstream trace_file;
+  if (!o.trace.empty()) {
+    trace_file.open(o.trace);
+    if (!trace_file) throw std::runtime_error(o.trace + ": cannot open for writing");
+    trace_file << "trial,time_s,phase,truth_phase,confidence,status,stride_hz,distance\n";
+  }
   int failures = 0;
   double sq = 0, frames = 0;
   std::vector<double> starts;
@@ -86,7 +107,7 @@ int runEvaluate(const EvaluateOptions& o) {
   for (const std::string& trial : o.trials) {
     json j;
     try {
-      j = evaluateTrial(model, trial);
+      j = evaluateTrial(model, trial, o.trace.empty() ? nullptr : &trace_file);
     } catch (const std::exception& e) {
       const std::string what = e.what();
       std::cerr << "error: " << (what.starts_with(trial) ? what : trial + ": " + what) << "\n";
@@ -132,10 +153,14 @@ std::function<int()> configureEvaluate(CLI::App& sub) {
   sub.add_option("--train", o->train, "Train in-process on these recordings instead of --model")->expected(1, -1);
   sub.add_option("--save-model", o->save_model, "Write the model used to this file");
   sub.add_flag("--json", o->json_lines, "One JSON object per trial");
+  sub.add_option("--trace", o->trace, "Write every frame's estimate and truth phase to this CSV file");
   sub.add_option("--likelihood-scale", o->calibration.likelihood_scale, "Tracker likelihood scale (calibrated default)")
       ->check(CLI::PositiveNumber);
   sub.add_option("--min-stride-hz", o->calibration.min_stride_hz, "Speed prior: slowest stride frequency")->check(CLI::PositiveNumber);
   sub.add_option("--max-stride-hz", o->calibration.max_stride_hz, "Speed prior: fastest stride frequency")->check(CLI::PositiveNumber);
+  sub.add_option("--heel-peak-sd", o->calibration.heel_peak_sd,
+                 "SD (cycles) of heel-peak phase observations; 0 = posture only")
+      ->check(CLI::NonNegativeNumber);
   sub.add_option("--frequency-bins", o->calibration.frequency_bins, "Tracker stride-frequency rows")->check(CLI::Range(1, 200));
   sub.add_option("--phase-bins", o->calibration.phase_bins, "Reference samples per cycle")->check(CLI::Range(8, 2000));
   return [o] { return runEvaluate(*o); };

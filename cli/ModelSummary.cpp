@@ -28,6 +28,10 @@ nlohmann::json modelSummaryJson(const analysis::ActionModel& model) {
   j["keyframe_rule"] = {{"min_prominence", model.keyFrameRule.minProminence},
                         {"min_separation", model.keyFrameRule.minSeparation},
                         {"min_key_frames", model.keyFrameRule.minKeyFrames}};
+  auto heel = [](const analysis::HeelPeakPhase& h) {
+    return h.known() ? json{{"phase_pct", 100 * h.phase}, {"sd_pct", 100 * h.sd}, {"strides", h.strides}} : json();
+  };
+  j["heel_peaks"] = {{"right", heel(model.rightHeelPeak)}, {"left", heel(model.leftHeelPeak)}};
   j["files"] = model.files;
   j["marker_sets"] = model.markerSets;
   json skipped = json::array();
@@ -56,6 +60,15 @@ void printModelSummary(const analysis::ActionModel& model, std::ostream& out) {
     const auto& kf = model.keyFrames[k];
     std::snprintf(line, sizeof line, "  %d  %5.1f %% of gait cycle (SD %.1f)  arc %.3f  p %.3f\n", k,
                   kf.gaitCyclePercent, kf.gaitCycleSpreadPercent, kf.arc, kf.p);
+    out << line;
+  }
+  for (const auto* h : {&model.rightHeelPeak, &model.leftHeelPeak}) {
+    const char* side = h == &model.rightHeelPeak ? "right" : "left";
+    if (h->known())
+      std::snprintf(line, sizeof line, "%s heel peak at %5.1f %% of gait cycle (SD %.1f, %d strides)\n", side,
+                    100 * h->phase, 100 * h->sd, h->strides);
+    else
+      std::snprintf(line, sizeof line, "%s heel peak: unknown (no heel-peak observations online)\n", side);
     out << line;
   }
   for (const auto& s : model.skipped)

@@ -86,6 +86,9 @@ std::function<int()> configureOnline(CLI::App& sub) {
   sub.add_option("--likelihood-scale", o->calibration.likelihood_scale, "Tracker likelihood scale")->check(CLI::PositiveNumber);
   sub.add_option("--min-stride-hz", o->calibration.min_stride_hz, "Speed prior: slowest stride frequency")->check(CLI::PositiveNumber);
   sub.add_option("--max-stride-hz", o->calibration.max_stride_hz, "Speed prior: fastest stride frequency")->check(CLI::PositiveNumber);
+  sub.add_option("--heel-peak-sd", o->calibration.heel_peak_sd,
+                 "SD (cycles) of heel-peak phase observations; 0 = posture only")
+      ->check(CLI::NonNegativeNumber);
   sub.add_option("--seconds", o->seconds, "Stop after S seconds (default: run until SIGINT/SIGTERM)");
   sub.add_option("--report", o->report_s, "Print per-session status every S seconds");
   sub.add_flag("--quiet", o->quiet, "No status lines on stderr");

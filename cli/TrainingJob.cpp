@@ -1,5 +1,7 @@
 #include "TrainingJob.h"
 
+#include "aspace/analysis/StrikePhaseEstimator.h"
+
 #include <algorithm>
 #include <cctype>
 #include <optional>
@@ -31,6 +33,7 @@ std::vector<double> rightStrikes(const acquisition::Recording& r) {
 struct Analysed {
   TrialReport report;
   analysis::TrialAnalysis analysis;
+  double t0 = 0;  ///< file time of posture row 0
 };
 
 Analysed analyseFile(const std::string& file, const analysis::MarkerSet* set) {
@@ -46,7 +49,8 @@ Analysed analyseFile(const std::string& file, const analysis::MarkerSet* set) {
   out.report.rateHz = rec.rate();
   analysis::TrialAnalyser::Options o;
   o.marker_set = set;
-  out.analysis = analysis::TrialAnalyser(o).analyse(rec.markers, rec.timeOfRow(0), rightStrikes(rec));
+  out.t0 = rec.timeOfRow(0);
+  out.analysis = analysis::TrialAnalyser(o).analyse(rec.markers, out.t0, rightStrikes(rec));
   const auto& a = out.analysis;
   if (!a.marker_set.set) {
     out.report.error = "no marker set: none of the presets resolves the pelvis from its " +
@@ -158,7 +162,12 @@ TrialStrides collectStrides(const std::vector<std::string>& files, const TrialOp
     for (const auto& n : names)
       columns.push_back(static_cast<int>(std::find(have.begin(), have.end(), n) - have.begin()));
     const auto& p = a.analysis.postures;
-    for (const auto& span : a.analysis.strides) {
+    const std::vector<double> right_peaks =
+        analysis::StrikePhaseEstimator::strideHeelPeaks(p, a.t0, a.analysis.strides, true);
+    const std::vector<double> left_peaks =
+        analysis::StrikePhaseEstimator::strideHeelPeaks(p, a.t0, a.analysis.strides, false);
+    for (std::size_t k = 0; k < a.analysis.strides.size(); ++k) {
+      const auto& span = a.analysis.strides[k];
       const int F = span.last_frame - span.first_frame + 1;
       analysis::Stride s;
       s.source = r.file;
@@ -168,6 +177,8 @@ TrialStrides collectStrides(const std::vector<std::string>& files, const TrialOp
         for (size_t c = 0; c < columns.size(); ++c) s.postures(f, c) = p.values(span.first_frame + f, columns[c]);
         s.valid(f) = p.valid[span.first_frame + f] != 0;
       }
+      s.right_heel_peak = right_peaks[k];
+      s.left_heel_peak = left_peaks[k];
       out.strides.push_back(std::move(s));
     }
     out.trials.push_back(r);

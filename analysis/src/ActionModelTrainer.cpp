@@ -56,6 +56,15 @@ ActionModelTrainer& ActionModelTrainer::compute(const std::vector<Stride>& strid
       model_.files.push_back(s.source);
   }
   model_.stridesUsed = static_cast<int>(used.size());
+  {
+    std::vector<double> right, left;
+    for (int i : used) {
+      right.push_back(strides[i].right_heel_peak);
+      left.push_back(strides[i].left_heel_peak);
+    }
+    model_.rightHeelPeak = StrikePhaseEstimator::aggregate(right);
+    model_.leftHeelPeak = StrikePhaseEstimator::aggregate(left);
+  }
   if (used.empty()) {
     fail(Status::NoUsableStride, "no usable stride among " + std::to_string(strides.size()) +
                                      (model_.skipped.empty() ? "" : " (first skipped: " + model_.skipped[0].source +

@@ -115,6 +115,30 @@ void PhaseTracker::applyLikelihood(const double* y) {
   belief_.array().rowwise() *= phase_marginal_.transpose().array();
 }
 
+void PhaseTracker::applyObservation(const PhaseObservation& o, double time_s) {
+  if (!std::isfinite(o.phase) || !std::isfinite(o.time_s) || !(o.sd > 0)) return;
+  const int n = phase_bins_;
+  // Likelihood of the observation: a mixture of a Gaussian density (the event is where it says,
+  // SD o.sd) and, with weight `tail`, a uniform density (a false detection).
+  const double tail = std::clamp(config_.observation_tail, 1e-6, 1.0);
+  const double peak = (1 - tail) / (o.sd * std::sqrt(kTwoPi)) / tail;  // Gaussian peak relative to the tail
+  // Only bins within 4 SD get more than the tail; the rest of each row is scaled by the tail alone.
+  const int half = std::min((n - 1) / 2, static_cast<int>(std::ceil(4 * o.sd * n)));
+  const double inv_sd = 1.0 / o.sd;
+  for (int r = 0; r < belief_.rows(); ++r) {
+    const double centre = wrap01(o.phase + frequencies_[r] * (time_s - o.time_s)) * n;
+    const int c = static_cast<int>(std::lround(centre));
+    double* row = belief_.row(r).data();
+    belief_.row(r) *= tail;
+    for (int j = -half; j <= half; ++j) {
+      int i = c + j;
+      i = ((i % n) + n) % n;
+      const double d = (c + j - centre) / n * inv_sd;
+      row[i] *= 1.0 + peak * std::exp(-0.5 * d * d);
+    }
+  }
+}
+
 void PhaseTracker::summarise() {
   double total = belief_.sum();
   if (!(total > 0) || !std::isfinite(total)) {
@@ -184,7 +208,8 @@ void PhaseTracker::emitCrossings(double previous_time, double time) {
   }
 }
 
-const PhaseEstimate& PhaseTracker::update(const double* y, double time_s) {
+const PhaseEstimate& PhaseTracker::update(const double* y, double time_s,
+                                          std::span<const PhaseObservation> observations) {
   event_count_ = 0;
   if (!std::isfinite(time_s)) return estimate_;
   const bool was_tracking =
@@ -217,6 +242,7 @@ const PhaseEstimate& PhaseTracker::update(const double* y, double time_s) {
   for (int s = 0; s < steps; ++s) predict();
   estimate_.frames_coasted = std::max(0, steps - 1);
   if (y != nullptr) applyLikelihood(y);
+  for (const PhaseObservation& o : observations) applyObservation(o, time_s);
   summarise();
   estimate_.time_s = time_s;
   if (y != nullptr) {

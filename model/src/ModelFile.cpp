@@ -1,5 +1,8 @@
 #include "aspace/model/ModelFile.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -49,6 +52,25 @@ Eigen::MatrixXd toMatrix(const proto::ModelMatrix& m, const std::string& field, 
     for (Eigen::Index c = 0; c < out.cols(); ++c) out(r, c) = m.values(i++);
   return out;
 }
+
+void putHeelPeak(const analysis::HeelPeakPhase& h, proto::ModelHeelPeak* out) {
+  if (!h.known()) return;  // strides = 0 says "unknown"
+  out->set_phase(h.phase);
+  out->set_sd(h.sd);
+  out->set_strides(static_cast<std::uint32_t>(h.strides));
+}
+
+analysis::HeelPeakPhase toHeelPeak(const proto::ModelHeelPeak& in, const std::string& field, const std::string& name) {
+  analysis::HeelPeakPhase h;
+  if (in.strides() == 0) return h;
+  if (!(in.phase() >= 0 && in.phase() < 1) || !(in.sd() >= 0) || !std::isfinite(in.sd()))
+    throw ModelFileError(name, field + ": expected phase in [0, 1) and a finite SD >= 0, found phase " +
+                                   std::to_string(in.phase()) + ", SD " + std::to_string(in.sd()));
+  h.phase = in.phase();
+  h.sd = in.sd();
+  h.strides = static_cast<int>(std::min<std::uint32_t>(in.strides(), 1u << 30));
+  return h;
+}
 }  // namespace
 
 std::string ModelFile::encode(const analysis::ActionModel& model) {
@@ -78,6 +100,8 @@ std::string ModelFile::encode(const analysis::ActionModel& model) {
   putVector(model.mahalanobisProfile, file.mutable_mahalanobis_profile());
   for (const auto& f : model.files) file.add_files(f);
   file.set_strides_used(static_cast<std::uint32_t>(model.stridesUsed));
+  putHeelPeak(model.rightHeelPeak, file.mutable_right_heel_peak());
+  putHeelPeak(model.leftHeelPeak, file.mutable_left_heel_peak());
   for (const auto& s : model.skipped) {
     auto* out = file.add_skipped();
     out->set_index(static_cast<std::uint32_t>(s.index));
@@ -166,6 +190,8 @@ analysis::ActionModel ModelFile::decode(const std::string& bytes, const std::str
   model.stridesUsed = static_cast<int>(file.strides_used());
   for (const auto& s : file.skipped()) model.skipped.push_back({static_cast<int>(s.index()), s.source(), s.reason()});
   model.markerSets.assign(file.marker_sets().begin(), file.marker_sets().end());
+  model.rightHeelPeak = toHeelPeak(file.right_heel_peak(), "right_heel_peak", name);
+  model.leftHeelPeak = toHeelPeak(file.left_heel_peak(), "left_heel_peak", name);
   return model;
 }
 

@@ -37,6 +37,9 @@ std::shared_ptr<const OnlineModel> OnlineModel::fromActionModel(const analysis::
   out->projection = model.eigenvectors.leftCols(model.m).transpose();
   out->reference = analysis::PhaseReferenceBuilder::build(model, calibration.phase_bins);
   out->tracker = calibration.trackerConfig(frame_rate_hz);
+  out->right_heel_peak = model.rightHeelPeak;
+  out->left_heel_peak = model.leftHeelPeak;
+  out->heel_peak_sd = calibration.heel_peak_sd;
   out->reference_postures = analysis::PhaseReferenceBuilder::referencePostures(model, out->reference);
   // Group posture entries "<limb>.<angle>" by limb ("u" belongs to none).
   for (int i = 0; i < n; ++i) {

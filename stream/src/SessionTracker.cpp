@@ -42,11 +42,14 @@ SessionTracker::SessionTracker(std::shared_ptr<const OnlineModel> model, const s
   centred_.resize(n);
   y_.setZero(model_->m());
   rms_.resize(n);
+  heel_landmark_[0] = binding_.resolves(Joint::RightHeel);
+  heel_landmark_[1] = binding_.resolves(Joint::LeftHeel);
   limb_deviation_.setZero(static_cast<Eigen::Index>(model_->limb_names.size()));
 }
 
 void SessionTracker::reset() {
   tracker_.reset();
+  for (auto& d : heel_peaks_) d.reset();
   deviation_.finish(rms_);
   if (extractor_) extractor_->reset();
   posture_valid_ = false;
@@ -95,7 +98,18 @@ const PhaseEstimate& SessionTracker::process(const double* xyz, double time_s) {
     centred_ = posture_ - model_->mean;
     y_.noalias() = model_->projection * centred_;
   }
-  const PhaseEstimate& e = tracker_.update(posture_valid_ ? y_.data() : nullptr, time_s);
+  // Heel peaks: each one seen (one frame late) is an observation of the phase at its own time.
+  int observed = 0;
+  const HeelPeakPhase* peak_phase[2] = {&model_->right_heel_peak, &model_->left_heel_peak};
+  for (int side = 0; side < 2; ++side) {
+    const double forward = posture_valid_ ? StrikePhaseEstimator::forwardDistance(extractor_->lastJoints(), side == 0,
+                                                                                  heel_landmark_[side])
+                                          : NAN;
+    if (heel_peaks_[side].update(forward, time_s) && model_->heel_peak_sd > 0 && peak_phase[side]->known())
+      observations_[observed++] = {peak_phase[side]->phase, heel_peaks_[side].peakTime(), model_->heel_peak_sd};
+  }
+  const PhaseEstimate& e = tracker_.update(posture_valid_ ? y_.data() : nullptr, time_s,
+                                           std::span<const PhaseObservation>(observations_.data(), observed));
   for (const PhaseTrackerEvent& ev : tracker_.events()) {
     if (ev.kind != PhaseTrackerEvent::Kind::StrideCompleted) continue;
     const int frames = deviation_.finish(rms_);

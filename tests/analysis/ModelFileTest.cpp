@@ -84,6 +84,21 @@ TEST(ModelFile, RoundTripIsBitIdentical) {
   EXPECT_EQ(ModelFile::encode(back), ModelFile::encode(model));
 }
 
+TEST(ModelFile, HeelPeaksRoundTripAndOlderFilesHaveNone) {
+  ActionModel model = trained();
+  // Synthetic strides carry no heel peaks: the model says "unknown" and so does its file.
+  EXPECT_FALSE(model.rightHeelPeak.known());
+  EXPECT_FALSE(ModelFile::decode(ModelFile::encode(model), "m.aspm").rightHeelPeak.known());
+  model.rightHeelPeak = {0.95204087342852961, 0.0091, 43};
+  model.leftHeelPeak = {0.45967875920072149, 0.0112, 42};
+  const ActionModel back = ModelFile::decode(ModelFile::encode(model), "m.aspm");
+  EXPECT_TRUE(bitEqual(back.rightHeelPeak.phase, model.rightHeelPeak.phase));
+  EXPECT_TRUE(bitEqual(back.rightHeelPeak.sd, model.rightHeelPeak.sd));
+  EXPECT_EQ(back.rightHeelPeak.strides, 43);
+  EXPECT_TRUE(bitEqual(back.leftHeelPeak.phase, model.leftHeelPeak.phase));
+  EXPECT_EQ(back.leftHeelPeak.strides, 42);
+}
+
 TEST(ModelFile, ClearErrors) {
   const std::string good = ModelFile::encode(trained());
   EXPECT_EQ(expectError("MTrk\x01\x02 this is a MIDI file, not a model"),
@@ -123,6 +138,12 @@ TEST(ModelFile, ClearErrors) {
   badCoords.mutable_key_frames(1)->mutable_coords()->Add(0.0);
   EXPECT_EQ(expectError(rewrap(badCoords)),
             "key_frames[1].coords: expected " + std::to_string(file.m()) + " values, found " + std::to_string(file.m() + 1));
+  auto badHeel = file;
+  badHeel.mutable_right_heel_peak()->set_phase(1.5);
+  badHeel.mutable_right_heel_peak()->set_sd(0.01);
+  badHeel.mutable_right_heel_peak()->set_strides(3);
+  EXPECT_EQ(expectError(rewrap(badHeel)),
+            "right_heel_peak: expected phase in [0, 1) and a finite SD >= 0, found phase 1.500000, SD 0.010000");
   std::string garbage = rewrap(file);
   for (std::size_t i = 16; i < 40; ++i) garbage[i] = '\xff';
   EXPECT_EQ(expectError(garbage), "payload is not a valid aspace.proto.ActionModelFile message");

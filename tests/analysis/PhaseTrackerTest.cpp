@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <random>
 #include <vector>
@@ -181,4 +182,56 @@ TEST(PhaseReference, ArcAtPhaseInterpolatesBetweenKeyFramesCyclically) {
   EXPECT_NEAR(ref.arcAtPhase(0.225), 0.24, 1e-12);
   // Segment from 0.85 (arc 0.86) wrapping to 0.1 (arc 0.12): phase 0.975 is half way.
   EXPECT_NEAR(ref.arcAtPhase(0.975), 0.99, 1e-12);
+}
+
+TEST(PhaseTracker, ObservationFromAFlatBeliefLocksOntoItsPhaseCarriedForward) {
+  PhaseTracker tracker(makeReference());
+  tracker.update(nullptr, 0.0);
+  // Observed phase 0.30 one frame ago: each frequency row carries it forward by f / 30.
+  const PhaseObservation seen{0.30, 0.0, 0.01};
+  const PhaseEstimate& e = tracker.update(nullptr, 1 / 30.0, std::span<const PhaseObservation>(&seen, 1));
+  const PhaseTrackerConfig& c = tracker.config();
+  EXPECT_GE(e.phase, 0.30 + c.min_stride_hz / 30 - 0.01);
+  EXPECT_LE(e.phase, 0.30 + c.max_stride_hz / 30 + 0.01);
+  EXPECT_GT(e.confidence, 0.9);
+}
+
+TEST(PhaseTracker, HeelObservationsRemoveAPostureBias) {
+  // A walker whose posture runs 6 % of a cycle ahead of the reference (another walker's style),
+  // with a heel event at the true phase 0.95 of each cycle, reported one frame late.
+  auto run = [](bool observe) {
+    // A likelihood as wide as on real walkers (the synthetic cycle's is far sharper).
+    PhaseTrackerConfig config;
+    config.likelihood_scale = 0.002;
+    PhaseTracker tracker(makeReference(), config);
+    const double hz = 0.9, bias = 0.06;
+    std::vector<double> errors;
+    double last_event = -1;
+    for (int f = 0; f < 30 * 12; ++f) {
+      const double t = f / 30.0, truth = 0.2 + hz * t;
+      const Eigen::Vector3d y = cycle(truth + bias);
+      PhaseObservation o{0.95, 0, 0.015};
+      int count = 0;
+      const double k = std::floor(truth - 0.95);  // last cycle index whose event at 0.95 has passed
+      const double event_t = (k + 0.95 - 0.2) / hz;
+      if (observe && event_t > last_event && event_t < t - 1e-9 && event_t >= 0) {
+        o.time_s = event_t;
+        last_event = event_t;
+        count = 1;
+      }
+      const PhaseEstimate& e = tracker.update(y.data(), t, std::span<const PhaseObservation>(&o, count));
+      if (t > 3) {
+        double d = e.phase - (truth - std::floor(truth));
+        d -= std::round(d);
+        errors.push_back(d);
+      }
+    }
+    double mean = 0;
+    for (double d : errors) mean += d / static_cast<double>(errors.size());
+    return mean;
+  };
+  const double alone = run(false), fused = run(true);
+  EXPECT_NEAR(alone, 0.06, 0.01);   // the posture alone carries the bias
+  EXPECT_LT(std::fabs(fused), 0.5 * std::fabs(alone)) << "alone " << alone << ", fused " << fused;
+  std::printf("posture bias alone %.4f, with heel observations %.4f\n", alone, fused);
 }

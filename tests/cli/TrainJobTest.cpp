@@ -24,6 +24,8 @@ using namespace aspace::testing;
 #define GOLDEN_EXPLAINED 0.951259243259386
 #define GOLDEN_PCT {1.4655887144692512, 14.884985751675897, 28.533508185140672, 45.570125621584786, 66.13519397942729, 82.55184517813399}
 #define GOLDEN_ARC {0.0, 0.1581944076896421, 0.33289040258719327, 0.48410474025299793, 0.6637463777880197, 0.8573265502195593}
+#define GOLDEN_RIGHT_HEEL_PEAK 0.95204087342852961
+#define GOLDEN_LEFT_HEEL_PEAK 0.45967875920072149
 #define GOLDEN35_STRIDES 30
 #define GOLDEN35_M 4
 
@@ -51,6 +53,12 @@ TEST(TrainJob, CmuSubjects7And35GoldenFigures) {
     EXPECT_NEAR(m.keyFrames[k].gaitCyclePercent, pct[k], 1e-6) << k;
     EXPECT_NEAR(m.keyFrames[k].arc, arc[k], 1e-8) << k;
   }
+  // Heel peaks (the online tracker's heel observations): right just before the right strike, left
+  // near mid-cycle, measured on every stride.
+  EXPECT_EQ(m.rightHeelPeak.strides, GOLDEN_STRIDES);
+  EXPECT_EQ(m.leftHeelPeak.strides, GOLDEN_STRIDES);
+  EXPECT_NEAR(m.rightHeelPeak.phase, GOLDEN_RIGHT_HEEL_PEAK, 1e-9);
+  EXPECT_NEAR(m.leftHeelPeak.phase, GOLDEN_LEFT_HEEL_PEAK, 1e-9);
 }
 
 TEST(TrainJob, ASpaceAlgebraOnRealPostures) {

@@ -10,6 +10,7 @@
 #include "aspace/analysis/ASpace.h"
 #include "aspace/analysis/KeyFrameDetector.h"
 #include "aspace/analysis/PAction.h"
+#include "aspace/analysis/StrikePhaseEstimator.h"
 #include "aspace/analysis/Synchroniser.h"
 
 namespace aspace::analysis {
@@ -44,6 +45,10 @@ struct ActionModel {
   KeyFrameDetector::Options keyFrameRule;
   Eigen::MatrixXd meanManifold;         ///< S x m, row i at p = i / S
   Eigen::VectorXd mahalanobisProfile;   ///< S
+
+  // Where each heel's causal Zeni peak sits in the training strides (for the online tracker's
+  // heel-peak observations); unknown in models trained before model file 1.2.
+  HeelPeakPhase rightHeelPeak, leftHeelPeak;
 
   // provenance
   std::vector<std::string> files;       ///< distinct sources of the strides used, in input order

@@ -19,6 +19,9 @@ struct TrackerCalibration {
   double max_stride_hz = 1.3;      ///< fastest
   int phase_bins = 100;            ///< reference samples per cycle
   int frequency_bins = 15;         ///< stride-frequency rows of the tracker's belief
+  /// Heel-peak observations (StrikePhaseEstimator): SD in cycles of the phase a detected heel peak
+  /// stands for; 0 turns them off (aSpace posture alone).
+  double heel_peak_sd = 0.015;
   /// The tracker configuration these values give at `frame_rate_hz`.
   PhaseTrackerConfig trackerConfig(double frame_rate_hz = 30.0) const;
 };

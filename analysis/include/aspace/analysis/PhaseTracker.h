@@ -33,6 +33,19 @@ struct PhaseTrackerConfig {
   double acquire_confidence = 0.9;   ///< confidence needed to report Tracking
   double lost_confidence = 0.6;      ///< below this while Tracking: Lost
   double max_coast_s = 0.5;          ///< longer gaps reset the belief
+  /// Probability that an observation is false (so one false detection cannot erase a
+  /// well-supported belief): likelihood = tail·uniform + (1 − tail)·Gaussian density.
+  double observation_tail = 0.05;
+};
+
+/// A direct observation of the gait phase at an instant up to a few frames back: for example a
+/// detected heel strike, at the phase where the training strides put that event. The tracker
+/// carries it forward to the current frame along each stride-frequency row, so an observation
+/// corrects the frequency as well as the phase.
+struct PhaseObservation {
+  double phase = 0;   ///< [0, 1)
+  double time_s = 0;  ///< when the event happened (may be before the current frame)
+  double sd = 0.02;   ///< standard deviation in cycles
 };
 
 enum class TrackingStatus : std::uint8_t { Acquiring = 0, Tracking = 1, Coasting = 2, Lost = 3 };
@@ -67,9 +80,10 @@ class PhaseTracker {
   /// Forgets everything: uniform belief, status Acquiring, stride count 0.
   void reset();
   /// One frame. `y` holds reference.dimensions() values, or is nullptr when the frame has no usable
-  /// posture (the belief is then predicted only). Times must not decrease; a repeated or earlier
-  /// time is ignored (returns the previous estimate).
-  const PhaseEstimate& update(const double* y, double time_s);
+  /// posture (the belief is then predicted only). `observations` (may be empty) are fused after the
+  /// posture. Times must not decrease; a repeated or earlier time is ignored (returns the previous
+  /// estimate).
+  const PhaseEstimate& update(const double* y, double time_s, std::span<const PhaseObservation> observations = {});
   /// Events produced by the last update.
   std::span<const PhaseTrackerEvent> events() const { return {events_.data(), static_cast<size_t>(event_count_)}; }
   const PhaseEstimate& estimate() const { return estimate_; }
@@ -81,6 +95,7 @@ class PhaseTracker {
  private:
   void predict();
   void applyLikelihood(const double* y);
+  void applyObservation(const PhaseObservation& o, double time_s);
   void summarise();
   void emitCrossings(double previous_time, double time);
   void push(const PhaseTrackerEvent& e);

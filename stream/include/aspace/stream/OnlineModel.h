@@ -23,6 +23,9 @@ struct OnlineModel {
   Eigen::MatrixXd reference_postures;   ///< bins x n
   std::vector<std::string> limb_names;  ///< limbs of the variant, posture order
   std::vector<std::vector<int>> limb_entries;  ///< posture entries of each limb
+  /// Phases of the right / left heel peaks in the training strides (unknown: no heel observations).
+  analysis::HeelPeakPhase right_heel_peak, left_heel_peak;
+  double heel_peak_sd = 0;  ///< SD (cycles) of a heel-peak observation; 0 = off
 
   int dimension() const { return static_cast<int>(mean.size()); }
   int m() const { return static_cast<int>(projection.rows()); }

@@ -8,6 +8,7 @@
 // same code. Causal (uses frames up to the current one), constant work per frame, and after the
 // first frame with a usable posture (which fixes the up axis) it allocates nothing per frame.
 #include <Eigen/Core>
+#include <array>
 #include <memory>
 #include <optional>
 #include <span>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "aspace/analysis/MarkerSetCatalog.h"
+#include "aspace/analysis/OnlineStrikeDetector.h"
 #include "aspace/analysis/PhaseTracker.h"
 #include "aspace/analysis/PostureExtractor.h"
 #include "aspace/analysis/StrideDeviation.h"
@@ -66,6 +68,10 @@ class SessionTracker {
   std::optional<analysis::UpAxis> up_axis_;
   std::optional<analysis::PostureExtractor> extractor_;
   analysis::PhaseTracker tracker_;
+  // Heel peaks (right, left) observed causally and turned into phase observations.
+  std::array<analysis::OnlineStrikeDetector, 2> heel_peaks_{};
+  bool heel_landmark_[2] = {false, false};  // heel (true) or ankle for each side
+  std::array<analysis::PhaseObservation, 2> observations_{};
   analysis::StrideDeviation deviation_;
   analysis::JointFrame joints_{};
   Eigen::VectorXd posture_, centred_, y_, rms_, limb_deviation_;
