@@ -43,6 +43,7 @@ PhaseTracker::PhaseTracker(const PhaseReference& reference, const PhaseTrackerCo
   }
   belief_.resize(rows, phase_bins_);
   scratch_.resize(rows, phase_bins_);
+  extended_.resize(2 * phase_bins_ + 1);
   distance_.resize(phase_bins_);
   phase_marginal_.resize(phase_bins_);
   cos_.resize(phase_bins_);
@@ -68,19 +69,20 @@ void PhaseTracker::reset() {
 void PhaseTracker::predict() {
   const int n = phase_bins_;
   const int rows = belief_.rows();
+  double* ext = extended_.data();
   for (int r = 0; r < rows; ++r) {
     const double* src = belief_.row(r).data();
     double* dst = scratch_.row(r).data();
-    const int off = tap_offset_[r];
+    // The row twice over (plus one), so the cyclic shift reads contiguously: src[(i − o − t) mod n]
+    // is ext[b + i − t] with b = n − o, and the inner loop has no branch (it vectorises).
+    std::copy(src, src + n, ext);
+    std::copy(src, src + n, ext + n);
+    ext[2 * n] = src[0];
+    const int b = n - tap_offset_[r];
     const double w0 = taps_(r, 0), w1 = taps_(r, 1), w2 = taps_(r, 2), w3 = taps_(r, 3);
-    for (int i = 0; i < n; ++i) {
-      int j = i - off;  // source of tap 0; taps 1..3 are j-1, j-2, j-3
-      j = j < 0 ? j + n : (j >= n ? j - n : j);
-      const int j1 = j == 0 ? n - 1 : j - 1;
-      const int j2 = j1 == 0 ? n - 1 : j1 - 1;
-      const int j3 = j2 == 0 ? n - 1 : j2 - 1;
-      dst[i] = w0 * src[j] + w1 * src[j1] + w2 * src[j2] + w3 * src[j3];
-    }
+    using Segment = Eigen::Map<const Eigen::ArrayXd>;
+    Eigen::Map<Eigen::ArrayXd>(dst, n) = w0 * Segment(ext + b, n) + w1 * Segment(ext + b - 1, n) +
+                                         w2 * Segment(ext + b - 2, n) + w3 * Segment(ext + b - 3, n);
   }
   // Frequency drift between neighbouring rows (reflecting at the ends).
   const double mu = std::clamp(config_.frequency_drift, 0.0, 0.25);
@@ -96,22 +98,15 @@ void PhaseTracker::predict() {
 }
 
 void PhaseTracker::applyLikelihood(const double* y) {
-  const int n = phase_bins_;
   const int m = reference_.dimensions();
-  const double* w = reference_.weights.data();
-  double dmin = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < n; ++i) {
-    double d = 0;
-    for (int k = 0; k < m; ++k) {
-      const double e = y[k] - reference_.samples(i, k);
-      d += w[k] * e * e;
-    }
-    distance_[i] = d;
-    dmin = std::min(dmin, d);
-  }
+  // Column by column: d_i = Σ_k w_k (y_k − r_ik)², vectorised over the phase bins.
+  distance_.setZero();
+  for (int k = 0; k < m; ++k)
+    distance_.array() += reference_.weights[k] * (reference_.samples.col(k).array() - y[k]).square();
+  const double dmin = distance_.minCoeff();
   if (!std::isfinite(dmin)) return;  // a non-finite posture carries no information
   const double half_scale = 0.5 * config_.likelihood_scale;
-  for (int i = 0; i < n; ++i) phase_marginal_[i] = std::exp(-half_scale * (distance_[i] - dmin));
+  phase_marginal_.array() = (-half_scale * (distance_.array() - dmin)).exp();
   belief_.array().rowwise() *= phase_marginal_.transpose().array();
 }
 
@@ -146,8 +141,7 @@ void PhaseTracker::summarise() {
     total = 1.0;
   }
   const double floor = std::clamp(config_.belief_floor, 0.0, 1.0);
-  belief_ *= (1 - floor) / total;
-  belief_.array() += floor / static_cast<double>(belief_.size());
+  belief_.array() = belief_.array() * ((1 - floor) / total) + floor / static_cast<double>(belief_.size());
   phase_marginal_ = belief_.colwise().sum().transpose();
   // Concentration of the whole marginal: near 1 for one sharp mode, near 0 for two modes half a cycle apart.
   const double c = phase_marginal_.dot(cos_), s = phase_marginal_.dot(sin_);

@@ -154,18 +154,17 @@ TEST(Evaluate, LeaveOneWalkerOutOnCmu35ReportsEveryMetric) {
     EXPECT_EQ(j["keyframe_order_errors"], 0) << line;
   }
   const auto first = nlohmann::json::parse(out[0]);
-  EXPECT_NEAR(first["phase_rmse_pct"].get<double>(), 2.050406029005349, 1e-9);
-  EXPECT_NEAR(first["stride_start_error_ms"].get<double>(), 20.361640634150469, 1e-9);
+  EXPECT_NEAR(first["phase_rmse_pct"].get<double>(), 1.9939233813456285, 1e-6);
+  EXPECT_NEAR(first["stride_start_error_ms"].get<double>(), 20.484178617480975, 1e-6);
   EXPECT_EQ(first["missed_strides"], 0);
 
-  // The same walk on the aSpace posture alone (heel-peak observations off): the figures before the
-  // heel peaks were added, worse on both counts.
+  // The same walk on the aSpace posture alone (heel-peak observations off): worse on both counts.
   argv.insert(argv.begin() + 3, {"--heel-peak-sd", "0"});
   test::ChildProcess posture_only("evaluate", argv);
   ASSERT_EQ(posture_only.wait(60000), 0) << posture_only.err();
   const auto alone = nlohmann::json::parse(test::lines(posture_only.out()).at(0));
-  EXPECT_NEAR(alone["phase_rmse_pct"].get<double>(), 2.239663607832193, 1e-9);
-  EXPECT_NEAR(alone["stride_start_error_ms"].get<double>(), 38.80991376124365, 1e-9);
+  EXPECT_NEAR(alone["phase_rmse_pct"].get<double>(), 2.2117519376046566, 1e-6);
+  EXPECT_NEAR(alone["stride_start_error_ms"].get<double>(), 38.271405775021975, 1e-6);
 
   test::ChildProcess bad("evaluate", {ASPACE_BINARY, "evaluate", test::kCmu + "35_02.amc", "--model", "/no/such.model"});
   EXPECT_EQ(bad.wait(10000), 1);

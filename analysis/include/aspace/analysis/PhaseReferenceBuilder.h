@@ -18,7 +18,7 @@ struct TrackerCalibration {
   double min_stride_hz = 0.6;      ///< speed prior: slowest stride frequency
   double max_stride_hz = 1.3;      ///< fastest
   int phase_bins = 100;            ///< reference samples per cycle
-  int frequency_bins = 15;         ///< stride-frequency rows of the tracker's belief
+  int frequency_bins = 11;         ///< stride-frequency rows of the tracker's belief
   /// Heel-peak observations (StrikePhaseEstimator): SD in cycles of the phase a detected heel peak
   /// stands for; 0 turns them off (aSpace posture alone).
   double heel_peak_sd = 0.015;
