@@ -45,7 +45,8 @@ analysis::MarkerSet MarkerSetFile::parse(std::string_view text, const std::strin
   json doc;
   try {
     doc = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for a number too large for a double (found by fuzz_model_files).
     throw ReadError(file, std::string("invalid JSON: ") + e.what());
   }
   if (!doc.is_object()) throw ReadError(file, "expected a JSON object at the top level, found " + std::string(doc.type_name()));

@@ -50,6 +50,8 @@ TEST(MarkerSetFile, ErrorsNameTheFileAndTheProblem) {
     return std::string("no error");
   };
   EXPECT_EQ(message("{").rfind("set.json: invalid JSON", 0), 0u);
+  // A number beyond double range is invalid JSON too, not an escaping library exception (fuzzer find).
+  EXPECT_EQ(message(R"({"name": "x", "joints": {"head": [{"A": 20e0666666666}]}})").rfind("set.json: invalid JSON", 0), 0u);
   EXPECT_EQ(message("[]"), "set.json: expected a JSON object at the top level, found array");
   EXPECT_EQ(message(R"({"joints": {}})"), "set.json: expected a string \"name\"");
   EXPECT_EQ(message(R"({"name": "x"})"), "set.json: expected an object \"joints\" mapping joint names to marker lists");

@@ -1,0 +1,38 @@
+// libFuzzer target for the two user-supplied files that are not recordings. Byte 0 picks the parser:
+//   even -> model::ModelFile::decode (the .aspace model file, then OnlineModel::fromActionModel on
+//           what it accepts, as `aspace online` would), odd -> acquisition::MarkerSetFile::parse.
+// ModelFileError / ReadError / std::invalid_argument (a model the online stage cannot use) are the
+// expected answers to bad input; any other exception, crash, hang or sanitizer report is a bug.
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "aspace/acquisition/MarkerSetFile.h"
+#include "aspace/acquisition/ReadError.h"
+#include "aspace/model/ModelFile.h"
+#include "aspace/stream/OnlineModel.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size < 1) return 0;
+  const std::string_view bytes(reinterpret_cast<const char*>(data + 1), size - 1);
+  if (data[0] % 2 == 0) {
+    aspace::analysis::ActionModel model;
+    try {
+      model = aspace::model::ModelFile::decode(std::string(bytes), "fuzz.aspace");
+    } catch (const aspace::model::ModelFileError&) {
+      return 0;
+    }
+    try {
+      (void)aspace::stream::OnlineModel::fromActionModel(model);
+    } catch (const std::invalid_argument&) {
+    }
+  } else {
+    try {
+      (void)aspace::acquisition::MarkerSetFile::parse(bytes, "fuzz.json");
+    } catch (const aspace::acquisition::ReadError&) {
+    }
+  }
+  return 0;
+}
