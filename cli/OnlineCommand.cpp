@@ -37,6 +37,15 @@ int runOnline(OnlineCommandOptions& o) {
               << model->reference.keyframe_phase.size() << " key-frames), frames from " << o.stage.frame_endpoints.size()
               << " endpoint(s), publishing on " << stage.publishEndpoint() << ", state on " << stage.stateEndpoint()
               << "\n";
+  if (!o.quiet) {
+    if (model->heel_peak_sd > 0 && model->right_heel_peak.known())
+      std::cerr << "online: heel-peak observations on (right at " << 100 * model->right_heel_peak.phase << " %, left at "
+                << 100 * model->left_heel_peak.phase << " % of the cycle, SD " << model->heel_peak_sd << ")\n";
+    else
+      std::cerr << "online: heel-peak observations off ("
+                << (model->heel_peak_sd > 0 ? "the model predates them: train it again with this version" : "--heel-peak-sd 0")
+                << "); phase from the aSpace posture alone\n";
+  }
   const std::int64_t start = MonotonicClock::nowNs();
   std::int64_t last_report = start;
   while (!ShutdownSignal::requested()) {
