@@ -65,6 +65,9 @@ ASPACE_REGISTER_COMMAND(compare, "compare", "Compare two walkers in a trained aS
                           sub.add_option("--label-b", args->labels.b, "name of performer B");
                           sub.add_option("--marker-set", args->options.markerSet, "marker-set preset (default: auto per file)");
                           sub.add_option("--alpha", args->options.alpha, "FDR level of the pointwise test")->check(CLI::Range(1e-6, 0.5));
+                          sub.add_option("--timing-weight", args->options.timingWeight,
+                                         "key-frame matching: weight of the timing prior (0 = aSpace distance only)")
+                              ->check(CLI::NonNegativeNumber);
                           sub.add_flag("--json", args->json, "print summary.json to stdout");
                           return [args] { return runCompare(*args); };
                         });

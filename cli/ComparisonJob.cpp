@@ -47,7 +47,9 @@ struct Aligned {
 Aligned alignPerformer(const ActionModel& model, const ASpace& space, const PerformerStrides& in,
                        report::Performer& out, const ComparisonOptions& options) {
   Aligned al;
-  Synchroniser sync(model.synchronisationReference());
+  Synchroniser::Options sync_options;
+  sync_options.timingWeight = options.timingWeight;
+  Synchroniser sync(model.synchronisationReference(), sync_options);
   StrideManifold g;
   LinearTimeNormaliser lin;
   const int n = model.dimension();
@@ -90,7 +92,7 @@ Aligned alignPerformer(const ActionModel& model, const ASpace& space, const Perf
 // Eqs. 16-17: the performer's own mean manifold, key-frames and p-action in the model's aSpace,
 // then that closed curve synchronised to the model's key-frames (Section 7).
 void ownPAction(const ActionModel& model, const ASpace& space, const std::vector<Stride>& strides,
-                report::Performer& out) {
+                report::Performer& out, double timingWeight) {
   ActionModelTrainer::Options o;
   o.fixedSpace = space;
   o.keyFrames = model.keyFrameRule;
@@ -107,7 +109,9 @@ void ownPAction(const ActionModel& model, const ASpace& space, const std::vector
     out.ownPActionNote = "not built: p-action through " + std::to_string(trainer.model().keyFrameCount()) + " key-frames failed";
     return;
   }
-  Synchroniser sync(model.synchronisationReference());
+  Synchroniser::Options sync_options;
+  sync_options.timingWeight = timingWeight;
+  Synchroniser sync(model.synchronisationReference(), sync_options);
   if (sync.compute(f.curve()).info() != Synchroniser::Status::Ok) {
     out.ownPActionNote = std::string("not synchronised: ") + syncReason(sync.info());
     return;
@@ -219,7 +223,7 @@ report::ComparisonResult compareStrides(const ActionModel& model, const Performe
       throw JobError("performer " + p.label + ": " + std::to_string(p.stridesSynchronised) + " of " +
                      std::to_string(p.stridesFound) + " strides synchronise to the model, expected at least 2" +
                      skippedSummary(p));
-    ownPAction(model, space, al[side].used, p);
+    ownPAction(model, space, al[side].used, p, options.timingWeight);
   }
   if (progress) progress("compare", 0, 3, "");
 

@@ -23,6 +23,10 @@ struct ComparisonOptions {
   std::string markerSet;     ///< preset for reading the trials; empty = choose per file
   double alpha = 0.05;       ///< FDR level of the pointwise test
   double dtwBand = 0.1;      ///< Sakoe-Chiba half-width (fraction) of the DTW baseline
+  /// Synchroniser timing prior: weight of the squared phase gap to each key-frame's training phase,
+  /// added to the whitened match cost. 0 = the paper's matching on aSpace distance alone. 3000 is
+  /// calibrated by leaving one walker out (docs/comparison.md).
+  double timingWeight = 3000.0;
   int maxPlottedPostures = 2500;  ///< per performer in the report's aSpace scatter (evenly thinned)
   std::string modelPath;     ///< shown in the outputs
 };

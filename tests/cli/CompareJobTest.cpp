@@ -13,6 +13,10 @@ using namespace aspace::testing;
 
 namespace {
 
+#define GOLDEN_HELD_OUT_NO_PRIOR 0.067060533400950945
+#define GOLDEN_HELD_OUT_PRIOR 0.040866707843589228
+#define GOLDEN_HELD_OUT_LINEAR 0.046368763624107141
+
 const cli::TrialStrides& strides7() {
   static const cli::TrialStrides s = cli::collectStrides(subject7(), {});
   return s;
@@ -171,4 +175,28 @@ TEST(CompareJob, LabWalkersOfDifferentMarkerSetsInALowerBodyModel) {
   EXPECT_EQ(r.a.stridesFound, 4);
   EXPECT_EQ(r.a.stridesSynchronised + static_cast<int>(r.a.skipped.size()), 4);
   for (const auto& s : r.a.skipped) EXPECT_EQ(s.reason, "a foot-strike frame (first or last) is invalid");
+}
+
+TEST(CompareJob, TimingPriorCalibratedByLeavingAWalkerOut) {
+  // Model of subject 35 alone; subject 07 is the walker it has never seen (performer A). Without the
+  // timing prior, key-frame matching on aSpace distance alone leaves more residual phase variance in
+  // the held-out walker than plain linear time normalisation; with the calibrated prior (the default,
+  // 3000) it leaves less (docs/comparison.md has the sweep, both directions).
+  cli::TrainingOptions train;
+  train.variant = "full";
+  const analysis::ActionModel model35 = cli::trainFromFiles(subject35(), train).model;
+  cli::ComparisonOptions none;
+  none.timingWeight = 0;
+  const auto a = performer("07", strides7().strides), b = performer("35", strides35().strides);
+  const report::ComparisonResult without = cli::compareStrides(model35, a, b, none);
+  const report::ComparisonResult with = cli::compareStrides(model35, a, b);
+  ASSERT_EQ(with.alignments[0].method, "keyframe");
+  ASSERT_EQ(with.alignments[1].method, "linear");
+  const double linear = with.alignments[1].residualVarianceA;
+  EXPECT_NEAR(linear, without.alignments[1].residualVarianceA, 1e-12);  // the baseline has no prior
+  EXPECT_GT(without.alignments[0].residualVarianceA, linear);
+  EXPECT_LT(with.alignments[0].residualVarianceA, linear);
+  EXPECT_NEAR(without.alignments[0].residualVarianceA, GOLDEN_HELD_OUT_NO_PRIOR, 1e-6);
+  EXPECT_NEAR(with.alignments[0].residualVarianceA, GOLDEN_HELD_OUT_PRIOR, 1e-6);
+  EXPECT_NEAR(linear, GOLDEN_HELD_OUT_LINEAR, 1e-6);
 }
