@@ -44,6 +44,7 @@ PhaseTracker::PhaseTracker(const PhaseReference& reference, const PhaseTrackerCo
   belief_.resize(rows, phase_bins_);
   scratch_.resize(rows, phase_bins_);
   extended_.resize(2 * phase_bins_ + 1);
+  observation_window_.resize(phase_bins_);
   distance_.resize(phase_bins_);
   phase_marginal_.resize(phase_bins_);
   cos_.resize(phase_bins_);
@@ -120,16 +121,23 @@ void PhaseTracker::applyObservation(const PhaseObservation& o, double time_s) {
   // Only bins within 4 SD get more than the tail; the rest of each row is scaled by the tail alone.
   const int half = std::min((n - 1) / 2, static_cast<int>(std::ceil(4 * o.sd * n)));
   const double inv_sd = 1.0 / o.sd;
+  const int width = 2 * half + 1;
+  auto gauss = observation_window_.head(width);
   for (int r = 0; r < belief_.rows(); ++r) {
     const double centre = wrap01(o.phase + frequencies_[r] * (time_s - o.time_s)) * n;
     const int c = static_cast<int>(std::lround(centre));
+    // Standardised offsets of the window's bins, then one vectorised exp for the whole window.
+    for (int j = 0; j < width; ++j) {
+      const double d = (c + j - half - centre) / n * inv_sd;
+      gauss[j] = -0.5 * d * d;
+    }
+    gauss = 1.0 + peak * gauss.exp();
     double* row = belief_.row(r).data();
     belief_.row(r) *= tail;
-    for (int j = -half; j <= half; ++j) {
-      int i = c + j;
-      i = ((i % n) + n) % n;
-      const double d = (c + j - centre) / n * inv_sd;
-      row[i] *= 1.0 + peak * std::exp(-0.5 * d * d);
+    for (int j = 0; j < width; ++j) {
+      int i = c + j - half;
+      i = i < 0 ? i + n : (i >= n ? i - n : i);
+      row[i] *= gauss[j];
     }
   }
 }

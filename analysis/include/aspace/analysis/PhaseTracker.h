@@ -109,6 +109,7 @@ class PhaseTracker {
   Belief belief_;                     // frequency_bins x phase_bins
   Belief scratch_;
   Eigen::VectorXd extended_;          // one row twice over, for the branch-free cyclic shift
+  Eigen::ArrayXd observation_window_;  // likelihood of an observation over its window of bins
   Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> taps_;  // per row: weights of 4 source bins
   Eigen::VectorXi tap_offset_;        // per row: offset of the first tap
   Eigen::VectorXd distance_;          // per phase bin
