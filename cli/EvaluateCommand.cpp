@@ -84,6 +84,7 @@ json evaluateTrial(const std::shared_ptr<const stream::OnlineModel>& model, cons
           {"annotated_strikes", r.annotated_strikes},
           {"stride_events", in.completion_times_s.size()},
           {"frames_scored", r.frames_scored},
+          {"heel_observations", tracker.heelObservations()},
           {"acquire_s", r.acquire_s},
           {"keyframe_order_errors", r.keyframe_order_errors}};
 }

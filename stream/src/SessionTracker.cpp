@@ -108,6 +108,7 @@ const PhaseEstimate& SessionTracker::process(const double* xyz, double time_s) {
     if (heel_peaks_[side].update(forward, time_s) && model_->heel_peak_sd > 0 && peak_phase[side]->known())
       observations_[observed++] = {peak_phase[side]->phase, heel_peaks_[side].peakTime(), model_->heel_peak_sd};
   }
+  heel_observations_ += static_cast<std::uint64_t>(observed);
   const PhaseEstimate& e = tracker_.update(posture_valid_ ? y_.data() : nullptr, time_s,
                                            std::span<const PhaseObservation>(observations_.data(), observed));
   for (const PhaseTrackerEvent& ev : tracker_.events()) {

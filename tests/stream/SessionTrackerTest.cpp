@@ -157,6 +157,7 @@ TEST(Evaluate, LeaveOneWalkerOutOnCmu35ReportsEveryMetric) {
   EXPECT_NEAR(first["phase_rmse_pct"].get<double>(), 1.9939233813456285, 1e-6);
   EXPECT_NEAR(first["stride_start_error_ms"].get<double>(), 20.484178617480975, 1e-6);
   EXPECT_EQ(first["missed_strides"], 0);
+  EXPECT_GE(first["heel_observations"].get<int>(), 4);  // both heels, 3+ strides in 3.4 s
 
   // The same walk on the aSpace posture alone (heel-peak observations off): worse on both counts.
   argv.insert(argv.begin() + 3, {"--heel-peak-sd", "0"});
@@ -164,6 +165,7 @@ TEST(Evaluate, LeaveOneWalkerOutOnCmu35ReportsEveryMetric) {
   ASSERT_EQ(posture_only.wait(60000), 0) << posture_only.err();
   const auto alone = nlohmann::json::parse(test::lines(posture_only.out()).at(0));
   EXPECT_NEAR(alone["phase_rmse_pct"].get<double>(), 2.2117519376046566, 1e-6);
+  EXPECT_EQ(alone["heel_observations"], 0);
   EXPECT_NEAR(alone["stride_start_error_ms"].get<double>(), 38.271405775021975, 1e-6);
 
   test::ChildProcess bad("evaluate", {ASPACE_BINARY, "evaluate", test::kCmu + "35_02.amc", "--model", "/no/such.model"});

@@ -9,6 +9,7 @@
 // first frame with a usable posture (which fixes the up axis) it allocates nothing per frame.
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <span>
@@ -49,6 +50,8 @@ class SessionTracker {
   const Eigen::VectorXd& limbDeviation() const { return limb_deviation_; }
   std::int64_t summaryStride() const { return summary_stride_; }
 
+  /// Heel peaks fused into the tracker since construction (0 when the model has no heel peaks).
+  std::uint64_t heelObservations() const { return heel_observations_; }
   const OnlineModel& model() const { return *model_; }
   const std::string& markerSetName() const { return marker_set_; }
   int markerCount() const { return marker_count_; }
@@ -72,6 +75,7 @@ class SessionTracker {
   std::array<analysis::OnlineStrikeDetector, 2> heel_peaks_{};
   bool heel_landmark_[2] = {false, false};  // heel (true) or ankle for each side
   std::array<analysis::PhaseObservation, 2> observations_{};
+  std::uint64_t heel_observations_ = 0;
   analysis::StrideDeviation deviation_;
   analysis::JointFrame joints_{};
   Eigen::VectorXd posture_, centred_, y_, rms_, limb_deviation_;
