@@ -4,12 +4,29 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 namespace aspace::analysis {
 
 namespace {
 constexpr double kTwoPi = 6.283185307179586476925286766559;
 double wrap01(double x) { return x - std::floor(x); }
+
+// Scratch memory of an update, shared by every tracker on a thread. An online stage runs thousands
+// of trackers in turn; per-tracker scratch would be cold in cache at each frame, shared scratch
+// stays hot, so only the belief itself is cold. It only grows (sized by the constructor, which runs
+// on the tracker's thread), so an update never allocates.
+struct Workspace {
+  std::vector<double> values;
+  double* reserve(std::size_t n) {
+    if (values.size() < n) values.resize(n);
+    return values.data();
+  }
+};
+thread_local Workspace t_workspace;
+std::size_t workspaceSize(int rows, int bins) {
+  return static_cast<std::size_t>(rows) * bins + (2 * static_cast<std::size_t>(bins) + 1) + bins;
+}
 }  // namespace
 
 PhaseTracker::PhaseTracker(const PhaseReference& reference, const PhaseTrackerConfig& config)
@@ -42,9 +59,7 @@ PhaseTracker::PhaseTracker(const PhaseReference& reference, const PhaseTrackerCo
     taps_(r, 3) = eps * a;
   }
   belief_.resize(rows, phase_bins_);
-  scratch_.resize(rows, phase_bins_);
-  extended_.resize(2 * phase_bins_ + 1);
-  observation_window_.resize(phase_bins_);
+  t_workspace.reserve(workspaceSize(rows, phase_bins_));
   distance_.resize(phase_bins_);
   phase_marginal_.resize(phase_bins_);
   cos_.resize(phase_bins_);
@@ -70,10 +85,12 @@ void PhaseTracker::reset() {
 void PhaseTracker::predict() {
   const int n = phase_bins_;
   const int rows = belief_.rows();
-  double* ext = extended_.data();
+  double* work = t_workspace.reserve(workspaceSize(rows, n));
+  Eigen::Map<Belief> scratch(work, rows, n);
+  double* ext = work + static_cast<std::size_t>(rows) * n;
   for (int r = 0; r < rows; ++r) {
     const double* src = belief_.row(r).data();
-    double* dst = scratch_.row(r).data();
+    double* dst = scratch.row(r).data();
     // The row twice over (plus one), so the cyclic shift reads contiguously: src[(i − o − t) mod n]
     // is ext[b + i − t] with b = n − o, and the inner loop has no branch (it vectorises).
     std::copy(src, src + n, ext);
@@ -88,13 +105,13 @@ void PhaseTracker::predict() {
   // Frequency drift between neighbouring rows (reflecting at the ends).
   const double mu = std::clamp(config_.frequency_drift, 0.0, 0.25);
   if (rows == 1 || mu == 0) {
-    belief_.swap(scratch_);
+    belief_ = scratch;
     return;
   }
   for (int r = 0; r < rows; ++r) {
     const int lo = r == 0 ? 0 : r - 1;
     const int hi = r == rows - 1 ? rows - 1 : r + 1;
-    belief_.row(r) = (1 - 2 * mu) * scratch_.row(r) + mu * (scratch_.row(lo) + scratch_.row(hi));
+    belief_.row(r) = (1 - 2 * mu) * scratch.row(r) + mu * (scratch.row(lo) + scratch.row(hi));
   }
 }
 
@@ -122,8 +139,10 @@ void PhaseTracker::applyObservation(const PhaseObservation& o, double time_s) {
   const int half = std::min((n - 1) / 2, static_cast<int>(std::ceil(4 * o.sd * n)));
   const double inv_sd = 1.0 / o.sd;
   const int width = 2 * half + 1;
-  auto gauss = observation_window_.head(width);
-  for (int r = 0; r < belief_.rows(); ++r) {
+  const std::size_t rows = static_cast<std::size_t>(belief_.rows());
+  double* work = t_workspace.reserve(workspaceSize(static_cast<int>(rows), n));
+  Eigen::Map<Eigen::ArrayXd> gauss(work + rows * n + 2 * static_cast<std::size_t>(n) + 1, width);
+  for (int r = 0; r < static_cast<int>(rows); ++r) {
     const double centre = wrap01(o.phase + frequencies_[r] * (time_s - o.time_s)) * n;
     const int c = static_cast<int>(std::lround(centre));
     // Standardised offsets of the window's bins, then one vectorised exp for the whole window.

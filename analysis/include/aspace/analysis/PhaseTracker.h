@@ -107,9 +107,8 @@ class PhaseTracker {
   Eigen::VectorXd shift_bins_;        // phase bins advanced per frame by each row
   using Belief = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   Belief belief_;                     // frequency_bins x phase_bins
-  Belief scratch_;
-  Eigen::VectorXd extended_;          // one row twice over, for the branch-free cyclic shift
-  Eigen::ArrayXd observation_window_;  // likelihood of an observation over its window of bins
+  // Update scratch (shifted belief, the doubled row of the cyclic shift, an observation's window)
+  // lives in a per-thread workspace shared by all trackers (PhaseTracker.cpp says why).
   Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> taps_;  // per row: weights of 4 source bins
   Eigen::VectorXi tap_offset_;        // per row: offset of the first tap
   Eigen::VectorXd distance_;          // per phase bin
