@@ -36,6 +36,9 @@ struct OnlineStage::Session {
   proto::PhaseState state;
   proto::PhaseEvent event;
   std::string phase_topic, session_topic;
+  SequenceStats* sequence = nullptr;  // this session's input accounting (owned by sequences_)
+  std::string* phase_cache = nullptr;  // its phase/<s> value in the state cache (set on first publish)
+  bool phase_queued = false;           // its PhaseState waits in outgoing_
   std::uint64_t phase_sequence = 0, event_sequence = 0;
   std::uint64_t frames = 0;
   double pass_duration_s = 0;  // one pass of a looping file, to keep the tracker's clock increasing
@@ -51,6 +54,8 @@ OnlineStage::OnlineStage(zmq::context_t& context, std::shared_ptr<const OnlineMo
       options_(std::move(options)),
       subscriber_(context, SubscriberOptions{options_.hwm}),
       publisher_(context, options_.publish, PublisherOptions{options_.hwm, 200}) {
+  if (options_.publish_batch < 1) options_.publish_batch = 1;
+  outgoing_.reserve(static_cast<std::size_t>(options_.publish_batch) + 8);
   epoch_ = static_cast<std::uint64_t>(
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
   if (options_.state != "-")
@@ -66,6 +71,7 @@ OnlineStage::OnlineStage(zmq::context_t& context, std::shared_ptr<const OnlineMo
 OnlineStage::~OnlineStage() = default;
 
 void OnlineStage::requestSnapshots() {
+  flushOutputs();  // the request may wait up to 100 ms per endpoint
   last_snapshot_ns_ = MonotonicClock::nowNs();
   StateClient client(context_);
   std::vector<Envelope> entries;
@@ -88,6 +94,7 @@ void OnlineStage::onSessionInfo(const proto::SessionInfo& info) {
     s->session_topic = Topic::build(TopicKind::Session, s->name);
     s->state.set_session(s->name);
     s->event.set_session(s->name);
+    s->sequence = &sequences_.stream(s->name);
     it = sessions_.emplace(s->name, std::move(s)).first;
     ++counters_.sessions;
   }
@@ -119,7 +126,7 @@ void OnlineStage::onSessionInfo(const proto::SessionInfo& info) {
 
 void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received_ns) {
   ++counters_.frames_received;
-  auto it = sessions_.find(frame.session());
+  auto it = sessions_.find(std::string_view(frame.session()));
   if (it == sessions_.end() || !it->second->has_info) {
     ++counters_.frames_without_info;
     if (MonotonicClock::nowNs() - last_snapshot_ns_ > static_cast<std::int64_t>(options_.snapshot_retry_s * 1e9))
@@ -131,7 +138,7 @@ void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received
     ++counters_.frames_unusable;
     return;
   }
-  const SequenceTracker::Observation seen = sequences_.observe(s.name, frame.epoch(), frame.sequence());
+  const SequenceTracker::Observation seen = SequenceTracker::observe(*s.sequence, frame.epoch(), frame.sequence());
   switch (seen.verdict) {
     case SequenceVerdict::Stale: ++counters_.frames_stale; return;
     case SequenceVerdict::Restart:
@@ -173,6 +180,7 @@ void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received
   ++counters_.frames_processed;
   ++s.frames;
 
+  if (s.phase_queued) flushOutputs();  // its PhaseState is reused below
   proto::PhaseState& st = s.state;
   st.set_sequence(s.phase_sequence++);
   st.set_epoch(epoch_);
@@ -190,17 +198,46 @@ void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received
   const Eigen::VectorXd& y = s.tracker->aspace();
   st.mutable_aspace()->Resize(static_cast<int>(y.size()), 0.0);
   for (int k = 0; k < y.size(); ++k) st.set_aspace(k, s.tracker->postureValid() ? y[k] : NAN);
-  const SequenceStats* stats = sequences_.stats(s.name);
-  st.set_frames_lost(stats ? stats->lost : 0);
-  st.set_gaps(stats ? stats->gaps : 0);
+  st.set_frames_lost(s.sequence->lost);
+  st.set_gaps(s.sequence->gaps);
   auto* lat = st.mutable_latency();
   lat->set_capture_ns(frame.capture_ns() ? frame.capture_ns() : frame.latency().capture_ns());
   lat->set_received_ns(received_ns);
   lat->set_computed_ns(computed_ns);
-  lat->set_published_ns(MonotonicClock::nowNs());
-  if (publisher_.publish(st)) ++counters_.phase_published;
-  cache_.update(s.phase_topic, publisher_.lastPayload());
+  queuePhase(s);
   publishEvents(s, frame, received_ns);
+}
+
+void OnlineStage::queuePhase(Session& s) {
+  outgoing_.push_back({&s, -1});
+  s.phase_queued = true;
+}
+
+void OnlineStage::queueEvent(const proto::PhaseEvent& event) {
+  if (events_queued_ == queued_events_.size()) queued_events_.emplace_back();
+  // Events are rare (a few per stride); copying keeps the session's own message reusable.
+  queued_events_[events_queued_] = event;
+  outgoing_.push_back({nullptr, static_cast<int>(events_queued_)});
+  ++events_queued_;
+}
+
+void OnlineStage::flushOutputs() {
+  for (const Outgoing& out : outgoing_) {
+    if (out.event < 0) {
+      Session& s = *out.session;
+      s.state.mutable_latency()->set_published_ns(MonotonicClock::nowNs());
+      if (publisher_.publish(s.state)) ++counters_.phase_published;
+      if (!s.phase_cache) s.phase_cache = &cache_.slot(s.phase_topic);
+      s.phase_cache->assign(publisher_.lastPayload());  // the exact bytes sent, for late joiners
+      s.phase_queued = false;
+    } else {
+      proto::PhaseEvent& ev = queued_events_[static_cast<std::size_t>(out.event)];
+      ev.mutable_latency()->set_published_ns(MonotonicClock::nowNs());
+      if (publisher_.publish(ev)) ++counters_.events_published;
+    }
+  }
+  outgoing_.clear();
+  events_queued_ = 0;
 }
 
 void OnlineStage::publishEvents(Session& s, const proto::MarkerFrame& frame, std::int64_t received_ns) {
@@ -215,8 +252,7 @@ void OnlineStage::publishEvents(Session& s, const proto::MarkerFrame& frame, std
     lat->set_capture_ns(frame.capture_ns());
     lat->set_received_ns(received_ns);
     lat->set_computed_ns(s.state.latency().computed_ns());
-    lat->set_published_ns(MonotonicClock::nowNs());
-    if (publisher_.publish(ev)) ++counters_.events_published;
+    queueEvent(ev);
   };
   if (s.pass_reset && s.last_status != proto::TRACKING_ACQUIRING) {
     auto* k = ev.mutable_tracking();
@@ -290,12 +326,16 @@ int OnlineStage::poll(int timeout_ms) {
     throw;
   }
   int handled = 0;
-  // Drain what is queued (bounded, so state requests are answered under load too).
+  // Drain what is queued (bounded, so state requests are answered under load too). Outputs go out
+  // in bursts: when the input runs dry or publish_batch of them are waiting.
+  const std::size_t batch = static_cast<std::size_t>(options_.publish_batch);
   for (int i = 0; i < 4096; ++i) {
     if (subscriber_.receive(envelope_, 0) != ReceiveStatus::Message) break;
     handle(envelope_);
     ++handled;
+    if (outgoing_.size() >= batch) flushOutputs();
   }
+  flushOutputs();
   if (state_) handled += state_->serve(cache_, 0);
   publisher_.pollSubscriptions(0);
   return handled;

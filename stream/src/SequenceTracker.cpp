@@ -4,15 +4,22 @@ namespace aspace::stream {
 
 SequenceTracker::Observation SequenceTracker::observe(std::string_view key, std::uint64_t epoch,
                                                       std::uint64_t sequence) {
-  auto it = streams_.find(std::string(key));  // TODO(perf): heterogeneous lookup avoids this string
-  if (it == streams_.end()) {
-    SequenceStats& s = streams_[std::string(key)];
+  return observe(stream(key), epoch, sequence);
+}
+
+SequenceStats& SequenceTracker::stream(std::string_view key) {
+  auto it = streams_.find(key);
+  if (it == streams_.end()) it = streams_.emplace(std::string(key), SequenceStats{}).first;
+  return it->second;
+}
+
+SequenceTracker::Observation SequenceTracker::observe(SequenceStats& s, std::uint64_t epoch, std::uint64_t sequence) {
+  if (s.received == 0) {  // nothing accepted yet: wherever a stream starts is not a gap
     s.received = 1;
     s.first_sequence = s.last_sequence = sequence;
     s.epoch = epoch;
     return {SequenceVerdict::First, 0};
   }
-  SequenceStats& s = it->second;
   if (epoch != s.epoch) {
     ++s.restarts;
     ++s.received;
@@ -34,7 +41,7 @@ SequenceTracker::Observation SequenceTracker::observe(std::string_view key, std:
 }
 
 const SequenceStats* SequenceTracker::stats(std::string_view key) const {
-  auto it = streams_.find(std::string(key));
+  auto it = streams_.find(key);
   return it == streams_.end() ? nullptr : &it->second;
 }
 

@@ -10,6 +10,12 @@ void StateCache::update(std::string_view topic, std::string_view payload) {
   else it->second.assign(payload.data(), payload.size());  // reuses capacity: no allocation per frame
 }
 
+std::string& StateCache::slot(std::string_view topic) {
+  auto it = values_.find(topic);
+  if (it == values_.end()) it = values_.emplace(std::string(topic), std::string()).first;
+  return it->second;
+}
+
 void StateCache::eraseSession(std::string_view session) {
   for (auto it = values_.begin(); it != values_.end();) {
     auto topic = Topic::parse(it->first);
@@ -24,6 +30,7 @@ void StateCache::snapshot(std::string_view session, std::vector<std::pair<std::s
       const auto slash = topic.find('/');
       if (std::string_view(topic).substr(slash + 1) != session) continue;
     }
+    if (payload.empty()) continue;  // a slot not yet written: nothing was published on it
     out.emplace_back(topic, payload);
   }
 }

@@ -39,15 +39,21 @@ std::string Topic::prefix(TopicKind kind, std::string_view session) {
   return out;
 }
 
-std::optional<Topic> Topic::parse(std::string_view bytes) {
+std::optional<TopicView> Topic::parseView(std::string_view bytes) {
   const auto slash = bytes.find('/');
   if (slash == std::string_view::npos) return std::nullopt;
   const std::string_view kind = bytes.substr(0, slash);
   const std::string_view session = bytes.substr(slash + 1);
   if (!isValidSession(session)) return std::nullopt;
   for (int k = 0; k < 4; ++k)
-    if (kind == kNames[k]) return Topic{static_cast<TopicKind>(k), std::string(session)};
+    if (kind == kNames[k]) return TopicView{static_cast<TopicKind>(k), session};
   return std::nullopt;
+}
+
+std::optional<Topic> Topic::parse(std::string_view bytes) {
+  const auto view = parseView(bytes);
+  if (!view) return std::nullopt;
+  return Topic{view->kind, std::string(view->session)};
 }
 
 }  // namespace aspace::stream

@@ -41,7 +41,7 @@ DecodeStatus WireCodec::reject(DecodeStatus status, std::string reason) {
 void WireCodec::countGarbage(std::string reason) { reject(DecodeStatus::Garbage, std::move(reason)); }
 
 DecodeStatus WireCodec::decode(std::string_view topic, std::string_view payload, Envelope& out) {
-  auto parsed = Topic::parse(topic);
+  const auto parsed = Topic::parseView(topic);
   if (!parsed) {
     std::string shown(topic.substr(0, 40));
     for (char& c : shown)
@@ -62,7 +62,8 @@ DecodeStatus WireCodec::decode(std::string_view topic, std::string_view payload,
   if (sessionOf(out.message) != parsed->session)
     return reject(DecodeStatus::WrongSchema, std::string(topic) + ": payload session '" +
                                                  sessionOf(out.message).substr(0, 64) + "' does not match the topic");
-  out.topic = std::move(*parsed);
+  out.topic.kind = parsed->kind;
+  out.topic.session.assign(parsed->session);  // reuses the envelope's capacity: no allocation per message
   ++counters_.decoded;
   return DecodeStatus::Ok;
 }

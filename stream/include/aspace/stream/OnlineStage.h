@@ -11,6 +11,12 @@
 // PhaseState; the tracker coasts short gaps and re-acquires after long ones; a capture restart
 // (new epoch) resets that session's tracker. Garbage and wrong-schema messages are counted and
 // skipped. Single-threaded: call poll() in a loop (run() does, until ShutdownSignal).
+//
+// Cost per frame (docs/online.md, Capacity): one hash lookup (session, by the topic's bytes); the
+// session keeps its sequence stats and its state-cache slot. Outputs of a burst of input are
+// queued (up to publish_batch) and sent back to back when the input queue runs dry, so ZeroMQ's
+// I/O thread is woken once per burst rather than once per message; each PhaseState is still
+// stamped published_ns and serialised at the moment it is handed to the socket.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -24,6 +30,7 @@
 #include "aspace/stream/SessionTracker.h"
 #include "aspace/stream/StateCache.h"
 #include "aspace/stream/StateServer.h"
+#include "aspace/stream/StringKeyHash.h"
 #include "aspace/stream/Subscriber.h"
 
 namespace aspace::stream {
@@ -35,6 +42,7 @@ struct OnlineStageOptions {
   std::string state;                               ///< state endpoint to bind; empty: publish port + 1; "-": none
   int hwm = 10000;
   double snapshot_retry_s = 0.2;  ///< at most one state request per this interval for unknown sessions
+  int publish_batch = 32;         ///< outputs queued at most before they are sent (1: each at once)
 };
 
 struct OnlineStageCounters {
@@ -82,6 +90,16 @@ class OnlineStage {
   void onFrame(const proto::MarkerFrame& frame, std::int64_t received_ns);
   void requestSnapshots();
   void publishEvents(Session& s, const proto::MarkerFrame& frame, std::int64_t received_ns);
+  /// Queues the session's PhaseState, or the event just filled in, for the next flushOutputs().
+  void queuePhase(Session& s);
+  void queueEvent(const proto::PhaseEvent& event);
+  /// Stamps published_ns, serialises and sends every queued output, in order.
+  void flushOutputs();
+
+  struct Outgoing {
+    Session* session;  ///< its PhaseState, when event < 0
+    int event;         ///< index in queued_events_
+  };
 
   zmq::context_t& context_;
   std::shared_ptr<const OnlineModel> model_;
@@ -91,7 +109,10 @@ class OnlineStage {
   std::unique_ptr<StateServer> state_;
   StateCache cache_;
   SequenceTracker sequences_;
-  std::unordered_map<std::string, std::unique_ptr<Session>> sessions_;
+  std::unordered_map<std::string, std::unique_ptr<Session>, StringKeyHash, std::equal_to<>> sessions_;
+  std::vector<Outgoing> outgoing_;               // capacity kept: no allocation per frame
+  std::vector<proto::PhaseEvent> queued_events_;  // slots reused; events_queued_ of them in use
+  std::size_t events_queued_ = 0;
   OnlineStageCounters counters_;
   std::uint64_t epoch_ = 0;
   std::int64_t last_snapshot_ns_ = 0;

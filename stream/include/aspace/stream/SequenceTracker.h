@@ -2,10 +2,14 @@
 // SequenceTracker: per-stream (per session) accounting of sequence numbers. A jump forward is a gap
 // (messages lost: HWM drops, a stalled network, a restart of ours); a new epoch is a publisher
 // restart and starts a new baseline; an old or repeated number is stale and should be ignored.
+// Hot paths keep the SequenceStats& of their stream (stream()) and call observe(stats, ...): no
+// lookup per message.
 #include <cstdint>
 #include <string>
 #include <string_view>
 #include <unordered_map>
+
+#include "aspace/stream/StringKeyHash.h"
 
 namespace aspace::stream {
 
@@ -31,14 +35,20 @@ class SequenceTracker {
 
   /// Records message `sequence` of run `epoch` on stream `key` (e.g. the session).
   Observation observe(std::string_view key, std::uint64_t epoch, std::uint64_t sequence);
+  /// Records a message on the stream whose stats are `stats` (from stream()).
+  static Observation observe(SequenceStats& stats, std::uint64_t epoch, std::uint64_t sequence);
+  /// The stats of stream `key`, created empty (nothing observed yet) if absent. The reference
+  /// stays valid for the tracker's lifetime.
+  SequenceStats& stream(std::string_view key);
   /// nullptr for a stream never seen.
   const SequenceStats* stats(std::string_view key) const;
   /// Sum over all streams.
   SequenceStats total() const;
-  const std::unordered_map<std::string, SequenceStats>& streams() const { return streams_; }
+  using Streams = std::unordered_map<std::string, SequenceStats, StringKeyHash, std::equal_to<>>;
+  const Streams& streams() const { return streams_; }
 
  private:
-  std::unordered_map<std::string, SequenceStats> streams_;
+  Streams streams_;
 };
 
 }  // namespace aspace::stream

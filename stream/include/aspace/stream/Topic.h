@@ -10,6 +10,12 @@ namespace aspace::stream {
 
 enum class TopicKind { Frames, Phase, Events, Session };
 
+/// A topic's parts as views into its bytes (no copy): what a receiver needs per message.
+struct TopicView {
+  TopicKind kind = TopicKind::Frames;
+  std::string_view session;
+};
+
 struct Topic {
   TopicKind kind = TopicKind::Frames;
   std::string session;
@@ -22,6 +28,8 @@ struct Topic {
   static std::string prefix(TopicKind kind, std::string_view session = {});
   /// nullopt when the bytes are not "<known kind>/<valid session>".
   static std::optional<Topic> parse(std::string_view bytes);
+  /// parse() without copying the session: views into `bytes`.
+  static std::optional<TopicView> parseView(std::string_view bytes);
   /// 1..64 characters of [A-Za-z0-9._-]; no '/', so topics stay unambiguous.
   static bool isValidSession(std::string_view session);
   static std::string_view kindName(TopicKind kind);
