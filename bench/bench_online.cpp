@@ -6,23 +6,36 @@
 //  BM_Pipeline30Hz          capture (this process) -> online stage (own process, one thread)
 //                           -> subscriber (this process), 30 Hz, real frames; latency = arrival
 //                           of PhaseState - capture_ns; ratio_p50 = p50 / relay p50 of this run;
-//  BM_Capacity/N            N concurrent 30 Hz sessions into one online stage (one core), each
-//                           session's frame at its own offset within the 33 ms tick (independent
-//                           cameras are not synchronised); p99 latency and frames lost.
+//  BM_Capacity/N/B/P        N concurrent 30 Hz sessions into one online stage (its own process:
+//                           main thread + ZeroMQ I/O thread; P=1 pins the whole process to one
+//                           CPU and this process to the others), each session's frame at its own
+//                           offset within the 33 ms tick (independent cameras are not
+//                           synchronised); B = OnlineStageOptions::publish_batch (1 = each output
+//                           sent at once, the behaviour before output bursts). The sender sleeps
+//                           between due frames and reports its own lateness; a separate receiver
+//                           thread timestamps arrivals and counts sequence gaps; the stage's
+//                           counters come back through a pipe. p99 is over every PhaseState of
+//                           every session; drops = frames sent - PhaseStates received.
+//  BM_SessionTrackerRoundRobin/N  the tracker alone over N sessions taken in turn (what the stage
+//                           does with N concurrent sessions: each tracker's state is cold in cache).
 // The model is trained once with `aspace evaluate --train` (the same binary the tests use).
 #include <arpa/inet.h>
 #include <benchmark/benchmark.h>
 #include <netinet/in.h>
 #include <signal.h>
+#include <sched.h>
 #include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <fstream>
 #include <cstring>
 #include <filesystem>
+#include <sstream>
 #include <thread>
 #include <vector>
 #include <zmq.hpp>
@@ -36,7 +49,9 @@
 #include "aspace/stream/OnlineStage.h"
 #include "aspace/stream/Pacer.h"
 #include "aspace/stream/Publisher.h"
+#include "aspace/stream/SequenceTracker.h"
 #include "aspace/stream/SessionTracker.h"
+#include "aspace/stream/ShutdownSignal.h"
 #include "aspace/stream/Subscriber.h"
 
 using namespace aspace;
@@ -82,22 +97,101 @@ void stopChild(pid_t pid) {
   ::waitpid(pid, &status, 0);
 }
 
-/// Forks a process running the online stage (frames from in_port, phase out on out_port).
+/// What the online stage's process reports when it is stopped.
+struct StageReport {
+  stream::OnlineStageCounters counters;
+  stream::WireCounters wire;
+  stream::PublisherCounters publisher;
+};
+
+struct OnlineProcess {
+  pid_t pid = -1;
+  int report_fd = -1;  // read end: one StageReport after SIGTERM
+};
+
+void pinTo(int cpu) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  ::sched_setaffinity(0, sizeof set, &set);
+}
+void pinToAllBut(int cpu) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  const int n = static_cast<int>(std::thread::hardware_concurrency());
+  for (int c = 0; c < n; ++c)
+    if (c != cpu) CPU_SET(c, &set);
+  if (n > 1) ::sched_setaffinity(0, sizeof set, &set);
+}
+void unpin() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  for (int c = 0; c < static_cast<int>(std::thread::hardware_concurrency()); ++c) CPU_SET(c, &set);
+  ::sched_setaffinity(0, sizeof set, &set);
+}
+int lastCpu() { return static_cast<int>(std::thread::hardware_concurrency()) - 1; }
+
+/// Forks a process running the online stage (frames from in_port, phase out on out_port). With
+/// pin_cpu >= 0 the process (so its ZeroMQ I/O thread too, created after) runs on that CPU only.
 /// Called before this process creates its ZeroMQ context.
-pid_t startOnline(int in_port, int out_port) {
+OnlineProcess startOnline(int in_port, int out_port, int publish_batch = 32, int pin_cpu = -1) {
   auto m = model();  // load before fork
+  int fds[2];
+  if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
   const pid_t pid = ::fork();
-  if (pid != 0) return pid;
+  if (pid != 0) {
+    ::close(fds[1]);
+    return {pid, fds[0]};
+  }
+  ::close(fds[0]);
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-  zmq::context_t context(1);
-  stream::OnlineStageOptions o;
-  o.frame_endpoints = {endpoint(in_port)};
-  o.frame_state_endpoints = {"-"};
-  o.publish = endpoint(out_port);
-  o.state = "-";
-  o.hwm = 1000000;
-  stream::OnlineStage stage(context, m, o);
-  for (;;) stage.poll(100);
+  if (pin_cpu >= 0) pinTo(pin_cpu);
+  stream::ShutdownSignal::install();
+  StageReport report;
+  {
+    zmq::context_t context(1);
+    stream::OnlineStageOptions o;
+    o.frame_endpoints = {endpoint(in_port)};
+    o.frame_state_endpoints = {"-"};
+    o.publish = endpoint(out_port);
+    o.state = "-";
+    o.hwm = 1000000;
+    o.publish_batch = publish_batch;
+    stream::OnlineStage stage(context, m, o);
+    stage.run();
+    report = {stage.counters(), stage.wireCounters(), stage.publisherCounters()};
+    (void)!::write(fds[1], &report, sizeof report);
+  }
+  ::_exit(0);
+}
+
+/// Stops the stage; its report (zeros if it could not give one).
+StageReport stopOnline(OnlineProcess& p) {
+  StageReport report{};
+  ::kill(p.pid, SIGTERM);
+  if (::read(p.report_fd, &report, sizeof report) != static_cast<ssize_t>(sizeof report)) report = StageReport{};
+  ::close(p.report_fd);
+  ::kill(p.pid, SIGKILL);  // the report is in; do not wait for lingering sockets
+  int status = 0;
+  ::waitpid(p.pid, &status, 0);
+  return report;
+}
+
+/// utime + stime of every thread of process `pid`, µs (/proc/<pid>/stat, clock-tick resolution).
+double processCpuUs(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  std::getline(in, line);
+  const auto close = line.rfind(')');
+  if (close == std::string::npos) return NAN;
+  std::istringstream fields(line.substr(close + 2));
+  std::string field;
+  double utime = 0, stime = 0;
+  for (int k = 3; k <= 15 && fields >> field; ++k) {  // fields 14 and 15 (1-based) are utime, stime
+    if (k == 14) utime = std::stod(field);
+    if (k == 15) stime = std::stod(field);
+  }
+  return (utime + stime) * 1e6 / static_cast<double>(::sysconf(_SC_CLK_TCK));
 }
 
 pid_t startRelay(int in_port, int out_port) {
@@ -189,10 +283,19 @@ void BM_Relay30Hz(benchmark::State& state) {
   stopChild(relay);
 }
 
-/// `sessions` concurrent 30 Hz sessions for `ticks` ticks; fills latencies (µs) and counts.
-void runPipeline(benchmark::State& state, int sessions, bool staggered) {
+/// `sessions` concurrent 30 Hz sessions, one tick per benchmark iteration. Latency (µs) = arrival
+/// of a PhaseState at the receiver thread - the capture_ns the sender stamped when it sent the frame.
+void runPipeline(benchmark::State& state, int sessions, bool staggered, int publish_batch = 32, bool pinned = false) {
   const int a = freePort(), b = freePort();
-  const pid_t online = startOnline(a, b);
+  OnlineProcess online = startOnline(a, b, publish_batch, pinned ? lastCpu() : -1);
+  if (pinned) pinToAllBut(lastCpu());  // this process (sender, receiver, their I/O thread) elsewhere
+  StageReport report{};
+  std::uint64_t sent = 0;
+  std::vector<double> lat, late;
+  std::atomic<std::uint64_t> received{0};
+  std::uint64_t receiver_lost = 0, receiver_gaps = 0;
+  double stage_cpu_us = 0, wall_us = 0;
+  std::uint64_t processed_in_window = 0;
   {
     zmq::context_t context(1);
     stream::Publisher pub(context, endpoint(a), stream::PublisherOptions{1000000, 0});
@@ -220,50 +323,88 @@ void runPipeline(benchmark::State& state, int sessions, bool staggered) {
       info.set_epoch(1);
       pub.publish(info);
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    std::this_thread::sleep_for(std::chrono::milliseconds(300 + sessions / 4));
     while (sub.receive(env, 50) == stream::ReceiveStatus::Message) {
     }
-    std::vector<double> lat;
-    lat.reserve(static_cast<std::size_t>(state.max_iterations) * sessions);
-    std::uint64_t sent = 0, received = 0;
+    lat.reserve(static_cast<std::size_t>(state.max_iterations) * sessions + 16);
+    // The receiver has its own thread, so its timestamps do not wait for the sender's loop.
+    std::atomic<bool> stop{false};
+    std::thread receiver([&] {
+      stream::SequenceTracker phases;
+      stream::Envelope in;
+      while (!stop.load(std::memory_order_relaxed)) {
+        if (sub.receive(in, 50) != stream::ReceiveStatus::Message) continue;
+        const std::int64_t now = MonotonicClock::nowNs();
+        const auto& p = std::get<proto::PhaseState>(in.message);
+        lat.push_back((now - p.latency().capture_ns()) / 1e3);
+        phases.observe(p.session(), p.epoch(), p.sequence());
+        received.fetch_add(1, std::memory_order_relaxed);
+      }
+      receiver_lost = phases.total().lost;
+      receiver_gaps = phases.total().gaps;
+    });
+    late.reserve(lat.capacity());
     const std::int64_t tick_ns = 33'333'333;
+    const std::int64_t min_sleep_ns = 250'000;  // sender wake-ups at most every 250 µs: frames due meanwhile go together
     const std::int64_t start = MonotonicClock::nowNs() + 20'000'000;
     std::uint64_t tick = 0;
-    auto drain = [&] {
-      while (sub.receive(env, 0) == stream::ReceiveStatus::Message) {
-        const auto& p = std::get<proto::PhaseState>(env.message);
-        lat.push_back((MonotonicClock::nowNs() - p.latency().capture_ns()) / 1e3);
-        ++received;
-      }
-    };
+    const double cpu0 = processCpuUs(online.pid);
+    const std::int64_t wall0 = MonotonicClock::nowNs();
     for (auto _ : state) {
       for (int s = 0; s < sessions; ++s) {
         const std::int64_t due = start + static_cast<std::int64_t>(tick) * tick_ns +
                                  (staggered ? tick_ns * s / sessions : 0);
-        while (MonotonicClock::nowNs() < due) drain();
+        std::int64_t now = MonotonicClock::nowNs();
+        if (now < due) {
+          const std::int64_t wake = std::max(due, now + min_sleep_ns);
+          const timespec ts{static_cast<time_t>(wake / 1'000'000'000), static_cast<long>(wake % 1'000'000'000)};
+          ::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+        }
         proto::MarkerFrame& f = frames[s];
         const int k = static_cast<int>((tick + 1) % walk().framesPerPass());
         walk().fill(k, 0, f);
         f.set_sequence(tick + 1);
-        f.set_capture_ns(MonotonicClock::nowNs());
+        now = MonotonicClock::nowNs();
+        f.set_capture_ns(now);
+        late.push_back(std::max<std::int64_t>(0, now - due) / 1e3);
         if (pub.publish(f)) ++sent;
       }
       ++tick;
     }
-    const std::int64_t until = MonotonicClock::nowNs() + 500'000'000;
-    while (received < sent && MonotonicClock::nowNs() < until) {
-      drain();
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
-    }
-    state.counters["sessions"] = sessions;
-    state.counters["sent"] = static_cast<double>(sent);
-    state.counters["lost"] = static_cast<double>(sent - received);
-    state.counters["p50_us"] = percentile(lat, 0.5);
-    state.counters["p99_us"] = percentile(lat, 0.99);
-    state.counters["max_us"] = lat.empty() ? NAN : lat.back();
-    if (sessions == 1 && std::isfinite(g_relay_p50)) state.counters["ratio_p50"] = percentile(lat, 0.5) / g_relay_p50;
+    const std::int64_t until = MonotonicClock::nowNs() + 2'000'000'000;
+    while (received.load() < sent && MonotonicClock::nowNs() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    stage_cpu_us = processCpuUs(online.pid) - cpu0;
+    wall_us = (MonotonicClock::nowNs() - wall0) / 1e3;
+    stop = true;
+    receiver.join();
+    report = stopOnline(online);
+    processed_in_window = report.counters.frames_processed;
   }
-  stopChild(online);
+  if (pinned) unpin();
+  const std::uint64_t got = received.load();
+  const double drops = static_cast<double>(sent) - static_cast<double>(got);
+  state.counters["sessions"] = sessions;
+  state.counters["batch"] = publish_batch;
+  state.counters["pinned"] = pinned;
+  state.counters["sent"] = static_cast<double>(sent);
+  state.counters["drops"] = drops;
+  state.counters["stage_in_lost"] = static_cast<double>(report.counters.frames_lost);
+  state.counters["stage_unprocessed"] =
+      static_cast<double>(report.counters.frames_received) - static_cast<double>(report.counters.frames_processed);
+  state.counters["sub_lost"] = static_cast<double>(receiver_lost);
+  state.counters["p50_us"] = percentile(lat, 0.5);
+  state.counters["p99_us"] = percentile(lat, 0.99);
+  state.counters["max_us"] = lat.empty() ? NAN : lat.back();
+  state.counters["send_late_p99_us"] = percentile(late, 0.99);
+  // Whole stage process (main thread + ZeroMQ I/O thread) over the measured window, which also
+  // holds the warm-up frame per session: close enough with thousands of frames per session.
+  state.counters["stage_cpu_us_per_frame"] = processed_in_window ? stage_cpu_us / processed_in_window : NAN;
+  state.counters["stage_cores"] = wall_us > 0 ? stage_cpu_us / wall_us : NAN;
+  state.counters["ok"] = drops == 0 && receiver_lost == 0 && report.counters.frames_lost == 0 &&
+                         percentile(lat, 0.99) < 5000.0;
+  state.counters["sub_gaps"] = static_cast<double>(receiver_gaps);
+  if (sessions == 1 && std::isfinite(g_relay_p50)) state.counters["ratio_p50"] = percentile(lat, 0.5) / g_relay_p50;
 }
 
 double threadCpuUs() {
@@ -286,6 +427,7 @@ void BM_OnlineStageCpuPerFrame(benchmark::State& state) {
   o.publish = endpoint(b);
   o.state = "-";
   o.hwm = 1000000;
+  o.publish_batch = static_cast<int>(state.range(1));
   stream::OnlineStage stage(context, model(), o);
   stream::Subscriber sub(context, stream::SubscriberOptions{1000000});
   sub.subscribe("phase/");
@@ -322,20 +464,63 @@ void BM_OnlineStageCpuPerFrame(benchmark::State& state) {
   }
   const double done = static_cast<double>(stage.counters().frames_processed - processed0);
   state.counters["sessions"] = sessions;
+  state.counters["batch"] = static_cast<double>(state.range(1));
   state.counters["stage_cpu_us_per_frame"] = done > 0 ? cpu / done : NAN;
   state.counters["sessions_per_core_at_30Hz"] = done > 0 ? 1e6 / 30.0 / (cpu / done) : NAN;
   state.counters["frames_lost"] = static_cast<double>(stage.counters().frames_lost);
 }
 
 void BM_Pipeline30Hz(benchmark::State& state) { runPipeline(state, 1, false); }
-void BM_Capacity(benchmark::State& state) { runPipeline(state, static_cast<int>(state.range(0)), true); }
+void BM_Capacity(benchmark::State& state) {
+  runPipeline(state, static_cast<int>(state.range(0)), true, static_cast<int>(state.range(1)), state.range(2) != 0);
+}
+
+void BM_SessionTrackerRoundRobin(benchmark::State& state) {
+  const int sessions = static_cast<int>(state.range(0));
+  std::vector<std::unique_ptr<stream::SessionTracker>> trackers;
+  for (int s = 0; s < sessions; ++s)
+    trackers.push_back(std::make_unique<stream::SessionTracker>(model(), walk().resampled().labels, 'y', 30.0));
+  const int F = walk().framesPerPass();
+  std::vector<std::vector<double>> frames;
+  for (int k = 0; k < F; ++k) {
+    auto f = frameFor("b", k, k);
+    frames.emplace_back(f.xyz().begin(), f.xyz().end());
+  }
+  std::int64_t tick = 0;
+  int s = 0;
+  for (auto _ : state) {
+    // Session s at tick: every session walks the same recording, each from its own frame.
+    const std::int64_t k = tick + s;
+    benchmark::DoNotOptimize(trackers[s]->process(frames[k % F].data(), tick / 30.0));
+    if (++s == sessions) {
+      s = 0;
+      ++tick;
+    }
+  }
+  state.counters["sessions"] = sessions;
+}
 
 }  // namespace
 
 BENCHMARK(BM_SessionTrackerFrame)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_OnlineStageCpuPerFrame)->Arg(1)->Arg(100)->Arg(2000)->Iterations(60)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SessionTrackerRoundRobin)->Arg(1)->Arg(100)->Arg(2000)->Iterations(300000)->Unit(benchmark::kMicrosecond);
+// {sessions, publish_batch}: batch 1 = every output sent at once (before output bursts).
+BENCHMARK(BM_OnlineStageCpuPerFrame)
+    ->Args({1, 32})
+    ->Args({100, 32})
+    ->Args({2000, 1})
+    ->Args({2000, 32})
+    ->Iterations(60)
+    ->Unit(benchmark::kMillisecond);
 // 30 Hz: 600 ticks = 20 s each; relay first so the pipeline can report its ratio.
 BENCHMARK(BM_Relay30Hz)->Iterations(600)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_Pipeline30Hz)->Iterations(600)->Unit(benchmark::kMicrosecond)->UseRealTime();
-BENCHMARK(BM_Capacity)->Arg(100)->Arg(300)->Arg(1000)->Arg(2000)->Iterations(150)->Unit(benchmark::kMillisecond)->UseRealTime();
+// {sessions, publish_batch, pinned}: 150 ticks = 5 s each. Pinned: the stage process on one CPU.
+BENCHMARK(BM_Capacity)
+    ->ArgsProduct({{300, 500, 1000, 1500, 2000, 2500}, {32}, {1}})
+    ->Args({1000, 1, 1})
+    ->Args({1000, 32, 0})
+    ->Iterations(150)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_MAIN();

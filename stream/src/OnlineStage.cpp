@@ -317,10 +317,11 @@ void OnlineStage::handle(Envelope& envelope) {
 
 int OnlineStage::poll(int timeout_ms) {
   if (last_snapshot_ns_ == 0) requestSnapshots();
-  zmq::pollitem_t items[2] = {{subscriber_.socket().handle(), 0, ZMQ_POLLIN, 0},
+  zmq::pollitem_t items[3] = {{subscriber_.socket().handle(), 0, ZMQ_POLLIN, 0},
+                              {publisher_.socket().handle(), 0, ZMQ_POLLIN, 0},
                               {state_ ? state_->socket().handle() : nullptr, 0, ZMQ_POLLIN, 0}};
   try {
-    zmq::poll(items, state_ ? 2 : 1, std::chrono::milliseconds(timeout_ms));
+    zmq::poll(items, state_ ? 3 : 2, std::chrono::milliseconds(timeout_ms));
   } catch (const zmq::error_t& e) {
     if (e.num() == EINTR) return 0;
     throw;
@@ -336,8 +337,9 @@ int OnlineStage::poll(int timeout_ms) {
     if (outgoing_.size() >= batch) flushOutputs();
   }
   flushOutputs();
-  if (state_) handled += state_->serve(cache_, 0);
-  publisher_.pollSubscriptions(0);
+  // Only the sockets the poll saw ready: no extra syscall per wake-up under load.
+  if (state_ && (items[2].revents & ZMQ_POLLIN)) handled += state_->serve(cache_, 0);
+  if (items[1].revents & ZMQ_POLLIN) publisher_.pollSubscriptions(0);
   return handled;
 }
 

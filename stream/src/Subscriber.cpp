@@ -30,6 +30,7 @@ ReceiveStatus Subscriber::receive(Envelope& out, int timeout_ms) {
     try {
       // Drain whatever is queued before waiting.
       if (!socket_.recv(topic_, zmq::recv_flags::dontwait)) {
+        if (timeout_ms <= 0) return ReceiveStatus::Timeout;  // a drain loop's last look: no poll syscall
         const std::int64_t left_ms = (deadline - MonotonicClock::nowNs()) / 1'000'000;
         if (left_ms < 0) return ReceiveStatus::Timeout;
         zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};

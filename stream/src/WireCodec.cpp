@@ -1,18 +1,48 @@
 #include "aspace/stream/WireCodec.h"
 
+#include <google/protobuf/io/coded_stream.h>
+
 namespace aspace::stream {
 
 namespace {
+
+// Marks "no schema in the payload": parsing overwrites it only when the payload carries one.
+constexpr std::uint32_t kSchemaAbsent = 0xFFFFFFFFu;
+
+// Message::Clear() deletes the schema and latency sub-messages, and parsing then allocates them
+// again: two allocations per message. Instead they are kept (cleared) across messages; schema
+// presence stays exact through kSchemaAbsent, an absent latency reads as zeros as proto3's
+// default instance would.
+template <class M>
+void clearKeepingSubmessages(M& message) {
+  proto::SchemaVersion* schema = message.has_schema() ? message.release_schema() : nullptr;
+  proto::LatencyRecord* latency = nullptr;
+  if constexpr (requires { message.release_latency(); })
+    if (message.has_latency()) latency = message.release_latency();
+  message.Clear();
+  if (!schema) schema = new proto::SchemaVersion();  // first message of this kind only
+  schema->Clear();
+  schema->set_major(kSchemaAbsent);
+  message.set_allocated_schema(schema);
+  if constexpr (requires { message.release_latency(); })
+    if (latency) {
+      latency->Clear();
+      message.set_allocated_latency(latency);
+    }
+}
 
 template <class M>
 DecodeStatus parseInto(WireMessage& slot, std::string_view payload, std::string& why) {
   if (!std::holds_alternative<M>(slot)) slot.emplace<M>();
   M& message = std::get<M>(slot);
-  if (!message.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
+  clearKeepingSubmessages(message);
+  google::protobuf::io::CodedInputStream input(reinterpret_cast<const std::uint8_t*>(payload.data()),
+                                               static_cast<int>(payload.size()));
+  if (!message.MergeFromCodedStream(&input) || !input.ConsumedEntireMessage()) {
     why = "payload is not a valid protobuf " + message.GetTypeName();
     return DecodeStatus::Garbage;
   }
-  if (!message.has_schema()) {
+  if (message.schema().major() == kSchemaAbsent) {
     why = message.GetTypeName() + " without schema version (expected major " +
           std::to_string(WireCodec::kMajor) + ")";
     return DecodeStatus::WrongSchema;

@@ -45,7 +45,9 @@ class WireCodec {
   static TopicKind kindOf(const proto::PhaseState&) { return TopicKind::Phase; }
   static TopicKind kindOf(const proto::PhaseEvent&) { return TopicKind::Events; }
 
-  /// Decodes into `out` (reusing its storage when the kind repeats). Counts the outcome.
+  /// Decodes into `out` (reusing its storage when the kind repeats: a warm envelope decodes a
+  /// frame without allocating). Counts the outcome. A decoded message's latency sub-message is
+  /// always present (zeros when the payload had none); its schema is the payload's.
   DecodeStatus decode(std::string_view topic, std::string_view payload, Envelope& out);
   /// Counts a message that could not even be split into [topic, payload].
   void countGarbage(std::string reason);
