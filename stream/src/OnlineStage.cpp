@@ -96,6 +96,7 @@ void OnlineStage::onSessionInfo(const proto::SessionInfo& info) {
     s->event.set_session(s->name);
     s->sequence = &sequences_.stream(s->name);
     it = sessions_.emplace(s->name, std::move(s)).first;
+    session_index_.insert(&it->second->name, it->second.get());
     ++counters_.sessions;
   }
   Session& s = *it->second;
@@ -126,14 +127,14 @@ void OnlineStage::onSessionInfo(const proto::SessionInfo& info) {
 
 void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received_ns) {
   ++counters_.frames_received;
-  auto it = sessions_.find(std::string_view(frame.session()));
-  if (it == sessions_.end() || !it->second->has_info) {
+  Session* found = session_index_.find(frame.session());
+  if (!found || !found->has_info) {
     ++counters_.frames_without_info;
     if (MonotonicClock::nowNs() - last_snapshot_ns_ > static_cast<std::int64_t>(options_.snapshot_retry_s * 1e9))
       requestSnapshots();
     return;
   }
-  Session& s = *it->second;
+  Session& s = *found;
   if (!s.tracker) {
     ++counters_.frames_unusable;
     return;

@@ -12,8 +12,8 @@
 // (new epoch) resets that session's tracker. Garbage and wrong-schema messages are counted and
 // skipped. Single-threaded: call poll() in a loop (run() does, until ShutdownSignal).
 //
-// Cost per frame (docs/online.md, Capacity): one hash lookup (session, by the topic's bytes); the
-// session keeps its sequence stats and its state-cache slot. Outputs of a burst of input are
+// Cost per frame (docs/online.md, Capacity): one flat-table lookup of the session (StringIndex);
+// the session keeps its sequence stats and its state-cache slot. Outputs of a burst of input are
 // queued (up to publish_batch) and sent back to back when the input queue runs dry, so ZeroMQ's
 // I/O thread is woken once per burst rather than once per message; each PhaseState is still
 // stamped published_ns and serialised at the moment it is handed to the socket.
@@ -30,6 +30,7 @@
 #include "aspace/stream/SessionTracker.h"
 #include "aspace/stream/StateCache.h"
 #include "aspace/stream/StateServer.h"
+#include "aspace/stream/StringIndex.h"
 #include "aspace/stream/StringKeyHash.h"
 #include "aspace/stream/Subscriber.h"
 
@@ -110,6 +111,7 @@ class OnlineStage {
   StateCache cache_;
   SequenceTracker sequences_;
   std::unordered_map<std::string, std::unique_ptr<Session>, StringKeyHash, std::equal_to<>> sessions_;
+  StringIndex<Session> session_index_;           // the per-frame lookup into sessions_
   std::vector<Outgoing> outgoing_;               // capacity kept: no allocation per frame
   std::vector<proto::PhaseEvent> queued_events_;  // slots reused; events_queued_ of them in use
   std::size_t events_queued_ = 0;
