@@ -134,7 +134,7 @@ int lastCpu() { return static_cast<int>(std::thread::hardware_concurrency()) - 1
 /// Forks a process running the online stage (frames from in_port, phase out on out_port). With
 /// pin_cpu >= 0 the process (so its ZeroMQ I/O thread too, created after) runs on that CPU only.
 /// Called before this process creates its ZeroMQ context.
-OnlineProcess startOnline(int in_port, int out_port, int publish_batch = 32, int pin_cpu = -1) {
+OnlineProcess startOnline(int in_port, int out_port, int publish_batch = 32, int pin_cpu = -1, int coalesce_us = 0) {
   auto m = model();  // load before fork
   int fds[2];
   if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
@@ -157,6 +157,7 @@ OnlineProcess startOnline(int in_port, int out_port, int publish_batch = 32, int
     o.state = "-";
     o.hwm = 1000000;
     o.publish_batch = publish_batch;
+    o.coalesce_us = coalesce_us;
     stream::OnlineStage stage(context, m, o);
     stage.run();
     report = {stage.counters(), stage.wireCounters(), stage.publisherCounters()};
@@ -285,9 +286,10 @@ void BM_Relay30Hz(benchmark::State& state) {
 
 /// `sessions` concurrent 30 Hz sessions, one tick per benchmark iteration. Latency (µs) = arrival
 /// of a PhaseState at the receiver thread - the capture_ns the sender stamped when it sent the frame.
-void runPipeline(benchmark::State& state, int sessions, bool staggered, int publish_batch = 32, bool pinned = false) {
+void runPipeline(benchmark::State& state, int sessions, bool staggered, int publish_batch = 32, bool pinned = false,
+                 int coalesce_us = 0) {
   const int a = freePort(), b = freePort();
-  OnlineProcess online = startOnline(a, b, publish_batch, pinned ? lastCpu() : -1);
+  OnlineProcess online = startOnline(a, b, publish_batch, pinned ? lastCpu() : -1, coalesce_us);
   if (pinned) pinToAllBut(lastCpu());  // this process (sender, receiver, their I/O thread) elsewhere
   StageReport report{};
   std::uint64_t sent = 0;
@@ -309,12 +311,14 @@ void runPipeline(benchmark::State& state, int sessions, bool staggered, int publ
       frames.push_back(frameFor(names.back(), 0, 0));
     }
     stream::Envelope env;
-    // Session infos until the stage answers for session 0 (both connections up).
-    for (int t = 0; t < 500; ++t) {
+    // Session infos until the stage answers for session 0 (both connections up). Each try is a
+    // new sequence number (a repeated one would be stale and get no answer).
+    std::uint64_t warmup = 0;
+    while (warmup < 500) {
       auto info = walk().sessionInfo(names[0], true);
       info.set_epoch(1);
       pub.publish(info);
-      auto f = frameFor(names[0], 0, 0);
+      auto f = frameFor(names[0], 0, warmup++);
       pub.publish(f);
       if (sub.receive(env, 20) == stream::ReceiveStatus::Message) break;
     }
@@ -363,7 +367,7 @@ void runPipeline(benchmark::State& state, int sessions, bool staggered, int publ
         proto::MarkerFrame& f = frames[s];
         const int k = static_cast<int>((tick + 1) % walk().framesPerPass());
         walk().fill(k, 0, f);
-        f.set_sequence(tick + 1);
+        f.set_sequence(warmup + tick);
         now = MonotonicClock::nowNs();
         f.set_capture_ns(now);
         late.push_back(std::max<std::int64_t>(0, now - due) / 1e3);
@@ -387,6 +391,7 @@ void runPipeline(benchmark::State& state, int sessions, bool staggered, int publ
   state.counters["sessions"] = sessions;
   state.counters["batch"] = publish_batch;
   state.counters["pinned"] = pinned;
+  state.counters["coalesce_us"] = coalesce_us;
   state.counters["sent"] = static_cast<double>(sent);
   state.counters["drops"] = drops;
   state.counters["stage_in_lost"] = static_cast<double>(report.counters.frames_lost);
@@ -472,7 +477,8 @@ void BM_OnlineStageCpuPerFrame(benchmark::State& state) {
 
 void BM_Pipeline30Hz(benchmark::State& state) { runPipeline(state, 1, false); }
 void BM_Capacity(benchmark::State& state) {
-  runPipeline(state, static_cast<int>(state.range(0)), true, static_cast<int>(state.range(1)), state.range(2) != 0);
+  runPipeline(state, static_cast<int>(state.range(0)), true, static_cast<int>(state.range(1)), state.range(2) != 0,
+              static_cast<int>(state.range(3)));
 }
 
 void BM_SessionTrackerRoundRobin(benchmark::State& state) {
@@ -515,11 +521,14 @@ BENCHMARK(BM_OnlineStageCpuPerFrame)
 // 30 Hz: 600 ticks = 20 s each; relay first so the pipeline can report its ratio.
 BENCHMARK(BM_Relay30Hz)->Iterations(600)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_Pipeline30Hz)->Iterations(600)->Unit(benchmark::kMicrosecond)->UseRealTime();
-// {sessions, publish_batch, pinned}: 150 ticks = 5 s each. Pinned: the stage process on one CPU.
+// {sessions, publish_batch, pinned, coalesce_us}: 150 ticks = 5 s each. Pinned: the stage
+// process on one CPU.
 BENCHMARK(BM_Capacity)
-    ->ArgsProduct({{300, 500, 1000, 1500, 2000, 2500}, {32}, {1}})
-    ->Args({1000, 1, 1})
-    ->Args({1000, 32, 0})
+    ->ArgsProduct({{300, 500, 1000, 1500, 2000, 2500}, {32}, {1}, {0}})
+    ->Args({1000, 1, 1, 0})    // outputs sent one by one, as before output bursts
+    ->Args({1000, 32, 1, 500})  // coalescing input: less CPU, more latency
+    ->Args({1500, 32, 0, 0})    // not pinned: the I/O thread may run on the other core
+    ->Args({2000, 32, 0, 0})
     ->Iterations(150)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

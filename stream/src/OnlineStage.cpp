@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <thread>
 
 #include "aspace/stream/Endpoint.h"
 #include "aspace/stream/MonotonicClock.h"
@@ -327,6 +328,21 @@ int OnlineStage::poll(int timeout_ms) {
     if (e.num() == EINTR) return 0;
     throw;
   }
+  // Under heavy input, let frames gather for a moment before draining: one wake-up of this
+  // thread (and of ZeroMQ's I/O thread) then serves many frames. Never at low rates, where it
+  // would only add latency.
+  if (options_.coalesce_us > 0 && (items[0].revents & ZMQ_POLLIN)) {
+    const std::int64_t now = MonotonicClock::nowNs();
+    if (now - rate_window_start_ns_ >= 100'000'000) {
+      input_rate_hz_ = (counters_.frames_received - rate_window_frames_) * 1e9 / double(now - rate_window_start_ns_);
+      rate_window_start_ns_ = now;
+      rate_window_frames_ = counters_.frames_received;
+    }
+    if (input_rate_hz_ >= options_.coalesce_above_hz) {
+      const std::int64_t wake = last_drain_ns_ + std::int64_t(options_.coalesce_us) * 1000;
+      if (wake > now) std::this_thread::sleep_for(std::chrono::nanoseconds(wake - now));
+    }
+  }
   int handled = 0;
   // Drain what is queued (bounded, so state requests are answered under load too). Outputs go out
   // in bursts: when the input runs dry or publish_batch of them are waiting.
@@ -338,6 +354,7 @@ int OnlineStage::poll(int timeout_ms) {
     if (outgoing_.size() >= batch) flushOutputs();
   }
   flushOutputs();
+  last_drain_ns_ = MonotonicClock::nowNs();
   // Only the sockets the poll saw ready: no extra syscall per wake-up under load.
   if (state_ && (items[2].revents & ZMQ_POLLIN)) handled += state_->serve(cache_, 0);
   if (items[1].revents & ZMQ_POLLIN) publisher_.pollSubscriptions(0);

@@ -44,6 +44,10 @@ struct OnlineStageOptions {
   int hwm = 10000;
   double snapshot_retry_s = 0.2;  ///< at most one state request per this interval for unknown sessions
   int publish_batch = 32;         ///< outputs queued at most before they are sent (1: each at once)
+  /// Above coalesce_above_hz input frames/s, drain at most every coalesce_us (0: never wait), so
+  /// one wake-up serves many frames; adds at most coalesce_us of latency, only under heavy load.
+  int coalesce_us = 0;
+  double coalesce_above_hz = 3000;
 };
 
 struct OnlineStageCounters {
@@ -118,6 +122,10 @@ class OnlineStage {
   OnlineStageCounters counters_;
   std::uint64_t epoch_ = 0;
   std::int64_t last_snapshot_ns_ = 0;
+  std::int64_t last_drain_ns_ = 0;
+  std::int64_t rate_window_start_ns_ = 0;
+  std::uint64_t rate_window_frames_ = 0;
+  double input_rate_hz_ = 0;
   Envelope envelope_;
 };
 
