@@ -38,6 +38,7 @@ std::shared_ptr<const OnlineModel> OnlineModel::fromActionModel(const analysis::
   out->reference = analysis::PhaseReferenceBuilder::build(model, calibration.phase_bins);
   out->tracker = calibration.trackerConfig(frame_rate_hz);
   out->reference_postures = analysis::PhaseReferenceBuilder::referencePostures(model, out->reference);
+  out->reference_posture_rows = std::make_shared<const analysis::StrideDeviation::Reference>(out->reference_postures);
   // Group posture entries "<limb>.<angle>" by limb ("u" belongs to none).
   for (int i = 0; i < n; ++i) {
     const std::string name = BodyModel::entryName(out->variant, i);

@@ -21,7 +21,9 @@ SessionTracker::SessionTracker(std::shared_ptr<const OnlineModel> model, const s
       declared_up_axis_(declared_up_axis),
       rate_hz_(rate_hz),
       tracker_(model_->reference, model_->tracker),
-      deviation_(model_->reference_postures) {
+      deviation_(model_->reference_posture_rows
+                     ? analysis::StrideDeviation(model_->reference_posture_rows)
+                     : analysis::StrideDeviation(model_->reference_postures)) {
   if (!(rate_hz > 0)) throw std::invalid_argument("session rate " + std::to_string(rate_hz) + " Hz, expected > 0");
   MarkerSetChoice choice = MarkerSetCatalog::choose(labels);
   if (choice.set == nullptr)

@@ -11,6 +11,7 @@
 #include "aspace/analysis/ActionModel.h"
 #include "aspace/analysis/BodyModel.h"
 #include "aspace/analysis/PhaseReferenceBuilder.h"
+#include "aspace/analysis/StrideDeviation.h"
 
 namespace aspace::stream {
 
@@ -21,6 +22,8 @@ struct OnlineModel {
   analysis::PhaseReference reference;
   analysis::PhaseTrackerConfig tracker;
   Eigen::MatrixXd reference_postures;   ///< bins x n
+  /// The same, row-major, shared by every session's StrideDeviation (one cache-warm copy).
+  std::shared_ptr<const analysis::StrideDeviation::Reference> reference_posture_rows;
   std::vector<std::string> limb_names;  ///< limbs of the variant, posture order
   std::vector<std::vector<int>> limb_entries;  ///< posture entries of each limb
 
