@@ -6,12 +6,13 @@
 //  BM_Pipeline30Hz          capture (this process) -> online stage (own process, one thread)
 //                           -> subscriber (this process), 30 Hz, real frames; latency = arrival
 //                           of PhaseState - capture_ns; ratio_p50 = p50 / relay p50 of this run;
-//  BM_Capacity/N/B/P        N concurrent 30 Hz sessions into one online stage (its own process:
+//  BM_Capacity/N/B/P/C      N concurrent 30 Hz sessions into one online stage (its own process:
 //                           main thread + ZeroMQ I/O thread; P=1 pins the whole process to one
 //                           CPU and this process to the others), each session's frame at its own
 //                           offset within the 33 ms tick (independent cameras are not
 //                           synchronised); B = OnlineStageOptions::publish_batch (1 = each output
-//                           sent at once, the behaviour before output bursts). The sender sleeps
+//                           sent at once, the behaviour before output bursts); C = coalesce_us
+//                           (0 = off, the default). The sender sleeps
 //                           between due frames and reports its own lateness; a separate receiver
 //                           thread timestamps arrivals and counts sequence gaps; the stage's
 //                           counters come back through a pipe. p99 is over every PhaseState of
