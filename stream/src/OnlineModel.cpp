@@ -41,6 +41,7 @@ std::shared_ptr<const OnlineModel> OnlineModel::fromActionModel(const analysis::
   out->left_heel_peak = model.leftHeelPeak;
   out->heel_peak_sd = calibration.heel_peak_sd;
   out->reference_postures = analysis::PhaseReferenceBuilder::referencePostures(model, out->reference);
+  out->reference_posture_rows = std::make_shared<const analysis::StrideDeviation::Reference>(out->reference_postures);
   // Group posture entries "<limb>.<angle>" by limb ("u" belongs to none).
   for (int i = 0; i < n; ++i) {
     const std::string name = BodyModel::entryName(out->variant, i);
