@@ -30,44 +30,15 @@ std::size_t workspaceSize(int rows, int bins) {
 }  // namespace
 
 PhaseTracker::PhaseTracker(const PhaseReference& reference, const PhaseTrackerConfig& config)
-    : reference_(reference), config_(config), phase_bins_(reference.phaseBins()) {
-  const std::string problem = reference_.validate();
-  if (!problem.empty()) throw std::invalid_argument("PhaseTracker: " + problem);
-  if (config_.frequency_bins < 1 || !(config_.min_stride_hz > 0) || !(config_.max_stride_hz >= config_.min_stride_hz) ||
-      !(config_.frame_rate_hz > 0))
-    throw std::invalid_argument("PhaseTracker: invalid frequency range or frame rate");
-  const int rows = config_.frequency_bins;
-  frequencies_.resize(rows);
-  shift_bins_.resize(rows);
-  taps_.resize(rows, 4);
-  tap_offset_.resize(rows);
-  const double eps = std::clamp(config_.phase_diffusion, 0.0, 0.25);
-  for (int r = 0; r < rows; ++r) {
-    // Geometric spacing: equal relative steps of cadence.
-    const double t = rows == 1 ? 0.5 : static_cast<double>(r) / (rows - 1);
-    frequencies_[r] = config_.min_stride_hz * std::pow(config_.max_stride_hz / config_.min_stride_hz, t);
-    shift_bins_[r] = frequencies_[r] * phase_bins_ / config_.frame_rate_hz;
-    if (shift_bins_[r] >= phase_bins_ - 2)
-      throw std::invalid_argument("PhaseTracker: stride frequency too high for the phase resolution");
-    // Fractional shift by linear interpolation, combined with a 3-tap diffusion: 4 source taps.
-    const int k = static_cast<int>(std::floor(shift_bins_[r]));
-    const double a = shift_bins_[r] - k;
-    tap_offset_[r] = k - 1;
-    taps_(r, 0) = eps * (1 - a);
-    taps_(r, 1) = (1 - a) * (1 - 2 * eps) + eps * a;
-    taps_(r, 2) = a * (1 - 2 * eps) + eps * (1 - a);
-    taps_(r, 3) = eps * a;
-  }
-  belief_.resize(rows, phase_bins_);
-  t_workspace.reserve(workspaceSize(rows, phase_bins_));
+    : PhaseTracker(std::make_shared<const PhaseTrackerTables>(reference, config)) {}
+
+PhaseTracker::PhaseTracker(std::shared_ptr<const PhaseTrackerTables> tables)
+    : tables_(std::move(tables)), phase_bins_(tables_ ? tables_->phaseBins() : 0) {
+  if (!tables_) throw std::invalid_argument("PhaseTracker: no tables");
+  belief_.resize(tables_->rows(), phase_bins_);
+  t_workspace.reserve(workspaceSize(tables_->rows(), phase_bins_));
   distance_.resize(phase_bins_);
   phase_marginal_.resize(phase_bins_);
-  cos_.resize(phase_bins_);
-  sin_.resize(phase_bins_);
-  for (int i = 0; i < phase_bins_; ++i) {
-    cos_[i] = std::cos(kTwoPi * i / phase_bins_);
-    sin_[i] = std::sin(kTwoPi * i / phase_bins_);
-  }
   reset();
 }
 
@@ -96,14 +67,14 @@ void PhaseTracker::predict() {
     std::copy(src, src + n, ext);
     std::copy(src, src + n, ext + n);
     ext[2 * n] = src[0];
-    const int b = n - tap_offset_[r];
-    const double w0 = taps_(r, 0), w1 = taps_(r, 1), w2 = taps_(r, 2), w3 = taps_(r, 3);
+    const int b = n - tables_->tapOffset(r);
+    const double w0 = tables_->tap(r, 0), w1 = tables_->tap(r, 1), w2 = tables_->tap(r, 2), w3 = tables_->tap(r, 3);
     using Segment = Eigen::Map<const Eigen::ArrayXd>;
     Eigen::Map<Eigen::ArrayXd>(dst, n) = w0 * Segment(ext + b, n) + w1 * Segment(ext + b - 1, n) +
                                          w2 * Segment(ext + b - 2, n) + w3 * Segment(ext + b - 3, n);
   }
   // Frequency drift between neighbouring rows (reflecting at the ends).
-  const double mu = std::clamp(config_.frequency_drift, 0.0, 0.25);
+  const double mu = std::clamp(tables_->config().frequency_drift, 0.0, 0.25);
   if (rows == 1 || mu == 0) {
     belief_ = scratch;
     return;
@@ -116,14 +87,14 @@ void PhaseTracker::predict() {
 }
 
 void PhaseTracker::applyLikelihood(const double* y) {
-  const int m = reference_.dimensions();
+  const int m = tables_->reference().dimensions();
   // Column by column: d_i = Σ_k w_k (y_k − r_ik)², vectorised over the phase bins.
   distance_.setZero();
   for (int k = 0; k < m; ++k)
-    distance_.array() += reference_.weights[k] * (reference_.samples.col(k).array() - y[k]).square();
+    distance_.array() += tables_->reference().weights[k] * (tables_->reference().samples.col(k).array() - y[k]).square();
   const double dmin = distance_.minCoeff();
   if (!std::isfinite(dmin)) return;  // a non-finite posture carries no information
-  const double half_scale = 0.5 * config_.likelihood_scale;
+  const double half_scale = 0.5 * tables_->config().likelihood_scale;
   phase_marginal_.array() = (-half_scale * (distance_.array() - dmin)).exp();
   belief_.array().rowwise() *= phase_marginal_.transpose().array();
 }
@@ -133,7 +104,7 @@ void PhaseTracker::applyObservation(const PhaseObservation& o, double time_s) {
   const int n = phase_bins_;
   // Likelihood of the observation: a mixture of a Gaussian density (the event is where it says,
   // SD o.sd) and, with weight `tail`, a uniform density (a false detection).
-  const double tail = std::clamp(config_.observation_tail, 1e-6, 1.0);
+  const double tail = std::clamp(tables_->config().observation_tail, 1e-6, 1.0);
   const double peak = (1 - tail) / (o.sd * std::sqrt(kTwoPi)) / tail;  // Gaussian peak relative to the tail
   // Only bins within 4 SD get more than the tail; the rest of each row is scaled by the tail alone.
   const int half = std::min((n - 1) / 2, static_cast<int>(std::ceil(4 * o.sd * n)));
@@ -143,7 +114,7 @@ void PhaseTracker::applyObservation(const PhaseObservation& o, double time_s) {
   double* work = t_workspace.reserve(workspaceSize(static_cast<int>(rows), n));
   Eigen::Map<Eigen::ArrayXd> gauss(work + rows * n + 2 * static_cast<std::size_t>(n) + 1, width);
   for (int r = 0; r < static_cast<int>(rows); ++r) {
-    const double centre = wrap01(o.phase + frequencies_[r] * (time_s - o.time_s)) * n;
+    const double centre = wrap01(o.phase + tables_->frequencies()[r] * (time_s - o.time_s)) * n;
     const int c = static_cast<int>(std::lround(centre));
     // Standardised offsets of the window's bins, then one vectorised exp for the whole window.
     for (int j = 0; j < width; ++j) {
@@ -167,11 +138,11 @@ void PhaseTracker::summarise() {
     belief_.setConstant(1.0 / static_cast<double>(belief_.size()));
     total = 1.0;
   }
-  const double floor = std::clamp(config_.belief_floor, 0.0, 1.0);
+  const double floor = std::clamp(tables_->config().belief_floor, 0.0, 1.0);
   belief_.array() = belief_.array() * ((1 - floor) / total) + floor / static_cast<double>(belief_.size());
   phase_marginal_ = belief_.colwise().sum().transpose();
   // Concentration of the whole marginal: near 1 for one sharp mode, near 0 for two modes half a cycle apart.
-  const double c = phase_marginal_.dot(cos_), s = phase_marginal_.dot(sin_);
+  const double c = phase_marginal_.dot(tables_->cosines()), s = phase_marginal_.dot(tables_->sines());
   estimate_.confidence = std::sqrt(c * c + s * s);
   // Phase: the mode, refined by the belief-weighted mean offset in a window around it.
   Eigen::Index mode = 0;
@@ -185,8 +156,8 @@ void PhaseTracker::summarise() {
     offset += j * phase_marginal_[i];
   }
   estimate_.phase = wrap01((static_cast<double>(mode) + (mass > 0 ? offset / mass : 0.0)) / phase_bins_);
-  estimate_.arc = reference_.arcAtPhase(estimate_.phase);
-  estimate_.stride_hz = belief_.rowwise().sum().dot(frequencies_);
+  estimate_.arc = tables_->reference().arcAtPhase(estimate_.phase);
+  estimate_.stride_hz = belief_.rowwise().sum().dot(tables_->frequencies());
 }
 
 void PhaseTracker::push(const PhaseTrackerEvent& e) {
@@ -202,13 +173,13 @@ void PhaseTracker::emitCrossings(double previous_time, double time) {
   const double after = before + delta;
   monotone_progress_ = after;
   const double base = std::floor(before);
-  const size_t k = reference_.keyframe_phase.size();
+  const size_t k = tables_->reference().keyframe_phase.size();
   // Candidate crossing positions in (before, after], in increasing order: key-frames and cycle starts,
   // over the (at most two) cycles the step spans.
   for (double cycle = base; cycle <= std::floor(after) + 1e-12; cycle += 1.0) {
     for (size_t j = 0; j <= k; ++j) {
       // j == 0: the cycle start (right foot strike); j >= 1: key-frame j-1.
-      const double x = cycle + (j == 0 ? 0.0 : reference_.keyframe_phase[j - 1]);
+      const double x = cycle + (j == 0 ? 0.0 : tables_->reference().keyframe_phase[j - 1]);
       if (!(x > before && x <= after)) continue;
       const double t = previous_time + (x - before) / delta * (time - previous_time);
       PhaseTrackerEvent e;
@@ -240,7 +211,7 @@ const PhaseEstimate& PhaseTracker::update(const double* y, double time_s,
   if (started_) {
     const double dt = time_s - last_time_;
     if (!(dt > 0)) return estimate_;
-    if (dt > config_.max_coast_s) {
+    if (dt > tables_->config().max_coast_s) {
       // Too long to bridge: start again from a flat belief, keeping the stride count.
       const std::int64_t strides = estimate_.stride_index;
       reset();
@@ -254,7 +225,7 @@ const PhaseEstimate& PhaseTracker::update(const double* y, double time_s,
       }
       estimate_.status = TrackingStatus::Lost;
     } else {
-      steps = std::max(1, static_cast<int>(std::lround(dt * config_.frame_rate_hz)));
+      steps = std::max(1, static_cast<int>(std::lround(dt * tables_->config().frame_rate_hz)));
     }
   }
   const bool continuing = started_ && steps > 0;
@@ -278,7 +249,7 @@ const PhaseEstimate& PhaseTracker::update(const double* y, double time_s,
   }
 
   const bool tracking_now = continuing && was_tracking;
-  if (tracking_now && estimate_.confidence < config_.lost_confidence) {
+  if (tracking_now && estimate_.confidence < tables_->config().lost_confidence) {
     estimate_.status = TrackingStatus::Lost;
     PhaseTrackerEvent e;
     e.kind = PhaseTrackerEvent::Kind::TrackingLost;
@@ -288,7 +259,7 @@ const PhaseEstimate& PhaseTracker::update(const double* y, double time_s,
   } else if (tracking_now) {
     emitCrossings(previous_time, time_s);
     estimate_.status = y != nullptr ? TrackingStatus::Tracking : TrackingStatus::Coasting;
-  } else if (estimate_.confidence >= config_.acquire_confidence && y != nullptr) {
+  } else if (estimate_.confidence >= tables_->config().acquire_confidence && y != nullptr) {
     estimate_.status = TrackingStatus::Tracking;
     monotone_progress_ = estimate_.phase;
     PhaseTrackerEvent e;

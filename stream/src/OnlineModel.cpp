@@ -37,6 +37,7 @@ std::shared_ptr<const OnlineModel> OnlineModel::fromActionModel(const analysis::
   out->projection = model.eigenvectors.leftCols(model.m).transpose();
   out->reference = analysis::PhaseReferenceBuilder::build(model, calibration.phase_bins);
   out->tracker = calibration.trackerConfig(frame_rate_hz);
+  out->tracker_tables = std::make_shared<const analysis::PhaseTrackerTables>(out->reference, out->tracker);
   out->right_heel_peak = model.rightHeelPeak;
   out->left_heel_peak = model.leftHeelPeak;
   out->heel_peak_sd = calibration.heel_peak_sd;

@@ -20,7 +20,8 @@ SessionTracker::SessionTracker(std::shared_ptr<const OnlineModel> model, const s
     : model_(std::move(model)),
       declared_up_axis_(declared_up_axis),
       rate_hz_(rate_hz),
-      tracker_(model_->reference, model_->tracker),
+      tracker_(model_->tracker_tables ? PhaseTracker(model_->tracker_tables)
+                                      : PhaseTracker(model_->reference, model_->tracker)),
       deviation_(model_->reference_posture_rows
                      ? analysis::StrideDeviation(model_->reference_posture_rows)
                      : analysis::StrideDeviation(model_->reference_postures)) {

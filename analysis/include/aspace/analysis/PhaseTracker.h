@@ -15,28 +15,15 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <span>
 
 #include "aspace/analysis/PhaseReference.h"
+#include "aspace/analysis/PhaseTrackerConfig.h"
+#include "aspace/analysis/PhaseTrackerTables.h"
 
 namespace aspace::analysis {
 
-struct PhaseTrackerConfig {
-  double frame_rate_hz = 30.0;
-  int frequency_bins = 25;
-  double min_stride_hz = 0.4;   ///< slowest stride frequency considered (2.5 s strides)
-  double max_stride_hz = 1.6;   ///< fastest (0.625 s strides)
-  double phase_diffusion = 0.04;  ///< share of belief moving one phase bin either way per frame
-  double frequency_drift = 0.02;  ///< share of belief moving one frequency bin either way per frame
-  double likelihood_scale = 1.0;  ///< multiplies d in exp(−½·scale·d); < 1 widens the likelihood
-  double belief_floor = 1e-4;     ///< share of belief spread uniformly each frame, so a wrong lock can recover
-  double acquire_confidence = 0.9;   ///< confidence needed to report Tracking
-  double lost_confidence = 0.6;      ///< below this while Tracking: Lost
-  double max_coast_s = 0.5;          ///< longer gaps reset the belief
-  /// Probability that an observation is false (so one false detection cannot erase a
-  /// well-supported belief): likelihood = tail·uniform + (1 − tail)·Gaussian density.
-  double observation_tail = 0.05;
-};
 
 /// A direct observation of the gait phase at an instant up to a few frames back: for example a
 /// detected heel strike, at the phase where the training strides put that event. The tracker
@@ -76,6 +63,8 @@ class PhaseTracker {
   static constexpr int kMaxEventsPerUpdate = 32;
 
   PhaseTracker(const PhaseReference& reference, const PhaseTrackerConfig& config = {});
+  /// A tracker on shared tables (one per model; see PhaseTrackerTables).
+  explicit PhaseTracker(std::shared_ptr<const PhaseTrackerTables> tables);
 
   /// Forgets everything: uniform belief, status Acquiring, stride count 0.
   void reset();
@@ -87,8 +76,9 @@ class PhaseTracker {
   /// Events produced by the last update.
   std::span<const PhaseTrackerEvent> events() const { return {events_.data(), static_cast<size_t>(event_count_)}; }
   const PhaseEstimate& estimate() const { return estimate_; }
-  const PhaseReference& reference() const { return reference_; }
-  const PhaseTrackerConfig& config() const { return config_; }
+  const PhaseReference& reference() const { return tables_->reference(); }
+  const PhaseTrackerConfig& config() const { return tables_->config(); }
+  const std::shared_ptr<const PhaseTrackerTables>& tables() const { return tables_; }
   /// Marginal belief over phase bins (for displays and tests).
   const Eigen::VectorXd& phaseMarginal() const { return phase_marginal_; }
 
@@ -100,20 +90,14 @@ class PhaseTracker {
   void emitCrossings(double previous_time, double time);
   void push(const PhaseTrackerEvent& e);
 
-  PhaseReference reference_;
-  PhaseTrackerConfig config_;
+  std::shared_ptr<const PhaseTrackerTables> tables_;
   int phase_bins_;
-  Eigen::VectorXd frequencies_;       // stride frequency of each row
-  Eigen::VectorXd shift_bins_;        // phase bins advanced per frame by each row
   using Belief = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  Belief belief_;                     // frequency_bins x phase_bins
+  Belief belief_;                     // frequency rows x phase_bins
   // Update scratch (shifted belief, the doubled row of the cyclic shift, an observation's window)
   // lives in a per-thread workspace shared by all trackers (PhaseTracker.cpp says why).
-  Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> taps_;  // per row: weights of 4 source bins
-  Eigen::VectorXi tap_offset_;        // per row: offset of the first tap
   Eigen::VectorXd distance_;          // per phase bin
   Eigen::VectorXd phase_marginal_;
-  Eigen::VectorXd cos_, sin_;         // of each phase bin centre
   PhaseEstimate estimate_;
   bool started_ = false;
   double last_time_ = 0;

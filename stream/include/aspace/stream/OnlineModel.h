@@ -21,6 +21,9 @@ struct OnlineModel {
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> projection;  ///< E_mᵀ, m x n
   analysis::PhaseReference reference;
   analysis::PhaseTrackerConfig tracker;
+  /// reference + tracker as the tables every session's PhaseTracker shares (built by fromActionModel;
+  /// when null, each SessionTracker builds its own from reference and tracker).
+  std::shared_ptr<const analysis::PhaseTrackerTables> tracker_tables;
   Eigen::MatrixXd reference_postures;   ///< bins x n
   /// The same, row-major, shared by every session's StrideDeviation (one cache-warm copy).
   std::shared_ptr<const analysis::StrideDeviation::Reference> reference_posture_rows;
