@@ -1,16 +1,19 @@
 #pragma once
 // Online gait-phase tracking against a trained reference cycle (METHOD.md §9).
 //
-// Inputs per frame: aSpace coordinates y (or "no usable posture") and the frame's capture time.
+// Inputs per frame: aSpace coordinates y (or "no usable posture"), the frame's capture time, and
+// any direct phase observations (heel peaks, StrikePhaseEstimator) seen since the last frame.
 // Outputs per frame: a PhaseEstimate (phase in [0,1), stride frequency, confidence, whitened distance,
 // status) and the events the frame produced (key-frame passed, stride completed, tracking acquired /
 // lost), each with a time interpolated between frames.
 //
 // Method: a discretised belief over (gait phase × stride frequency): a forward-moving transition
 // (each frequency row shifts by f·dt of a cycle, with a little phase diffusion and frequency drift)
-// and a likelihood exp(−½·scale·d) from the whitened distance d to the reference at each phase. It is
-// causal (uses frames up to the current one), costs the same for every frame and allocates nothing
-// after construction. Frame gaps are bridged by prediction alone ("coasting"); gaps longer than
+// and a likelihood exp(−½·scale·d) from the whitened distance d to the reference at each phase;
+// an observation multiplies in a Gaussian (plus uniform tail) around its phase carried forward along
+// each frequency row. It is causal (uses frames up to the current one), costs the same for every frame
+// (plus a bounded window per observation) and allocates nothing after construction. The read-only
+// part (PhaseTrackerTables) can be shared by many trackers. Frame gaps are bridged by prediction alone ("coasting"); gaps longer than
 // max_coast_s reset the belief so the tracker re-acquires.
 #include <Eigen/Core>
 #include <array>
