@@ -42,6 +42,7 @@
 #include <zmq.hpp>
 
 #include "LoopbackPorts.h"
+#include "RelayProcess.h"
 
 #include "aspace/acquisition/FileFrameSource.h"
 #include "aspace/acquisition/RecordingReader.h"
@@ -196,22 +197,6 @@ double processCpuUs(pid_t pid) {
   return (utime + stime) * 1e6 / static_cast<double>(::sysconf(_SC_CLK_TCK));
 }
 
-pid_t startRelay(int in_port, int out_port) {
-  const pid_t pid = ::fork();
-  if (pid != 0) return pid;
-  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-  zmq::context_t context(1);
-  zmq::socket_t in(context, zmq::socket_type::sub), out(context, zmq::socket_type::pub);
-  in.set(zmq::sockopt::subscribe, "");
-  in.connect(endpoint(in_port));
-  out.bind(endpoint(out_port));
-  try {
-    zmq::proxy(in, out);
-  } catch (...) {
-  }
-  ::_exit(0);
-}
-
 /// A real frame of 35_01 as capture would publish it, for session `name`.
 proto::MarkerFrame frameFor(const std::string& name, int k, std::uint64_t sequence) {
   proto::MarkerFrame f;
@@ -222,16 +207,22 @@ proto::MarkerFrame frameFor(const std::string& name, int k, std::uint64_t sequen
   return f;
 }
 
+/// Marker coordinates of every frame of the walk (what SessionTracker::process takes).
+std::vector<std::vector<double>> walkCoordinates() {
+  std::vector<std::vector<double>> frames;
+  for (int k = 0; k < walk().framesPerPass(); ++k) {
+    const auto f = frameFor("b", k, k);
+    frames.emplace_back(f.xyz().begin(), f.xyz().end());
+  }
+  return frames;
+}
+
 double g_relay_p50 = NAN;
 
 void BM_SessionTrackerFrame(benchmark::State& state) {
   stream::SessionTracker tracker(model(), walk().resampled().labels, 'y', 30.0);
   const int F = walk().framesPerPass();
-  std::vector<std::vector<double>> frames;
-  for (int k = 0; k < F; ++k) {
-    auto f = frameFor("b", k, k);
-    frames.emplace_back(f.xyz().begin(), f.xyz().end());
-  }
+  const std::vector<std::vector<double>> frames = walkCoordinates();
   std::int64_t k = 0;
   for (auto _ : state) {
     // Time increases through the repeated passes, so the tracker keeps working frame after frame.
@@ -244,7 +235,7 @@ void BM_SessionTrackerFrame(benchmark::State& state) {
 
 void BM_Relay30Hz(benchmark::State& state) {
   const int a = freePort(), b = freePort();
-  const pid_t relay = startRelay(a, b);
+  const pid_t relay = aspace::bench::startRelay(a, b);
   {
     zmq::context_t context(1);
     stream::Publisher pub(context, endpoint(a));
@@ -488,11 +479,7 @@ void BM_SessionTrackerRoundRobin(benchmark::State& state) {
   for (int s = 0; s < sessions; ++s)
     trackers.push_back(std::make_unique<stream::SessionTracker>(model(), walk().resampled().labels, 'y', 30.0));
   const int F = walk().framesPerPass();
-  std::vector<std::vector<double>> frames;
-  for (int k = 0; k < F; ++k) {
-    auto f = frameFor("b", k, k);
-    frames.emplace_back(f.xyz().begin(), f.xyz().end());
-  }
+  const std::vector<std::vector<double>> frames = walkCoordinates();
   std::int64_t tick = 0;
   int s = 0;
   for (auto _ : state) {

@@ -22,6 +22,7 @@
 #include <zmq.hpp>
 
 #include "LoopbackPorts.h"
+#include "RelayProcess.h"
 
 #include "aspace/acquisition/FileFrameSource.h"
 #include "aspace/acquisition/TrcReader.h"
@@ -52,30 +53,6 @@ std::size_t markerFramePayloadSize() {
   return frame.ByteSizeLong();
 }
 
-/// Forks the relay process (before this process makes any ZeroMQ context).
-pid_t startRelay(int in_port, int out_port) {
-  const pid_t pid = ::fork();
-  if (pid != 0) return pid;
-  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-  zmq::context_t context(1);
-  zmq::socket_t in(context, zmq::socket_type::sub);
-  zmq::socket_t out(context, zmq::socket_type::pub);
-  in.set(zmq::sockopt::subscribe, "");
-  in.connect(endpoint(in_port));
-  out.bind(endpoint(out_port));
-  try {
-    zmq::proxy(in, out);
-  } catch (...) {
-  }
-  ::_exit(0);
-}
-
-void stopRelay(pid_t pid) {
-  ::kill(pid, SIGKILL);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-}
-
 void report(benchmark::State& state, std::vector<double>& latencies_us, std::size_t payload) {
   std::sort(latencies_us.begin(), latencies_us.end());
   auto at = [&](double q) { return latencies_us[std::min(latencies_us.size() - 1, std::size_t(q * latencies_us.size()))]; };
@@ -95,7 +72,7 @@ void runPath(benchmark::State& state, int hops, double rate_hz) {
   pid_t relay = -1;
   if (hops == 2) {
     receive_port = freePort();
-    relay = startRelay(send_port, receive_port);
+    relay = aspace::bench::startRelay(send_port, receive_port);
   }
   {
     zmq::context_t context(1);
@@ -143,7 +120,7 @@ void runPath(benchmark::State& state, int hops, double rate_hz) {
     }
     if (!latencies_us.empty()) report(state, latencies_us, payload_size + topic.size());
   }
-  if (relay > 0) stopRelay(relay);
+  if (relay > 0) aspace::bench::stopRelay(relay);
 }
 
 void BM_Relay30Hz(benchmark::State& state) { runPath(state, 2, 30.0); }

@@ -14,6 +14,7 @@
 #include "aspace/stream/ShutdownSignal.h"
 #include "aspace/stream/StateClient.h"
 #include "aspace/stream/Subscriber.h"
+#include "aspace/stream/WireCodec.h"
 
 namespace aspace::cli {
 namespace {
@@ -32,16 +33,6 @@ struct ListenOptions {
   double timeout_s = 0.0;
   int snapshot_timeout_ms = 500;
 };
-
-std::string_view statusName(proto::TrackingStatus s) {
-  switch (s) {
-    case proto::TRACKING_ACQUIRING: return "acquiring";
-    case proto::TRACKING_LOCKED: return "locked";
-    case proto::TRACKING_COASTING: return "coasting";
-    case proto::TRACKING_LOST: return "lost";
-    default: return "unspecified";
-  }
-}
 
 json latencyJson(const proto::LatencyRecord& l) {
   return {{"capture_ns", l.capture_ns()}, {"received_ns", l.received_ns()},
@@ -69,7 +60,7 @@ json toJson(const WireMessage& message, std::int64_t now_ns) {
     j = {{"type", "phase"}, {"session", p->session()}, {"sequence", p->sequence()}, {"frame", p->frame()},
          {"phase", p->phase()}, {"stride", p->stride()}, {"time_s", p->time_s()}, {"arc_length", p->arc_length()},
          {"phase_rate_hz", p->phase_rate_hz()}, {"cadence_steps_per_min", p->cadence_steps_per_min()},
-         {"distance", p->distance()}, {"confidence", p->confidence()}, {"status", statusName(p->status())},
+         {"distance", p->distance()}, {"confidence", p->confidence()}, {"status", stream::trackingStatusName(p->status())},
          {"frames_lost", p->frames_lost()}, {"gaps", p->gaps()}, {"latency", latencyJson(p->latency())}};
   } else if (auto* e = std::get_if<proto::PhaseEvent>(&message)) {
     j = {{"session", e->session()}, {"sequence", e->sequence()}, {"frame", e->frame()}, {"phase", nullptr},
@@ -89,8 +80,8 @@ json toJson(const WireMessage& message, std::int64_t now_ns) {
         break;
       case proto::PhaseEvent::kTracking:
         j["type"] = "tracking";
-        j["from"] = statusName(e->tracking().from());
-        j["to"] = statusName(e->tracking().to());
+        j["from"] = stream::trackingStatusName(e->tracking().from());
+        j["to"] = stream::trackingStatusName(e->tracking().to());
         j["reason"] = e->tracking().reason();
         break;
       case proto::PhaseEvent::kSummary: {

@@ -12,14 +12,7 @@ std::vector<double> FootStrikeDetector::detect(const PostureSequence& s, bool ri
   if (n < 3 || s.rate_hz <= 0.0) return strikes;
   const Joint heel = right ? Joint::RightHeel : Joint::LeftHeel;
   const Joint ankle = right ? Joint::RightAnkle : Joint::LeftAnkle;
-  // Use the heel when it is present in most frames, else the ankle (one landmark per trial so the
-  // signal has no steps).
-  int heel_frames = 0, ankle_frames = 0;
-  for (const auto& j : s.joints) {
-    heel_frames += j.isValid(heel) && j.isValid(Joint::Pelvis);
-    ankle_frames += j.isValid(ankle) && j.isValid(Joint::Pelvis);
-  }
-  const int col = index(heel_frames >= ankle_frames / 2 && heel_frames > 0 ? heel : ankle);
+  const int col = index(prefersHeel(s, right) ? heel : ankle);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> z(static_cast<size_t>(n), nan), y(static_cast<size_t>(n), nan);
   for (int f = 0; f < n; ++f) {
@@ -72,6 +65,17 @@ std::vector<double> FootStrikeDetector::detect(const PostureSequence& s, bool ri
     trough = v;
   }
   return strikes;
+}
+
+bool FootStrikeDetector::prefersHeel(const PostureSequence& s, bool right) {
+  const Joint heel = right ? Joint::RightHeel : Joint::LeftHeel;
+  const Joint ankle = right ? Joint::RightAnkle : Joint::LeftAnkle;
+  int heel_frames = 0, ankle_frames = 0;
+  for (const auto& j : s.joints) {
+    heel_frames += j.isValid(heel) && j.isValid(Joint::Pelvis);
+    ankle_frames += j.isValid(ankle) && j.isValid(Joint::Pelvis);
+  }
+  return heel_frames >= ankle_frames / 2 && heel_frames > 0;
 }
 
 std::vector<FootStrike> FootStrikeDetector::detectAll(const PostureSequence& s, double t0) const {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "aspace/analysis/FootStrikeDetector.h"
+
 namespace aspace::analysis {
 
 namespace {
@@ -15,25 +17,13 @@ double StrikePhaseEstimator::forwardDistance(const JointFrame& j, bool right, bo
   return j.position(2, index(landmark)) - j.position(2, index(Joint::Pelvis));
 }
 
-bool StrikePhaseEstimator::prefersHeel(const PostureSequence& s, bool right) {
-  // The rule of FootStrikeDetector: the heel when it is present at least half as often as the ankle.
-  const Joint heel = right ? Joint::RightHeel : Joint::LeftHeel;
-  const Joint ankle = right ? Joint::RightAnkle : Joint::LeftAnkle;
-  int heel_frames = 0, ankle_frames = 0;
-  for (const auto& j : s.joints) {
-    heel_frames += j.isValid(heel) && j.isValid(Joint::Pelvis);
-    ankle_frames += j.isValid(ankle) && j.isValid(Joint::Pelvis);
-  }
-  return heel_frames >= ankle_frames / 2 && heel_frames > 0;
-}
-
 std::vector<double> StrikePhaseEstimator::strideHeelPeaks(const PostureSequence& s, double t0,
                                                           const std::vector<StrideSpan>& strides, bool right,
                                                           OnlineStrikeDetector::Options options) {
   std::vector<double> peaks;
   if (s.rate_hz > 0) {
     OnlineStrikeDetector detector(options);
-    const bool heel = prefersHeel(s, right);
+    const bool heel = FootStrikeDetector::prefersHeel(s, right);  // one landmark rule for both paths
     for (std::size_t f = 0; f < s.joints.size(); ++f)
       if (detector.update(forwardDistance(s.joints[f], right, heel), t0 + static_cast<double>(f) / s.rate_hz))
         peaks.push_back(detector.peakTime());

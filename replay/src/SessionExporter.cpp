@@ -40,16 +40,6 @@ std::string numf(float v) {
   std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(v));
   return buf;
 }
-const char* statusName(int s) {
-  switch (s) {
-    case proto::TRACKING_ACQUIRING: return "acquiring";
-    case proto::TRACKING_LOCKED: return "locked";
-    case proto::TRACKING_COASTING: return "coasting";
-    case proto::TRACKING_LOST: return "lost";
-    default: return "unspecified";
-  }
-}
-
 }  // namespace
 
 std::string SessionExporter::defaultSession() const {
@@ -194,7 +184,7 @@ void SessionExporter::writeCsv(const std::string& dir, const std::vector<std::st
       phase_csv << s << "," << p->sequence() << "," << p->frame() << "," << p->frame_sequence() << "," << num(p->time_s())
                 << "," << receive_s << "," << num(p->phase()) << "," << num(p->arc_length()) << "," << p->stride() << ","
                 << num(p->phase_rate_hz()) << "," << num(p->cadence_steps_per_min()) << "," << num(p->distance()) << ","
-                << num(p->confidence()) << "," << statusName(p->status()) << "," << p->frames_lost() << "," << p->gaps()
+                << num(p->confidence()) << "," << stream::trackingStatusName(p->status()) << "," << p->frames_lost() << "," << p->gaps()
                 << "\n";
     } else if (const auto* e = std::get_if<proto::PhaseEvent>(&m.message)) {
       std::string type = "other", keyframe, stride, start, duration, cadence, detail;
@@ -209,7 +199,7 @@ void SessionExporter::writeCsv(const std::string& dir, const std::vector<std::st
         cadence = num(e->stride().cadence_steps_per_min());
       } else if (e->has_tracking()) {
         type = "tracking";
-        detail = std::string(statusName(e->tracking().from())) + "->" + statusName(e->tracking().to());
+        detail = std::string(stream::trackingStatusName(e->tracking().from())) + "->" + stream::trackingStatusName(e->tracking().to());
       } else if (e->has_summary()) {
         type = "summary";
         stride = std::to_string(e->summary().stride());

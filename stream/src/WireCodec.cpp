@@ -98,4 +98,14 @@ DecodeStatus WireCodec::decode(std::string_view topic, std::string_view payload,
   return DecodeStatus::Ok;
 }
 
+const char* trackingStatusName(int status) {
+  switch (status) {
+    case proto::TRACKING_ACQUIRING: return "acquiring";
+    case proto::TRACKING_LOCKED: return "locked";
+    case proto::TRACKING_COASTING: return "coasting";
+    case proto::TRACKING_LOST: return "lost";
+    default: return "unspecified";
+  }
+}
+
 }  // namespace aspace::stream

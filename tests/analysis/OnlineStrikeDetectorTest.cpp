@@ -32,7 +32,7 @@ Trial analyse(const std::string& rel) {
 
 std::vector<double> causalPeaks(const Trial& t, bool right) {
   const PostureSequence& p = t.analysis.postures;
-  const bool heel = StrikePhaseEstimator::prefersHeel(p, right);
+  const bool heel = FootStrikeDetector::prefersHeel(p, right);
   OnlineStrikeDetector d;
   std::vector<double> out;
   for (std::size_t f = 0; f < p.joints.size(); ++f)

@@ -32,6 +32,9 @@ class FootStrikeDetector {
   /// Strikes of one foot: local maxima of the forward distance, refined to sub-frame time by a
   /// parabola through the peak and its neighbours. `t0` is the time of row 0.
   std::vector<double> detect(const PostureSequence& postures, bool right, double t0) const;
+  /// The landmark rule of a whole trial: the heel when it is present (with the pelvis) at least half
+  /// as often as the ankle, else the ankle (one landmark per trial, so the signal has no steps).
+  static bool prefersHeel(const PostureSequence& postures, bool right);
   /// Both feet, sorted by time.
   std::vector<FootStrike> detectAll(const PostureSequence& postures, double t0) const;
 

@@ -30,10 +30,9 @@ struct HeelPeakPhase {
 class StrikePhaseEstimator {
  public:
   /// Forward distance (m) of the heel, else the ankle, from the pelvis in heading-normalised joints;
-  /// NaN when neither or the pelvis is missing. `use_heel` picks the landmark for a whole trial.
+  /// NaN when neither or the pelvis is missing. `use_heel` picks the landmark for a whole trial
+  /// (FootStrikeDetector::prefersHeel offline).
   static double forwardDistance(const JointFrame& joints, bool right, bool use_heel);
-  /// Whether a trial's heel is visible in enough frames to be its landmark (else the ankle).
-  static bool prefersHeel(const PostureSequence& postures, bool right);
 
   /// Phase in [0, 1) of the first causal heel peak of the foot inside each stride (NaN if none),
   /// running OnlineStrikeDetector over the whole trial from row 0 (at t0).

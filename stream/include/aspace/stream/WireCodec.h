@@ -65,4 +65,8 @@ class WireCodec {
 /// The session name carried inside any wire message.
 const std::string& sessionOf(const WireMessage& message);
 
+/// The lower-case name of a TrackingStatus value as tools print it ("acquiring", "locked",
+/// "coasting", "lost"; anything else "unspecified").
+const char* trackingStatusName(int status);
+
 }  // namespace aspace::stream
