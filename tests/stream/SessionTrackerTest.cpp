@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "OnlineFixture.h"
@@ -171,4 +173,30 @@ TEST(Evaluate, LeaveOneWalkerOutOnCmu35ReportsEveryMetric) {
   test::ChildProcess bad("evaluate", {ASPACE_BINARY, "evaluate", test::kCmu + "35_02.amc", "--model", "/no/such.model"});
   EXPECT_EQ(bad.wait(10000), 1);
   EXPECT_NE(bad.err().find("/no/such.model"), std::string::npos) << bad.err();
+}
+
+TEST(Evaluate, TraceWritesEveryFrameAndAnUnwritableTraceIsAClearError) {
+  const std::string trace = std::string(::testing::TempDir()) + "aspace_trace_" + std::to_string(::getpid()) + ".csv";
+  test::ChildProcess p("evaluate", {ASPACE_BINARY, "evaluate", test::kCmu + "35_02.amc", "--json", "--model",
+                                    test::subject07Model(), "--trace", trace});
+  ASSERT_EQ(p.wait(60000), 0) << p.err();
+  const auto j = nlohmann::json::parse(test::lines(p.out()).at(0));
+  std::ifstream in(trace);
+  std::string header, row;
+  std::getline(in, header);
+  EXPECT_EQ(header, "trial,time_s,phase,truth_phase,confidence,status,stride_hz,distance");
+  int rows = 0, scored = 0;
+  while (std::getline(in, row)) {
+    ++rows;
+    const auto last_comma = row.find(',', row.find(',', row.find(',') + 1) + 1);  // after phase
+    scored += row.compare(last_comma + 1, 3, "nan") != 0;
+  }
+  EXPECT_EQ(rows, j["frames"].get<int>());
+  EXPECT_EQ(scored, j["frames_scored"].get<int>());  // truth phase exactly where the score counts frames
+  std::remove(trace.c_str());
+
+  test::ChildProcess bad("evaluate", {ASPACE_BINARY, "evaluate", test::kCmu + "35_02.amc", "--model",
+                                      test::subject07Model(), "--trace", "/no/such/dir/trace.csv"});
+  EXPECT_EQ(bad.wait(60000), 1);
+  EXPECT_NE(bad.err().find("/no/such/dir/trace.csv: cannot open for writing"), std::string::npos) << bad.err();
 }
