@@ -1,2 +1,5 @@
 # Pure computation on Eigen types: no files, sockets, clocks or threads.
 aspace_module(analysis DEPS Eigen3::Eigen)
+# The belief kernels are written as plain loops for the compiler to vectorise; -O2's cheap cost
+# model leaves loops with a remainder (100 phase bins) scalar.
+set_source_files_properties(src/PhaseBeliefKernels.cpp PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-ffp-contract=off>")

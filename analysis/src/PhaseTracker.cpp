@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "PhaseBeliefKernels.h"
+
 namespace aspace::analysis {
 
 namespace {
@@ -24,8 +26,28 @@ struct Workspace {
   }
 };
 thread_local Workspace t_workspace;
+
+// The workspace's parts, in order: shifted belief (rows × n), an observation's window (n), the
+// frame's likelihood (n), column sums (n), row sums (rows).
+struct Scratch {
+  double* shifted;
+  double* window;
+  double* weight;
+  double* colsum;
+  double* rowsum;
+};
 std::size_t workspaceSize(int rows, int bins) {
-  return static_cast<std::size_t>(rows) * bins + (2 * static_cast<std::size_t>(bins) + 1) + bins;
+  return static_cast<std::size_t>(rows) * bins + 3 * static_cast<std::size_t>(bins) + static_cast<std::size_t>(rows);
+}
+Scratch scratch(int rows, int n) {
+  double* w = t_workspace.reserve(workspaceSize(rows, n));
+  Scratch s;
+  s.shifted = w;
+  s.window = s.shifted + static_cast<std::size_t>(rows) * n;
+  s.weight = s.window + n;
+  s.colsum = s.weight + n;
+  s.rowsum = s.colsum + n;
+  return s;
 }
 }  // namespace
 
@@ -44,6 +66,8 @@ PhaseTracker::PhaseTracker(std::shared_ptr<const PhaseTrackerTables> tables)
 
 void PhaseTracker::reset() {
   belief_.setConstant(1.0 / static_cast<double>(belief_.size()));
+  belief_scale_ = 1;
+  belief_offset_ = 0;
   phase_marginal_.setConstant(1.0 / phase_bins_);
   estimate_ = PhaseEstimate{};
   started_ = false;
@@ -53,53 +77,18 @@ void PhaseTracker::reset() {
   event_count_ = 0;
 }
 
-void PhaseTracker::predict() {
-  const int n = phase_bins_;
-  const int rows = belief_.rows();
-  double* work = t_workspace.reserve(workspaceSize(rows, n));
-  Eigen::Map<Belief> scratch(work, rows, n);
-  double* ext = work + static_cast<std::size_t>(rows) * n;
-  for (int r = 0; r < rows; ++r) {
-    const double* src = belief_.row(r).data();
-    double* dst = scratch.row(r).data();
-    // The row twice over (plus one), so the cyclic shift reads contiguously: src[(i − o − t) mod n]
-    // is ext[b + i − t] with b = n − o, and the inner loop has no branch (it vectorises).
-    std::copy(src, src + n, ext);
-    std::copy(src, src + n, ext + n);
-    ext[2 * n] = src[0];
-    const int b = n - tables_->tapOffset(r);
-    const double w0 = tables_->tap(r, 0), w1 = tables_->tap(r, 1), w2 = tables_->tap(r, 2), w3 = tables_->tap(r, 3);
-    using Segment = Eigen::Map<const Eigen::ArrayXd>;
-    Eigen::Map<Eigen::ArrayXd>(dst, n) = w0 * Segment(ext + b, n) + w1 * Segment(ext + b - 1, n) +
-                                         w2 * Segment(ext + b - 2, n) + w3 * Segment(ext + b - 3, n);
-  }
-  // Frequency drift between neighbouring rows (reflecting at the ends).
-  const double mu = std::clamp(tables_->config().frequency_drift, 0.0, 0.25);
-  if (rows == 1 || mu == 0) {
-    belief_ = scratch;
-    return;
-  }
-  for (int r = 0; r < rows; ++r) {
-    const int lo = r == 0 ? 0 : r - 1;
-    const int hi = r == rows - 1 ? rows - 1 : r + 1;
-    belief_.row(r) = (1 - 2 * mu) * scratch.row(r) + mu * (scratch.row(lo) + scratch.row(hi));
-  }
-}
-
-void PhaseTracker::applyLikelihood(const double* y) {
-  const int m = tables_->reference().dimensions();
-  // Column by column: d_i = Σ_k w_k (y_k − r_ik)², vectorised over the phase bins.
-  distance_.setZero();
-  for (int k = 0; k < m; ++k)
-    distance_.array() += tables_->reference().weights[k] * (tables_->reference().samples.col(k).array() - y[k]).square();
+bool PhaseTracker::likelihood(const double* y, double* weight) {
+  const PhaseReference& ref = tables_->reference();
+  // d_i = Σ_k w_k (y_k − r_ik)², vectorised over the phase bins.
+  detail::weightedDistances(ref.samples.data(), ref.weights.data(), y, phase_bins_, ref.dimensions(), distance_.data());
   const double dmin = distance_.minCoeff();
-  if (!std::isfinite(dmin)) return;  // a non-finite posture carries no information
+  if (!std::isfinite(dmin)) return false;  // a non-finite posture carries no information
   const double half_scale = 0.5 * tables_->config().likelihood_scale;
-  phase_marginal_.array() = (-half_scale * (distance_.array() - dmin)).exp();
-  belief_.array().rowwise() *= phase_marginal_.transpose().array();
+  Eigen::Map<Eigen::ArrayXd>(weight, phase_bins_) = (-half_scale * (distance_.array() - dmin)).exp();
+  return true;
 }
 
-void PhaseTracker::applyObservation(const PhaseObservation& o, double time_s) {
+void PhaseTracker::applyObservation(const PhaseObservation& o, double time_s, double* window) {
   if (!std::isfinite(o.phase) || !std::isfinite(o.time_s) || !(o.sd > 0)) return;
   const int n = phase_bins_;
   // Likelihood of the observation: a mixture of a Gaussian density (the event is where it says,
@@ -110,10 +99,8 @@ void PhaseTracker::applyObservation(const PhaseObservation& o, double time_s) {
   const int half = std::min((n - 1) / 2, static_cast<int>(std::ceil(4 * o.sd * n)));
   const double inv_sd = 1.0 / o.sd;
   const int width = 2 * half + 1;
-  const std::size_t rows = static_cast<std::size_t>(belief_.rows());
-  double* work = t_workspace.reserve(workspaceSize(static_cast<int>(rows), n));
-  Eigen::Map<Eigen::ArrayXd> gauss(work + rows * n + 2 * static_cast<std::size_t>(n) + 1, width);
-  for (int r = 0; r < static_cast<int>(rows); ++r) {
+  Eigen::Map<Eigen::ArrayXd> gauss(window, width);
+  for (int r = 0; r < belief_.rows(); ++r) {
     const double centre = wrap01(o.phase + tables_->frequencies()[r] * (time_s - o.time_s)) * n;
     const int c = static_cast<int>(std::lround(centre));
     // Standardised offsets of the window's bins, then one vectorised exp for the whole window.
@@ -132,32 +119,82 @@ void PhaseTracker::applyObservation(const PhaseObservation& o, double time_s) {
   }
 }
 
-void PhaseTracker::summarise() {
-  double total = belief_.sum();
-  if (!(total > 0) || !std::isfinite(total)) {
-    belief_.setConstant(1.0 / static_cast<double>(belief_.size()));
-    total = 1.0;
+void PhaseTracker::advance(int steps, const double* y, std::span<const PhaseObservation> observations, double time_s) {
+  const int n = phase_bins_;
+  const int rows = static_cast<int>(belief_.rows());
+  const Scratch w = scratch(rows, n);
+  const bool weighted = y != nullptr && likelihood(y, w.weight);
+  const double mu = std::clamp(tables_->config().frequency_drift, 0.0, 0.25);
+  // The belief is kept as scale·raw + offset (the normalisation and floor of the last frame are
+  // folded into the next pass over it): prediction is linear and keeps a uniform belief uniform,
+  // so it runs on the raw values, and the last pass of the frame applies scale, offset and the
+  // likelihood while it writes, summing columns and rows as it goes. One read and one write of the
+  // (cold) belief per predicted frame instead of five passes.
+  double alpha = belief_scale_, gamma = belief_offset_;
+  for (int s = 0; s < steps; ++s) {
+    detail::shiftRows(belief_.data(), w.shifted, rows, n, tables_->tapData(), tables_->tapOffsetData());
+    const bool last = s + 1 == steps;
+    detail::driftRows(w.shifted, belief_.data(), rows, n, mu, last && weighted ? w.weight : nullptr, alpha, gamma,
+                      last ? w.colsum : nullptr, last ? w.rowsum : nullptr);
   }
+  if (weighted) {
+    if (steps == 0) detail::weightRows(belief_.data(), rows, n, w.weight, alpha, gamma, w.colsum, w.rowsum);
+    alpha = 1;
+    gamma = 0;
+  } else if (steps == 0) {
+    detail::sumRows(belief_.data(), rows, n, w.colsum, w.rowsum);
+  }
+  bool observed = false;
+  for (const PhaseObservation& o : observations) {
+    if (!observed && gamma != 0) {
+      // An observation reweights bins unevenly: make the stored values the belief itself first.
+      belief_.array() = belief_.array() * alpha + gamma;
+      alpha = 1;
+      gamma = 0;
+    }
+    applyObservation(o, time_s, w.window);
+    observed = true;
+  }
+  if (observed) detail::sumRows(belief_.data(), rows, n, w.colsum, w.rowsum);
+  summarise(alpha, gamma, w.colsum, w.rowsum);
+}
+
+void PhaseTracker::summarise(double alpha, double gamma, const double* colsum, const double* rowsum) {
+  const int n = phase_bins_;
+  const int rows = static_cast<int>(belief_.rows());
+  const double size = static_cast<double>(belief_.size());
+  double total = alpha * detail::orderedSum(colsum, n) + gamma * size;
+  Eigen::Map<const Eigen::VectorXd> cols(colsum, n), row_sums(rowsum, rows);
   const double floor = std::clamp(tables_->config().belief_floor, 0.0, 1.0);
-  belief_.array() = belief_.array() * ((1 - floor) / total) + floor / static_cast<double>(belief_.size());
-  phase_marginal_ = belief_.colwise().sum().transpose();
+  if (!(total > 0) || !std::isfinite(total)) {
+    belief_.setConstant(1.0 / size);
+    belief_scale_ = 1;
+    belief_offset_ = 0;
+    phase_marginal_.setConstant(1.0 / n);
+    estimate_.stride_hz = tables_->frequencies().mean();
+  } else {
+    // Normalise, then spread `floor` of the belief uniformly (so a wrong lock can recover).
+    belief_scale_ = alpha * (1 - floor) / total;
+    belief_offset_ = gamma * (1 - floor) / total + floor / size;
+    phase_marginal_ = (belief_scale_ * cols.array() + rows * belief_offset_).matrix();
+    estimate_.stride_hz = (belief_scale_ * row_sums.array() + n * belief_offset_).matrix().dot(tables_->frequencies());
+  }
   // Concentration of the whole marginal: near 1 for one sharp mode, near 0 for two modes half a cycle apart.
   const double c = phase_marginal_.dot(tables_->cosines()), s = phase_marginal_.dot(tables_->sines());
   estimate_.confidence = std::sqrt(c * c + s * s);
   // Phase: the mode, refined by the belief-weighted mean offset in a window around it.
   Eigen::Index mode = 0;
   phase_marginal_.maxCoeff(&mode);
-  const int half = std::max(1, phase_bins_ * 15 / 100);
+  const int half = std::max(1, n * 15 / 100);
   double mass = 0, offset = 0;
   for (int j = -half; j <= half; ++j) {
     int i = static_cast<int>(mode) + j;
-    i = i < 0 ? i + phase_bins_ : (i >= phase_bins_ ? i - phase_bins_ : i);
+    i = i < 0 ? i + n : (i >= n ? i - n : i);
     mass += phase_marginal_[i];
     offset += j * phase_marginal_[i];
   }
-  estimate_.phase = wrap01((static_cast<double>(mode) + (mass > 0 ? offset / mass : 0.0)) / phase_bins_);
+  estimate_.phase = wrap01((static_cast<double>(mode) + (mass > 0 ? offset / mass : 0.0)) / n);
   estimate_.arc = tables_->reference().arcAtPhase(estimate_.phase);
-  estimate_.stride_hz = belief_.rowwise().sum().dot(tables_->frequencies());
 }
 
 void PhaseTracker::push(const PhaseTrackerEvent& e) {
@@ -231,11 +268,8 @@ const PhaseEstimate& PhaseTracker::update(const double* y, double time_s,
   const bool continuing = started_ && steps > 0;
   started_ = true;
   last_time_ = time_s;
-  for (int s = 0; s < steps; ++s) predict();
+  advance(steps, y, observations, time_s);
   estimate_.frames_coasted = std::max(0, steps - 1);
-  if (y != nullptr) applyLikelihood(y);
-  for (const PhaseObservation& o : observations) applyObservation(o, time_s);
-  summarise();
   estimate_.time_s = time_s;
   if (y != nullptr) {
     // Distance at the estimated phase, interpolated between bins.

@@ -235,3 +235,97 @@ TEST(PhaseTracker, HeelObservationsRemoveAPostureBias) {
   EXPECT_LT(std::fabs(fused), 0.5 * std::fabs(alone)) << "alone " << alone << ", fused " << fused;
   std::printf("posture bias alone %.4f, with heel observations %.4f\n", alone, fused);
 }
+
+namespace {
+// The tracker's recursion written out densely, one step at a time, with the belief normalised after
+// every frame: the oracle for the fused, lazily normalised implementation.
+struct DenseBelief {
+  const PhaseTrackerTables& t;
+  Eigen::MatrixXd p;
+  explicit DenseBelief(const PhaseTrackerTables& tables)
+      : t(tables), p(Eigen::MatrixXd::Constant(tables.rows(), tables.phaseBins(), 1.0 / (tables.rows() * tables.phaseBins()))) {}
+
+  void predict() {
+    const int rows = t.rows(), n = t.phaseBins();
+    Eigen::MatrixXd s(rows, n);
+    for (int r = 0; r < rows; ++r)
+      for (int i = 0; i < n; ++i) {
+        double v = 0;
+        for (int k = 0; k < 4; ++k) v += t.tap(r, k) * p(r, ((i - t.tapOffset(r) - k) % n + n) % n);
+        s(r, i) = v;
+      }
+    const double mu = t.config().frequency_drift;
+    for (int r = 0; r < rows; ++r)
+      p.row(r) = (1 - 2 * mu) * s.row(r) + mu * (s.row(std::max(r - 1, 0)) + s.row(std::min(r + 1, rows - 1)));
+  }
+  void likelihood(const double* y) {
+    const PhaseReference& ref = t.reference();
+    Eigen::VectorXd d(t.phaseBins());
+    for (int i = 0; i < t.phaseBins(); ++i) {
+      d[i] = 0;
+      for (int k = 0; k < ref.dimensions(); ++k) d[i] += ref.weights[k] * std::pow(ref.samples(i, k) - y[k], 2);
+    }
+    for (int i = 0; i < t.phaseBins(); ++i) p.col(i) *= std::exp(-0.5 * t.config().likelihood_scale * (d[i] - d.minCoeff()));
+  }
+  void observe(const PhaseObservation& o, double time_s) {
+    const int n = t.phaseBins();
+    const double tail = t.config().observation_tail;
+    const double peak = (1 - tail) / (o.sd * std::sqrt(kTwoPi)) / tail;
+    const int half = static_cast<int>(std::ceil(4 * o.sd * n));
+    for (int r = 0; r < t.rows(); ++r) {
+      double centre = o.phase + t.frequencies()[r] * (time_s - o.time_s);
+      centre = (centre - std::floor(centre)) * n;
+      const int c = static_cast<int>(std::lround(centre));
+      p.row(r) *= tail;
+      for (int i = c - half; i <= c + half; ++i) {
+        const double z = (i - centre) / n / o.sd;
+        p(r, (i % n + n) % n) *= 1 + peak * std::exp(-0.5 * z * z);
+      }
+    }
+  }
+  void normalise() {
+    const double floor = t.config().belief_floor;
+    p = p * ((1 - floor) / p.sum()) + Eigen::MatrixXd::Constant(p.rows(), p.cols(), floor / p.size());
+  }
+  Eigen::VectorXd marginal() const { return p.colwise().sum().transpose(); }
+  double strideHz() const { return p.rowwise().sum().dot(t.frequencies()); }
+};
+}  // namespace
+
+TEST(PhaseTracker, MatchesTheBeliefRecursionWrittenOut) {
+  PhaseTrackerConfig config;
+  config.frequency_bins = 11;
+  config.likelihood_scale = 0.02;
+  PhaseTracker tracker(makeReference(), config);
+  DenseBelief oracle(*tracker.tables());
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  double t = 0;
+  int compared = 0;
+  for (int f = 0; f < 240; ++f) {
+    // Mostly frames 1/30 s apart with a posture; some without one; three gaps of 2–4 frames (coasting);
+    // a heel observation every 33 frames, reported one frame late.
+    const int steps = f == 0 ? 0 : (f % 57 == 0 ? 2 + f % 3 : 1);
+    t += steps / 30.0;
+    const bool posture = f % 13 != 5;
+    Eigen::Vector3d y = cycle(0.3 + 1.1 * t) + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    const PhaseObservation heel{0.95, t - 1 / 30.0, 0.015};
+    const int observed = f % 33 == 20 ? 1 : 0;
+    const PhaseEstimate& e = tracker.update(posture ? y.data() : nullptr, t, std::span<const PhaseObservation>(&heel, observed));
+    for (int s = 0; s < steps; ++s) oracle.predict();
+    if (posture) oracle.likelihood(y.data());
+    if (observed) oracle.observe(heel, t);
+    oracle.normalise();
+    ASSERT_EQ(e.frames_coasted, std::max(0, steps - 1)) << "frame " << f;
+    const Eigen::VectorXd m = oracle.marginal();
+    ASSERT_LT((tracker.phaseMarginal() - m).cwiseAbs().maxCoeff(), 1e-12) << "frame " << f;
+    ASSERT_NEAR(e.stride_hz, oracle.strideHz(), 1e-12) << "frame " << f;
+    const double c = m.dot(tracker.tables()->cosines()), s = m.dot(tracker.tables()->sines());
+    ASSERT_NEAR(e.confidence, std::sqrt(c * c + s * s), 1e-12) << "frame " << f;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 240);
+  // The walk was followed, not a flat belief (the last frame has no posture: coasting).
+  EXPECT_EQ(tracker.estimate().status, TrackingStatus::Coasting);
+  EXPECT_GT(tracker.estimate().confidence, 0.9);
+}

@@ -86,19 +86,22 @@ class PhaseTracker {
   const Eigen::VectorXd& phaseMarginal() const { return phase_marginal_; }
 
  private:
-  void predict();
-  void applyLikelihood(const double* y);
-  void applyObservation(const PhaseObservation& o, double time_s);
-  void summarise();
+  // Prediction over `steps` frames, the posture's likelihood and the observations, then summarise.
+  void advance(int steps, const double* y, std::span<const PhaseObservation> observations, double time_s);
+  bool likelihood(const double* y, double* weight);  // false: the posture carries no information
+  void applyObservation(const PhaseObservation& o, double time_s, double* window);
+  void summarise(double alpha, double gamma, const double* colsum, const double* rowsum);
   void emitCrossings(double previous_time, double time);
   void push(const PhaseTrackerEvent& e);
 
   std::shared_ptr<const PhaseTrackerTables> tables_;
   int phase_bins_;
   using Belief = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  Belief belief_;                     // frequency rows x phase_bins
-  // Update scratch (shifted belief, the doubled row of the cyclic shift, an observation's window)
-  // lives in a per-thread workspace shared by all trackers (PhaseTracker.cpp says why).
+  Belief belief_;                     // frequency rows x phase_bins: the belief is scale·belief_ + offset
+  double belief_scale_ = 1;
+  double belief_offset_ = 0;
+  // Update scratch (shifted belief, an observation's window, the likelihood, column and row sums) lives in a per-thread workspace shared by all trackers
+  // (PhaseTracker.cpp says why).
   Eigen::VectorXd distance_;          // per phase bin
   Eigen::VectorXd phase_marginal_;
   PhaseEstimate estimate_;

@@ -24,6 +24,8 @@ class PhaseTrackerTables {
   const Eigen::VectorXd& frequencies() const { return frequencies_; }   ///< stride frequency of each row
   double tap(int row, int k) const { return taps_(row, k); }            ///< weight of source tap k (0..3)
   int tapOffset(int row) const { return tap_offset_[row]; }             ///< source offset of tap 0
+  const double* tapData() const { return taps_.data(); }                ///< rows × 4, row-major
+  const int* tapOffsetData() const { return tap_offset_.data(); }
   const Eigen::VectorXd& cosines() const { return cos_; }               ///< of each phase bin centre
   const Eigen::VectorXd& sines() const { return sin_; }
 

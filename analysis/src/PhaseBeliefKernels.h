@@ -1,0 +1,36 @@
+#pragma once
+// The arithmetic of PhaseTracker's belief update (private to the analysis module), as plain loops
+// over raw arrays. Each kernel is compiled twice, for AVX2 and for the baseline x86-64 ISA, and
+// the loader picks one (GCC/Clang target_clones); sanitizer and non-x86 builds get the baseline
+// only. The kernels are element-wise with every sum taken in one fixed order and no fused
+// multiply-add, so both versions give bit-identical results: a recorded session replays to the same
+// numbers on any machine.
+//
+// Layout: a belief is `rows` frequency rows of `n` phase bins, row-major.
+namespace aspace::analysis::detail {
+
+/// Σ v[0..n) in a fixed order (eight interleaved partial sums, combined pairwise).
+double orderedSum(const double* v, int n);
+
+/// Each row's fractional cyclic shift with diffusion: dst[r][i] = Σ_k taps[4r+k]·src[r][(i − offsets[r] − k) mod n].
+/// offsets[r] ≥ −1 and ≤ n − 3 (PhaseTrackerTables guarantees it).
+void shiftRows(const double* src, double* dst, int rows, int n, const double* taps, const int* offsets);
+
+/// Frequency drift between neighbouring rows (reflecting at the ends), then, when `weight` is not
+/// null, the frame's likelihood: out[r][i] = weight[i]·(a·v + c) with v the drifted value (the
+/// belief is stored as a·raw + c, see PhaseTracker). Accumulates colsum[i] = Σ_r out[r][i] and
+/// rowsum[r] = Σ_i out[r][i] when those are not null. mu = 0 or rows = 1: no drift.
+void driftRows(const double* shifted, double* out, int rows, int n, double mu, const double* weight, double a,
+               double c, double* colsum, double* rowsum);
+
+/// belief[r][i] = weight[i]·(a·belief[r][i] + c) in place, with the same sums (a frame without prediction).
+void weightRows(double* belief, int rows, int n, const double* weight, double a, double c, double* colsum,
+                double* rowsum);
+
+/// Column and row sums only.
+void sumRows(const double* belief, int rows, int n, double* colsum, double* rowsum);
+
+/// distance[i] = Σ_k w[k]·(samples[k·n + i] − y[k])², samples column-major (n bins × m dimensions).
+void weightedDistances(const double* samples, const double* w, const double* y, int n, int m, double* distance);
+
+}  // namespace aspace::analysis::detail
