@@ -6,13 +6,14 @@
 //  BM_Pipeline30Hz          capture (this process) -> online stage (own process, one thread)
 //                           -> subscriber (this process), 30 Hz, real frames; latency = arrival
 //                           of PhaseState - capture_ns; ratio_p50 = p50 / relay p50 of this run;
-//  BM_Capacity/N/B/P/C      N concurrent 30 Hz sessions into one online stage (its own process:
+//  BM_Capacity/N/B/P/C/H    N concurrent 30 Hz sessions into one online stage (its own process:
 //                           main thread + ZeroMQ I/O thread; P=1 pins the whole process to one
 //                           CPU and this process to the others), each session's frame at its own
 //                           offset within the 33 ms tick (independent cameras are not
 //                           synchronised); B = OnlineStageOptions::publish_batch (1 = each output
 //                           sent at once, the behaviour before output bursts); C = coalesce_us
-//                           (0 = off, the default). The sender sleeps
+//                           (0 = off, the default); H = hold_us (outputs of a burst may wait that
+//                           long for the next bursts' under heavy load). The sender sleeps
 //                           between due frames and reports its own lateness; a separate receiver
 //                           thread timestamps arrivals and counts sequence gaps; the stage's
 //                           counters come back through a pipe. p99 is over every PhaseState of
@@ -136,7 +137,8 @@ int lastCpu() { return static_cast<int>(std::thread::hardware_concurrency()) - 1
 /// Forks a process running the online stage (frames from in_port, phase out on out_port). With
 /// pin_cpu >= 0 the process (so its ZeroMQ I/O thread too, created after) runs on that CPU only.
 /// Called before this process creates its ZeroMQ context.
-OnlineProcess startOnline(int in_port, int out_port, int publish_batch = 32, int pin_cpu = -1, int coalesce_us = 0) {
+OnlineProcess startOnline(int in_port, int out_port, int publish_batch = 32, int pin_cpu = -1, int coalesce_us = 0,
+                          int hold_us = 0) {
   auto m = model();  // load before fork
   int fds[2];
   if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
@@ -160,6 +162,7 @@ OnlineProcess startOnline(int in_port, int out_port, int publish_batch = 32, int
     o.hwm = 1000000;
     o.publish_batch = publish_batch;
     o.coalesce_us = coalesce_us;
+    o.hold_us = hold_us;
     stream::OnlineStage stage(context, m, o);
     stage.run();
     report = {stage.counters(), stage.wireCounters(), stage.publisherCounters()};
@@ -279,13 +282,13 @@ void BM_Relay30Hz(benchmark::State& state) {
 /// `sessions` concurrent 30 Hz sessions, one tick per benchmark iteration. Latency (µs) = arrival
 /// of a PhaseState at the receiver thread - the capture_ns the sender stamped when it sent the frame.
 void runPipeline(benchmark::State& state, int sessions, bool staggered, int publish_batch = 32, bool pinned = false,
-                 int coalesce_us = 0) {
+                 int coalesce_us = 0, int hold_us = 0) {
   const int a = freePort(), b = freePort();
-  OnlineProcess online = startOnline(a, b, publish_batch, pinned ? lastCpu() : -1, coalesce_us);
+  OnlineProcess online = startOnline(a, b, publish_batch, pinned ? lastCpu() : -1, coalesce_us, hold_us);
   if (pinned) pinToAllBut(lastCpu());  // this process (sender, receiver, their I/O thread) elsewhere
   StageReport report{};
   std::uint64_t sent = 0;
-  std::vector<double> lat, late;
+  std::vector<double> lat, late, staged;  // staged: capture -> published by the stage (its own share)
   std::atomic<std::uint64_t> received{0};
   std::uint64_t receiver_lost = 0, receiver_gaps = 0;
   double stage_cpu_us = 0, wall_us = 0;
@@ -323,6 +326,7 @@ void runPipeline(benchmark::State& state, int sessions, bool staggered, int publ
     while (sub.receive(env, 50) == stream::ReceiveStatus::Message) {
     }
     lat.reserve(static_cast<std::size_t>(state.max_iterations) * sessions + 16);
+    staged.reserve(lat.capacity());
     // The receiver has its own thread, so its timestamps do not wait for the sender's loop.
     std::atomic<bool> stop{false};
     std::thread receiver([&] {
@@ -333,6 +337,7 @@ void runPipeline(benchmark::State& state, int sessions, bool staggered, int publ
         const std::int64_t now = MonotonicClock::nowNs();
         const auto& p = std::get<proto::PhaseState>(in.message);
         lat.push_back((now - p.latency().capture_ns()) / 1e3);
+        staged.push_back((p.latency().published_ns() - p.latency().capture_ns()) / 1e3);
         phases.observe(p.session(), p.epoch(), p.sequence());
         received.fetch_add(1, std::memory_order_relaxed);
       }
@@ -384,6 +389,7 @@ void runPipeline(benchmark::State& state, int sessions, bool staggered, int publ
   state.counters["batch"] = publish_batch;
   state.counters["pinned"] = pinned;
   state.counters["coalesce_us"] = coalesce_us;
+  state.counters["hold_us"] = hold_us;
   state.counters["sent"] = static_cast<double>(sent);
   state.counters["drops"] = drops;
   state.counters["stage_in_lost"] = static_cast<double>(report.counters.frames_lost);
@@ -394,6 +400,7 @@ void runPipeline(benchmark::State& state, int sessions, bool staggered, int publ
   state.counters["p99_us"] = percentile(lat, 0.99);
   state.counters["max_us"] = lat.empty() ? NAN : lat.back();
   state.counters["send_late_p99_us"] = percentile(late, 0.99);
+  state.counters["stage_p99_us"] = percentile(staged, 0.99);
   // Whole stage process (main thread + ZeroMQ I/O thread) over the measured window, which also
   // holds the warm-up frame per session: close enough with thousands of frames per session.
   state.counters["stage_cpu_us_per_frame"] = processed_in_window ? stage_cpu_us / processed_in_window : NAN;
@@ -470,7 +477,7 @@ void BM_OnlineStageCpuPerFrame(benchmark::State& state) {
 void BM_Pipeline30Hz(benchmark::State& state) { runPipeline(state, 1, false); }
 void BM_Capacity(benchmark::State& state) {
   runPipeline(state, static_cast<int>(state.range(0)), true, static_cast<int>(state.range(1)), state.range(2) != 0,
-              static_cast<int>(state.range(3)));
+              static_cast<int>(state.range(3)), static_cast<int>(state.range(4)));
 }
 
 void BM_SessionTrackerRoundRobin(benchmark::State& state) {
@@ -509,14 +516,16 @@ BENCHMARK(BM_OnlineStageCpuPerFrame)
 // 30 Hz: 600 ticks = 20 s each; relay first so the pipeline can report its ratio.
 BENCHMARK(BM_Relay30Hz)->Iterations(600)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_Pipeline30Hz)->Iterations(600)->Unit(benchmark::kMicrosecond)->UseRealTime();
-// {sessions, publish_batch, pinned, coalesce_us}: 150 ticks = 5 s each. Pinned: the stage
+// {sessions, publish_batch, pinned, coalesce_us, hold_us}: 150 ticks = 5 s each. Pinned: the stage
 // process on one CPU.
 BENCHMARK(BM_Capacity)
-    ->ArgsProduct({{300, 500, 1000, 1500, 2000, 2500}, {32}, {1}, {0}})
-    ->Args({1000, 1, 1, 0})    // outputs sent one by one, as before output bursts
-    ->Args({1000, 32, 1, 500})  // coalescing input: less CPU, more latency
-    ->Args({1500, 32, 0, 0})    // not pinned: the I/O thread may run on the other core
-    ->Args({2000, 32, 0, 0})
+    ->ArgsProduct({{300, 500, 1000, 1500, 2000, 2500}, {32}, {1}, {0}, {0}})
+    ->ArgsProduct({{1000, 2000, 2500, 3000}, {64}, {1}, {0}, {1000}})  // outputs held up to 1 ms under load
+    ->ArgsProduct({{2000}, {32, 128, 256}, {1}, {0}, {500, 2000}})
+    ->Args({1000, 1, 1, 0, 0})    // outputs sent one by one, as before output bursts
+    ->Args({1000, 32, 1, 500, 0})  // coalescing input: less CPU, more latency
+    ->Args({1500, 32, 0, 0, 0})    // not pinned: the I/O thread may run on the other core
+    ->Args({2000, 32, 0, 0, 0})
     ->Iterations(150)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -24,8 +24,9 @@ namespace aspace::analysis::detail {
 
 namespace {
 // Eight interleaved partial sums (they vectorise without reordering any one of them), combined pairwise.
-inline double sum8(const double* __restrict v, int n) {
-  double acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+template <typename Sum, typename T>
+inline Sum sum8(const T* __restrict v, int n) {
+  Sum acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
   int i = 0;
   for (; i + 8 <= n; i += 8)
     for (int j = 0; j < 8; ++j) acc[j] += v[i + j];
@@ -35,20 +36,20 @@ inline double sum8(const double* __restrict v, int n) {
 }  // namespace
 
 ASPACE_VECTOR_CLONES
-double orderedSum(const double* __restrict v, int n) { return sum8(v, n); }
+double orderedSum(const float* __restrict v, int n) { return sum8<double>(v, n); }
 
 ASPACE_VECTOR_CLONES
-void shiftRows(const double* __restrict src, double* __restrict dst, int rows, int n, const double* __restrict taps,
+void shiftRows(const float* __restrict src, float* __restrict dst, int rows, int n, const float* __restrict taps,
                const int* __restrict offsets) {
   for (int r = 0; r < rows; ++r) {
-    const double* s = src + static_cast<long>(r) * n;
-    double* d = dst + static_cast<long>(r) * n;
+    const float* s = src + static_cast<long>(r) * n;
+    float* d = dst + static_cast<long>(r) * n;
     const int o = offsets[r];
-    const double w0 = taps[4 * r], w1 = taps[4 * r + 1], w2 = taps[4 * r + 2], w3 = taps[4 * r + 3];
+    const float w0 = taps[4 * r], w1 = taps[4 * r + 1], w2 = taps[4 * r + 2], w3 = taps[4 * r + 3];
     // Where no tap wraps around the cycle the four sources are contiguous runs of the row (the loop
     // vectorises); the few bins at either end take their sources modulo n.
     const int lo = std::clamp(o + 3, 0, n), hi = std::clamp(n + o, lo, n);
-    const double* e = s - o;
+    const float* e = s - o;
     for (int i = lo; i < hi; ++i) d[i] = ((w0 * e[i] + w1 * e[i - 1]) + w2 * e[i - 2]) + w3 * e[i - 3];
     const auto at = [&](int j) { return s[j < 0 ? j + n : (j >= n ? j - n : j)]; };  // j in [−n, 2n)
     for (int i = 0; i < lo; ++i) d[i] = ((w0 * at(i - o) + w1 * at(i - o - 1)) + w2 * at(i - o - 2)) + w3 * at(i - o - 3);
@@ -57,28 +58,27 @@ void shiftRows(const double* __restrict src, double* __restrict dst, int rows, i
 }
 
 namespace {
-inline void finishRow(const double* row, int r, int n, double* colsum, double* rowsum) {
+inline void finishRow(const float* row, int r, int n, float* colsum, float* rowsum) {
   if (colsum != nullptr) {
     if (r == 0)
       for (int i = 0; i < n; ++i) colsum[i] = row[i];
     else
       for (int i = 0; i < n; ++i) colsum[i] += row[i];
   }
-  if (rowsum != nullptr) rowsum[r] = sum8(row, n);
+  if (rowsum != nullptr) rowsum[r] = sum8<float>(row, n);
 }
 }  // namespace
 
 ASPACE_VECTOR_CLONES
-void driftRows(const double* __restrict shifted, double* __restrict out, int rows, int n, double mu,
-               const double* __restrict weight, double a, double c, double* __restrict colsum,
-               double* __restrict rowsum) {
+void driftRows(const float* __restrict shifted, float* __restrict out, int rows, int n, float mu,
+               const float* __restrict weight, float a, float c, float* __restrict colsum, float* __restrict rowsum) {
   const bool drift = rows > 1 && mu != 0;
-  const double keep = 1 - 2 * mu;
+  const float keep = 1 - 2 * mu;
   for (int r = 0; r < rows; ++r) {
-    const double* s = shifted + static_cast<long>(r) * n;
-    const double* lo = shifted + static_cast<long>(r == 0 ? 0 : r - 1) * n;
-    const double* hi = shifted + static_cast<long>(r == rows - 1 ? rows - 1 : r + 1) * n;
-    double* o = out + static_cast<long>(r) * n;
+    const float* s = shifted + static_cast<long>(r) * n;
+    const float* lo = shifted + static_cast<long>(r == 0 ? 0 : r - 1) * n;
+    const float* hi = shifted + static_cast<long>(r == rows - 1 ? rows - 1 : r + 1) * n;
+    float* o = out + static_cast<long>(r) * n;
     if (drift && weight != nullptr) {
       for (int i = 0; i < n; ++i) o[i] = weight[i] * (a * (keep * s[i] + mu * (lo[i] + hi[i])) + c);
     } else if (drift) {
@@ -93,17 +93,17 @@ void driftRows(const double* __restrict shifted, double* __restrict out, int row
 }
 
 ASPACE_VECTOR_CLONES
-void weightRows(double* __restrict belief, int rows, int n, const double* __restrict weight, double a, double c,
-                double* __restrict colsum, double* __restrict rowsum) {
+void weightRows(float* __restrict belief, int rows, int n, const float* __restrict weight, float a, float c,
+                float* __restrict colsum, float* __restrict rowsum) {
   for (int r = 0; r < rows; ++r) {
-    double* b = belief + static_cast<long>(r) * n;
+    float* b = belief + static_cast<long>(r) * n;
     for (int i = 0; i < n; ++i) b[i] = weight[i] * (a * b[i] + c);
     finishRow(b, r, n, colsum, rowsum);
   }
 }
 
 ASPACE_VECTOR_CLONES
-void sumRows(const double* __restrict belief, int rows, int n, double* __restrict colsum, double* __restrict rowsum) {
+void sumRows(const float* __restrict belief, int rows, int n, float* __restrict colsum, float* __restrict rowsum) {
   for (int r = 0; r < rows; ++r) finishRow(belief + static_cast<long>(r) * n, r, n, colsum, rowsum);
 }
 

@@ -19,34 +19,30 @@ double wrap01(double x) { return x - std::floor(x); }
 // stays hot, so only the belief itself is cold. It only grows (sized by the constructor, which runs
 // on the tracker's thread), so an update never allocates.
 struct Workspace {
-  std::vector<double> values;
-  double* reserve(std::size_t n) {
-    if (values.size() < n) values.resize(n);
-    return values.data();
-  }
+  std::vector<float> single;
+  std::vector<double> wide;
 };
 thread_local Workspace t_workspace;
 
-// The workspace's parts, in order: shifted belief (rows × n), an observation's window (n), the
-// frame's likelihood (n), column sums (n), row sums (rows).
+// The workspace's parts: shifted belief (rows × n), the frame's likelihood (n), column sums (n),
+// row sums (rows), in single precision like the belief; an observation's window (n) in double.
 struct Scratch {
-  double* shifted;
+  float* shifted;
+  float* weight;
+  float* colsum;
+  float* rowsum;
   double* window;
-  double* weight;
-  double* colsum;
-  double* rowsum;
 };
-std::size_t workspaceSize(int rows, int bins) {
-  return static_cast<std::size_t>(rows) * bins + 3 * static_cast<std::size_t>(bins) + static_cast<std::size_t>(rows);
-}
 Scratch scratch(int rows, int n) {
-  double* w = t_workspace.reserve(workspaceSize(rows, n));
+  const std::size_t singles = static_cast<std::size_t>(rows) * n + 2 * static_cast<std::size_t>(n) + rows;
+  if (t_workspace.single.size() < singles) t_workspace.single.resize(singles);
+  if (t_workspace.wide.size() < static_cast<std::size_t>(n)) t_workspace.wide.resize(n);
   Scratch s;
-  s.shifted = w;
-  s.window = s.shifted + static_cast<std::size_t>(rows) * n;
-  s.weight = s.window + n;
+  s.shifted = t_workspace.single.data();
+  s.weight = s.shifted + static_cast<std::size_t>(rows) * n;
   s.colsum = s.weight + n;
   s.rowsum = s.colsum + n;
+  s.window = t_workspace.wide.data();
   return s;
 }
 }  // namespace
@@ -58,14 +54,14 @@ PhaseTracker::PhaseTracker(std::shared_ptr<const PhaseTrackerTables> tables)
     : tables_(std::move(tables)), phase_bins_(tables_ ? tables_->phaseBins() : 0) {
   if (!tables_) throw std::invalid_argument("PhaseTracker: no tables");
   belief_.resize(tables_->rows(), phase_bins_);
-  t_workspace.reserve(workspaceSize(tables_->rows(), phase_bins_));
+  scratch(tables_->rows(), phase_bins_);  // sized here, on the tracker's thread: updates never allocate
   distance_.resize(phase_bins_);
   phase_marginal_.resize(phase_bins_);
   reset();
 }
 
 void PhaseTracker::reset() {
-  belief_.setConstant(1.0 / static_cast<double>(belief_.size()));
+  belief_.setConstant(static_cast<float>(1.0 / static_cast<double>(belief_.size())));
   belief_scale_ = 1;
   belief_offset_ = 0;
   phase_marginal_.setConstant(1.0 / phase_bins_);
@@ -77,14 +73,17 @@ void PhaseTracker::reset() {
   event_count_ = 0;
 }
 
-bool PhaseTracker::likelihood(const double* y, double* weight) {
+bool PhaseTracker::likelihood(const double* y, float* weight) {
   const PhaseReference& ref = tables_->reference();
   // d_i = Σ_k w_k (y_k − r_ik)², vectorised over the phase bins.
   detail::weightedDistances(ref.samples.data(), ref.weights.data(), y, phase_bins_, ref.dimensions(), distance_.data());
   const double dmin = distance_.minCoeff();
   if (!std::isfinite(dmin)) return false;  // a non-finite posture carries no information
   const double half_scale = 0.5 * tables_->config().likelihood_scale;
-  Eigen::Map<Eigen::ArrayXd>(weight, phase_bins_) = (-half_scale * (distance_.array() - dmin)).exp();
+  // At least 1e-20: with the belief floor the belief then stays above 1e-28, clear of float's
+  // denormals (slow) and of zero; a likelihood ratio of 1e20 is far beyond any real one anyway.
+  Eigen::Map<Eigen::ArrayXf>(weight, phase_bins_) =
+      (-half_scale * (distance_.array() - dmin)).exp().max(1e-20).cast<float>();
   return true;
 }
 
@@ -109,12 +108,12 @@ void PhaseTracker::applyObservation(const PhaseObservation& o, double time_s, do
       gauss[j] = -0.5 * d * d;
     }
     gauss = 1.0 + peak * gauss.exp();
-    double* row = belief_.row(r).data();
-    belief_.row(r) *= tail;
+    float* row = belief_.row(r).data();
+    belief_.row(r) *= static_cast<float>(tail);
     for (int j = 0; j < width; ++j) {
       int i = c + j - half;
       i = i < 0 ? i + n : (i >= n ? i - n : i);
-      row[i] *= gauss[j];
+      row[i] = static_cast<float>(row[i] * gauss[j]);
     }
   }
 }
@@ -124,7 +123,7 @@ void PhaseTracker::advance(int steps, const double* y, std::span<const PhaseObse
   const int rows = static_cast<int>(belief_.rows());
   const Scratch w = scratch(rows, n);
   const bool weighted = y != nullptr && likelihood(y, w.weight);
-  const double mu = std::clamp(tables_->config().frequency_drift, 0.0, 0.25);
+  const float mu = static_cast<float>(std::clamp(tables_->config().frequency_drift, 0.0, 0.25));
   // The belief is kept as scale·raw + offset (the normalisation and floor of the last frame are
   // folded into the next pass over it): prediction is linear and keeps a uniform belief uniform,
   // so it runs on the raw values, and the last pass of the frame applies scale, offset and the
@@ -134,11 +133,14 @@ void PhaseTracker::advance(int steps, const double* y, std::span<const PhaseObse
   for (int s = 0; s < steps; ++s) {
     detail::shiftRows(belief_.data(), w.shifted, rows, n, tables_->tapData(), tables_->tapOffsetData());
     const bool last = s + 1 == steps;
-    detail::driftRows(w.shifted, belief_.data(), rows, n, mu, last && weighted ? w.weight : nullptr, alpha, gamma,
-                      last ? w.colsum : nullptr, last ? w.rowsum : nullptr);
+    detail::driftRows(w.shifted, belief_.data(), rows, n, mu, last && weighted ? w.weight : nullptr,
+                      static_cast<float>(alpha), static_cast<float>(gamma), last ? w.colsum : nullptr,
+                      last ? w.rowsum : nullptr);
   }
   if (weighted) {
-    if (steps == 0) detail::weightRows(belief_.data(), rows, n, w.weight, alpha, gamma, w.colsum, w.rowsum);
+    if (steps == 0)
+      detail::weightRows(belief_.data(), rows, n, w.weight, static_cast<float>(alpha), static_cast<float>(gamma), w.colsum,
+                         w.rowsum);
     alpha = 1;
     gamma = 0;
   } else if (steps == 0) {
@@ -148,7 +150,7 @@ void PhaseTracker::advance(int steps, const double* y, std::span<const PhaseObse
   for (const PhaseObservation& o : observations) {
     if (!observed && gamma != 0) {
       // An observation reweights bins unevenly: make the stored values the belief itself first.
-      belief_.array() = belief_.array() * alpha + gamma;
+      belief_.array() = belief_.array() * static_cast<float>(alpha) + static_cast<float>(gamma);
       alpha = 1;
       gamma = 0;
     }
@@ -159,15 +161,15 @@ void PhaseTracker::advance(int steps, const double* y, std::span<const PhaseObse
   summarise(alpha, gamma, w.colsum, w.rowsum);
 }
 
-void PhaseTracker::summarise(double alpha, double gamma, const double* colsum, const double* rowsum) {
+void PhaseTracker::summarise(double alpha, double gamma, const float* colsum, const float* rowsum) {
   const int n = phase_bins_;
   const int rows = static_cast<int>(belief_.rows());
   const double size = static_cast<double>(belief_.size());
   double total = alpha * detail::orderedSum(colsum, n) + gamma * size;
-  Eigen::Map<const Eigen::VectorXd> cols(colsum, n), row_sums(rowsum, rows);
+  Eigen::Map<const Eigen::VectorXf> cols(colsum, n), row_sums(rowsum, rows);
   const double floor = std::clamp(tables_->config().belief_floor, 0.0, 1.0);
   if (!(total > 0) || !std::isfinite(total)) {
-    belief_.setConstant(1.0 / size);
+    belief_.setConstant(static_cast<float>(1.0 / size));
     belief_scale_ = 1;
     belief_offset_ = 0;
     phase_marginal_.setConstant(1.0 / n);
@@ -176,8 +178,9 @@ void PhaseTracker::summarise(double alpha, double gamma, const double* colsum, c
     // Normalise, then spread `floor` of the belief uniformly (so a wrong lock can recover).
     belief_scale_ = alpha * (1 - floor) / total;
     belief_offset_ = gamma * (1 - floor) / total + floor / size;
-    phase_marginal_ = (belief_scale_ * cols.array() + rows * belief_offset_).matrix();
-    estimate_.stride_hz = (belief_scale_ * row_sums.array() + n * belief_offset_).matrix().dot(tables_->frequencies());
+    phase_marginal_ = (belief_scale_ * cols.cast<double>().array() + rows * belief_offset_).matrix();
+    estimate_.stride_hz =
+        (belief_scale_ * row_sums.cast<double>().array() + n * belief_offset_).matrix().dot(tables_->frequencies());
   }
   // Concentration of the whole marginal: near 1 for one sharp mode, near 0 for two modes half a cycle apart.
   const double c = phase_marginal_.dot(tables_->cosines()), s = phase_marginal_.dot(tables_->sines());

@@ -40,6 +40,7 @@ PhaseTrackerTables::PhaseTrackerTables(PhaseReference reference, PhaseTrackerCon
     taps_(r, 2) = a * (1 - 2 * eps) + eps * (1 - a);
     taps_(r, 3) = eps * a;
   }
+  taps_single_ = taps_.cast<float>();
   cos_.resize(phase_bins_);
   sin_.resize(phase_bins_);
   for (int i = 0; i < phase_bins_; ++i) {

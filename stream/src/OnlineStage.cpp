@@ -240,6 +240,7 @@ void OnlineStage::flushOutputs() {
   }
   outgoing_.clear();
   events_queued_ = 0;
+  holding_ = false;
 }
 
 void OnlineStage::publishEvents(Session& s, const proto::MarkerFrame& frame, std::int64_t received_ns) {
@@ -319,6 +320,10 @@ void OnlineStage::handle(Envelope& envelope) {
 
 int OnlineStage::poll(int timeout_ms) {
   if (last_snapshot_ns_ == 0) requestSnapshots();
+  if (holding_) {  // held outputs must not wait past their deadline for input that may not come
+    const std::int64_t left_ns = hold_deadline_ns_ - MonotonicClock::nowNs();
+    timeout_ms = left_ns <= 0 ? 0 : std::min<int>(timeout_ms, static_cast<int>((left_ns + 999'999) / 1'000'000));
+  }
   zmq::pollitem_t items[3] = {{subscriber_.socket().handle(), 0, ZMQ_POLLIN, 0},
                               {publisher_.socket().handle(), 0, ZMQ_POLLIN, 0},
                               {state_ ? state_->socket().handle() : nullptr, 0, ZMQ_POLLIN, 0}};
@@ -328,24 +333,26 @@ int OnlineStage::poll(int timeout_ms) {
     if (e.num() == EINTR) return 0;
     throw;
   }
+  const std::int64_t woke_ns = MonotonicClock::nowNs();
+  if (items[0].revents & ZMQ_POLLIN) {
+    if (woke_ns - rate_window_start_ns_ >= 100'000'000) {
+      input_rate_hz_ = (counters_.frames_received - rate_window_frames_) * 1e9 / double(woke_ns - rate_window_start_ns_);
+      rate_window_start_ns_ = woke_ns;
+      rate_window_frames_ = counters_.frames_received;
+    }
+  }
+  const bool heavy = input_rate_hz_ >= options_.coalesce_above_hz;
   // Under heavy input, let frames gather for a moment before draining: one wake-up of this
   // thread (and of ZeroMQ's I/O thread) then serves many frames. Never at low rates, where it
   // would only add latency.
-  if (options_.coalesce_us > 0 && (items[0].revents & ZMQ_POLLIN)) {
-    const std::int64_t now = MonotonicClock::nowNs();
-    if (now - rate_window_start_ns_ >= 100'000'000) {
-      input_rate_hz_ = (counters_.frames_received - rate_window_frames_) * 1e9 / double(now - rate_window_start_ns_);
-      rate_window_start_ns_ = now;
-      rate_window_frames_ = counters_.frames_received;
-    }
-    if (input_rate_hz_ >= options_.coalesce_above_hz) {
-      const std::int64_t wake = last_drain_ns_ + std::int64_t(options_.coalesce_us) * 1000;
-      if (wake > now) std::this_thread::sleep_for(std::chrono::nanoseconds(wake - now));
-    }
+  if (options_.coalesce_us > 0 && heavy && (items[0].revents & ZMQ_POLLIN)) {
+    const std::int64_t wake = last_drain_ns_ + std::int64_t(options_.coalesce_us) * 1000;
+    if (wake > woke_ns) std::this_thread::sleep_for(std::chrono::nanoseconds(wake - woke_ns));
   }
   int handled = 0;
   // Drain what is queued (bounded, so state requests are answered under load too). Outputs go out
-  // in bursts: when the input runs dry or publish_batch of them are waiting.
+  // in bursts: when the input runs dry (under heavy load with hold_us: by the hold's deadline) or
+  // publish_batch of them are waiting.
   const std::size_t batch = static_cast<std::size_t>(options_.publish_batch);
   for (int i = 0; i < 4096; ++i) {
     if (subscriber_.receive(envelope_, 0) != ReceiveStatus::Message) break;
@@ -353,8 +360,18 @@ int OnlineStage::poll(int timeout_ms) {
     ++handled;
     if (outgoing_.size() >= batch) flushOutputs();
   }
-  flushOutputs();
   last_drain_ns_ = MonotonicClock::nowNs();
+  if (!outgoing_.empty()) {
+    if (options_.hold_us <= 0 || !heavy) {
+      flushOutputs();
+    } else {
+      if (!holding_) {
+        holding_ = true;
+        hold_deadline_ns_ = woke_ns + std::int64_t(options_.hold_us) * 1000;
+      }
+      if (last_drain_ns_ >= hold_deadline_ns_) flushOutputs();
+    }
+  }
   // Only the sockets the poll saw ready: no extra syscall per wake-up under load.
   if (state_ && (items[2].revents & ZMQ_POLLIN)) handled += state_->serve(cache_, 0);
   if (items[1].revents & ZMQ_POLLIN) publisher_.pollSubscriptions(0);
@@ -363,6 +380,7 @@ int OnlineStage::poll(int timeout_ms) {
 
 void OnlineStage::run() {
   while (!ShutdownSignal::requested()) poll(100);
+  flushOutputs();  // nothing processed is left unsent
 }
 
 std::vector<std::string> OnlineStage::sessionSummaries() const {

@@ -237,8 +237,9 @@ TEST(PhaseTracker, HeelObservationsRemoveAPostureBias) {
 }
 
 namespace {
-// The tracker's recursion written out densely, one step at a time, with the belief normalised after
-// every frame: the oracle for the fused, lazily normalised implementation.
+// The tracker's recursion written out densely in double precision, one step at a time, with the
+// belief normalised after every frame: the oracle for the fused, lazily normalised, single-precision
+// implementation.
 struct DenseBelief {
   const PhaseTrackerTables& t;
   Eigen::MatrixXd p;
@@ -302,6 +303,7 @@ TEST(PhaseTracker, MatchesTheBeliefRecursionWrittenOut) {
   std::normal_distribution<double> noise(0.0, 0.05);
   double t = 0;
   int compared = 0;
+  double worst_marginal = 0, worst_hz = 0, worst_confidence = 0;
   for (int f = 0; f < 240; ++f) {
     // Mostly frames 1/30 s apart with a posture; some without one; three gaps of 2–4 frames (coasting);
     // a heel observation every 33 frames, reported one frame late.
@@ -317,14 +319,20 @@ TEST(PhaseTracker, MatchesTheBeliefRecursionWrittenOut) {
     if (observed) oracle.observe(heel, t);
     oracle.normalise();
     ASSERT_EQ(e.frames_coasted, std::max(0, steps - 1)) << "frame " << f;
+    // Single precision keeps ~7 significant digits; errors must not build up over the frames.
     const Eigen::VectorXd m = oracle.marginal();
-    ASSERT_LT((tracker.phaseMarginal() - m).cwiseAbs().maxCoeff(), 1e-12) << "frame " << f;
-    ASSERT_NEAR(e.stride_hz, oracle.strideHz(), 1e-12) << "frame " << f;
     const double c = m.dot(tracker.tables()->cosines()), s = m.dot(tracker.tables()->sines());
-    ASSERT_NEAR(e.confidence, std::sqrt(c * c + s * s), 1e-12) << "frame " << f;
+    worst_marginal = std::max(worst_marginal, (tracker.phaseMarginal() - m).cwiseAbs().maxCoeff() / m.maxCoeff());
+    worst_hz = std::max(worst_hz, std::fabs(e.stride_hz - oracle.strideHz()));
+    worst_confidence = std::max(worst_confidence, std::fabs(e.confidence - std::sqrt(c * c + s * s)));
     ++compared;
   }
   EXPECT_EQ(compared, 240);
+  EXPECT_LT(worst_marginal, 5e-6);  // relative to the marginal's peak
+  EXPECT_LT(worst_hz, 1e-6);
+  EXPECT_LT(worst_confidence, 1e-7);
+  std::printf("worst relative marginal error %.2e, stride frequency %.2e Hz, confidence %.2e\n", worst_marginal, worst_hz,
+              worst_confidence);
   // The walk was followed, not a flat belief (the last frame has no posture: coasting).
   EXPECT_EQ(tracker.estimate().status, TrackingStatus::Coasting);
   EXPECT_GT(tracker.estimate().confidence, 0.9);

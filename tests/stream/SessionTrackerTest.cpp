@@ -157,7 +157,8 @@ TEST(Evaluate, LeaveOneWalkerOutOnCmu35ReportsEveryMetric) {
   }
   const auto first = nlohmann::json::parse(out[0]);
   EXPECT_NEAR(first["phase_rmse_pct"].get<double>(), 1.9939233813456285, 1e-6);
-  EXPECT_NEAR(first["stride_start_error_ms"].get<double>(), 20.484178617480975, 1e-6);
+  // Event times come from a single-precision belief: golden to 1 µs (10 ns seen between builds).
+  EXPECT_NEAR(first["stride_start_error_ms"].get<double>(), 20.484178617480975, 1e-3);
   EXPECT_EQ(first["missed_strides"], 0);
   EXPECT_GE(first["heel_observations"].get<int>(), 4);  // both heels, 3+ strides in 3.4 s
 
@@ -168,7 +169,7 @@ TEST(Evaluate, LeaveOneWalkerOutOnCmu35ReportsEveryMetric) {
   const auto alone = nlohmann::json::parse(test::lines(posture_only.out()).at(0));
   EXPECT_NEAR(alone["phase_rmse_pct"].get<double>(), 2.2117519376046566, 1e-6);
   EXPECT_EQ(alone["heel_observations"], 0);
-  EXPECT_NEAR(alone["stride_start_error_ms"].get<double>(), 38.271405775021975, 1e-6);
+  EXPECT_NEAR(alone["stride_start_error_ms"].get<double>(), 38.271405775021975, 1e-3);
 
   test::ChildProcess bad("evaluate", {ASPACE_BINARY, "evaluate", test::kCmu + "35_02.amc", "--model", "/no/such.model"});
   EXPECT_EQ(bad.wait(10000), 1);

@@ -88,15 +88,17 @@ class PhaseTracker {
  private:
   // Prediction over `steps` frames, the posture's likelihood and the observations, then summarise.
   void advance(int steps, const double* y, std::span<const PhaseObservation> observations, double time_s);
-  bool likelihood(const double* y, double* weight);  // false: the posture carries no information
+  bool likelihood(const double* y, float* weight);  // false: the posture carries no information
   void applyObservation(const PhaseObservation& o, double time_s, double* window);
-  void summarise(double alpha, double gamma, const double* colsum, const double* rowsum);
+  void summarise(double alpha, double gamma, const float* colsum, const float* rowsum);
   void emitCrossings(double previous_time, double time);
   void push(const PhaseTrackerEvent& e);
 
   std::shared_ptr<const PhaseTrackerTables> tables_;
   int phase_bins_;
-  using Belief = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  // Single precision: half the memory a cold belief brings in per frame (thousands of sessions in
+  // turn); its values stay within [1e-28, 1] (PhaseTracker.cpp), far from float's limits.
+  using Belief = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   Belief belief_;                     // frequency rows x phase_bins: the belief is scale·belief_ + offset
   double belief_scale_ = 1;
   double belief_offset_ = 0;

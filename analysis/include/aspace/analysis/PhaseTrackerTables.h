@@ -24,7 +24,7 @@ class PhaseTrackerTables {
   const Eigen::VectorXd& frequencies() const { return frequencies_; }   ///< stride frequency of each row
   double tap(int row, int k) const { return taps_(row, k); }            ///< weight of source tap k (0..3)
   int tapOffset(int row) const { return tap_offset_[row]; }             ///< source offset of tap 0
-  const double* tapData() const { return taps_.data(); }                ///< rows × 4, row-major
+  const float* tapData() const { return taps_single_.data(); }          ///< rows × 4, row-major, single precision
   const int* tapOffsetData() const { return tap_offset_.data(); }
   const Eigen::VectorXd& cosines() const { return cos_; }               ///< of each phase bin centre
   const Eigen::VectorXd& sines() const { return sin_; }
@@ -35,6 +35,7 @@ class PhaseTrackerTables {
   int phase_bins_;
   Eigen::VectorXd frequencies_;
   Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> taps_;
+  Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor> taps_single_;  // what the belief update uses
   Eigen::VectorXi tap_offset_;
   Eigen::VectorXd cos_, sin_;
 };

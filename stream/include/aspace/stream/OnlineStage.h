@@ -44,10 +44,17 @@ struct OnlineStageOptions {
   int hwm = 10000;
   double snapshot_retry_s = 0.2;  ///< at most one state request per this interval for unknown sessions
   int publish_batch = 32;         ///< outputs queued at most before they are sent (1: each at once)
-  /// Above coalesce_above_hz input frames/s, drain at most every coalesce_us (0: never wait), so
-  /// one wake-up serves many frames; adds at most coalesce_us of latency, only under heavy load.
-  int coalesce_us = 0;
+  /// Heavy load: above this many input frames/s (all sessions; 3000 = 100 sessions at 30 Hz) the
+  /// two options below apply. Below it every burst's outputs are sent as soon as it is processed.
   double coalesce_above_hz = 3000;
+  /// Under heavy load, drain the input at most every coalesce_us (0: never wait), so one wake-up
+  /// serves many frames. Off: sleeping on a contended core oversleeps (docs/capacity.md).
+  int coalesce_us = 0;
+  /// Under heavy load, a burst's outputs may wait up to hold_us for the next bursts' (at most
+  /// publish_batch in all) and go out together: fewer sends, fewer wake-ups of ZeroMQ's I/O thread
+  /// and of every subscriber. Adds at most hold_us + 1 ms (the poll's resolution) of latency, only
+  /// under heavy load; 0: never hold.
+  int hold_us = 0;
 };
 
 struct OnlineStageCounters {
@@ -123,6 +130,8 @@ class OnlineStage {
   std::uint64_t epoch_ = 0;
   std::int64_t last_snapshot_ns_ = 0;
   std::int64_t last_drain_ns_ = 0;
+  std::int64_t hold_deadline_ns_ = 0;  // held outputs go out by then
+  bool holding_ = false;               // outgoing_ holds outputs of an earlier poll
   std::int64_t rate_window_start_ns_ = 0;
   std::uint64_t rate_window_frames_ = 0;
   double input_rate_hz_ = 0;
