@@ -137,8 +137,8 @@ int lastCpu() { return static_cast<int>(std::thread::hardware_concurrency()) - 1
 /// Forks a process running the online stage (frames from in_port, phase out on out_port). With
 /// pin_cpu >= 0 the process (so its ZeroMQ I/O thread too, created after) runs on that CPU only.
 /// Called before this process creates its ZeroMQ context.
-OnlineProcess startOnline(int in_port, int out_port, int publish_batch = 32, int pin_cpu = -1, int coalesce_us = 0,
-                          int hold_us = 0) {
+OnlineProcess startOnline(int in_port, int out_port, int publish_batch = 64, int pin_cpu = -1, int coalesce_us = 0,
+                          int hold_us = 1000) {
   auto m = model();  // load before fork
   int fds[2];
   if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
@@ -281,8 +281,8 @@ void BM_Relay30Hz(benchmark::State& state) {
 
 /// `sessions` concurrent 30 Hz sessions, one tick per benchmark iteration. Latency (µs) = arrival
 /// of a PhaseState at the receiver thread - the capture_ns the sender stamped when it sent the frame.
-void runPipeline(benchmark::State& state, int sessions, bool staggered, int publish_batch = 32, bool pinned = false,
-                 int coalesce_us = 0, int hold_us = 0) {
+void runPipeline(benchmark::State& state, int sessions, bool staggered, int publish_batch = 64, bool pinned = false,
+                 int coalesce_us = 0, int hold_us = 1000) {
   const int a = freePort(), b = freePort();
   OnlineProcess online = startOnline(a, b, publish_batch, pinned ? lastCpu() : -1, coalesce_us, hold_us);
   if (pinned) pinToAllBut(lastCpu());  // this process (sender, receiver, their I/O thread) elsewhere
@@ -432,6 +432,7 @@ void BM_OnlineStageCpuPerFrame(benchmark::State& state) {
   o.state = "-";
   o.hwm = 1000000;
   o.publish_batch = static_cast<int>(state.range(1));
+  o.hold_us = 0;  // per-frame work as the baseline binaries measured it (the hold is BM_Capacity's)
   stream::OnlineStage stage(context, model(), o);
   stream::Subscriber sub(context, stream::SubscriberOptions{1000000});
   sub.subscribe("phase/");
@@ -519,13 +520,11 @@ BENCHMARK(BM_Pipeline30Hz)->Iterations(600)->Unit(benchmark::kMicrosecond)->UseR
 // {sessions, publish_batch, pinned, coalesce_us, hold_us}: 150 ticks = 5 s each. Pinned: the stage
 // process on one CPU.
 BENCHMARK(BM_Capacity)
-    ->ArgsProduct({{300, 500, 1000, 1500, 2000, 2500}, {32}, {1}, {0}, {0}})
-    ->ArgsProduct({{1000, 2000, 2500, 3000}, {64}, {1}, {0}, {1000}})  // outputs held up to 1 ms under load
-    ->ArgsProduct({{2000}, {32, 128, 256}, {1}, {0}, {500, 2000}})
+    ->ArgsProduct({{500, 1000, 1500, 2000, 2500, 3000}, {64}, {1}, {0}, {1000}})  // the defaults
+    ->ArgsProduct({{1000, 2000}, {32}, {1}, {0}, {0}})  // no hold: the defaults before §4c
     ->Args({1000, 1, 1, 0, 0})    // outputs sent one by one, as before output bursts
     ->Args({1000, 32, 1, 500, 0})  // coalescing input: less CPU, more latency
-    ->Args({1500, 32, 0, 0, 0})    // not pinned: the I/O thread may run on the other core
-    ->Args({2000, 32, 0, 0, 0})
+    ->Args({2000, 64, 0, 0, 1000})  // not pinned: the I/O thread may run on the other core
     ->Iterations(150)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

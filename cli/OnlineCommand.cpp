@@ -92,6 +92,13 @@ std::function<int()> configureOnline(CLI::App& sub) {
   sub.add_option("--publish", o->stage.publish, "Endpoint to bind for phase and events")->required();
   sub.add_option("--state", o->stage.state, "State endpoint to bind (default: publish port + 1; '-' for none)");
   sub.add_option("--hwm", o->stage.hwm, "High-water mark, messages per peer")->default_val(10000)->check(CLI::Range(1, 10000000));
+  sub.add_option("--publish-batch", o->stage.publish_batch, "Outputs sent together at most (1: each at once)")
+      ->default_val(o->stage.publish_batch)
+      ->check(CLI::Range(1, 4096));
+  sub.add_option("--hold-us", o->stage.hold_us,
+                 "Under heavy load (over 3000 frames/s), outputs may wait this long for the next bursts' (0: never)")
+      ->default_val(o->stage.hold_us)
+      ->check(CLI::Range(0, 100000));
   sub.add_option("--likelihood-scale", o->calibration.likelihood_scale, "Tracker likelihood scale")->check(CLI::PositiveNumber);
   sub.add_option("--min-stride-hz", o->calibration.min_stride_hz, "Speed prior: slowest stride frequency")->check(CLI::PositiveNumber);
   sub.add_option("--max-stride-hz", o->calibration.max_stride_hz, "Speed prior: fastest stride frequency")->check(CLI::PositiveNumber);

@@ -142,7 +142,10 @@ TEST(OnlineStage, SlowSubscriberDoesNotSlowTheStageAndSeesItsDropsAsCountedGaps)
     ASSERT_TRUE(capture.publish(frame));
     ++sent;
   }
-  while (stage.counters().frames_processed < sent && MonotonicClock::nowNs() < deadline) stage.poll(10);
+  // Under this load the stage may hold outputs up to hold_us: poll until they are out too.
+  while ((stage.counters().frames_processed < sent || stage.counters().phase_published < sent) &&
+         MonotonicClock::nowNs() < deadline)
+    stage.poll(10);
   EXPECT_EQ(stage.counters().phase_published, sent);
   readSlow(1000);
   const SequenceStats total = slow_sequences.total();

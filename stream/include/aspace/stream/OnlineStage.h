@@ -14,9 +14,10 @@
 //
 // Cost per frame (docs/online.md, Capacity): one flat-table lookup of the session (StringIndex);
 // the session keeps its sequence stats and its state-cache slot. Outputs of a burst of input are
-// queued (up to publish_batch) and sent back to back when the input queue runs dry, so ZeroMQ's
-// I/O thread is woken once per burst rather than once per message; each PhaseState is still
-// stamped published_ns and serialised at the moment it is handed to the socket.
+// queued (up to publish_batch) and sent back to back when the input queue runs dry (under heavy
+// load: within hold_us), so ZeroMQ's I/O thread is woken once per burst rather than once per
+// message; each PhaseState is still stamped published_ns and serialised at the moment it is handed
+// to the socket.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -43,7 +44,7 @@ struct OnlineStageOptions {
   std::string state;                               ///< state endpoint to bind; empty: publish port + 1; "-": none
   int hwm = 10000;
   double snapshot_retry_s = 0.2;  ///< at most one state request per this interval for unknown sessions
-  int publish_batch = 32;         ///< outputs queued at most before they are sent (1: each at once)
+  int publish_batch = 64;         ///< outputs queued at most before they are sent (1: each at once)
   /// Heavy load: above this many input frames/s (all sessions; 3000 = 100 sessions at 30 Hz) the
   /// two options below apply. Below it every burst's outputs are sent as soon as it is processed.
   double coalesce_above_hz = 3000;
@@ -53,8 +54,9 @@ struct OnlineStageOptions {
   /// Under heavy load, a burst's outputs may wait up to hold_us for the next bursts' (at most
   /// publish_batch in all) and go out together: fewer sends, fewer wake-ups of ZeroMQ's I/O thread
   /// and of every subscriber. Adds at most hold_us + 1 ms (the poll's resolution) of latency, only
-  /// under heavy load; 0: never hold.
-  int hold_us = 0;
+  /// under heavy load; 0: never hold. At 2000 sessions it cut the stage's CPU by a quarter
+  /// (docs/capacity.md §4c).
+  int hold_us = 1000;
 };
 
 struct OnlineStageCounters {
