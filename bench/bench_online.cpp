@@ -6,14 +6,15 @@
 //  BM_Pipeline30Hz          capture (this process) -> online stage (own process, one thread)
 //                           -> subscriber (this process), 30 Hz, real frames; latency = arrival
 //                           of PhaseState - capture_ns; ratio_p50 = p50 / relay p50 of this run;
-//  BM_Capacity/N/B/P/C/H    N concurrent 30 Hz sessions into one online stage (its own process:
+//  BM_Capacity/N/B/P/C/H/R  N concurrent 30 Hz sessions into one online stage (its own process:
 //                           main thread + ZeroMQ I/O thread; P=1 pins the whole process to one
 //                           CPU and this process to the others), each session's frame at its own
 //                           offset within the 33 ms tick (independent cameras are not
 //                           synchronised); B = OnlineStageOptions::publish_batch (1 = each output
 //                           sent at once, the behaviour before output bursts); C = coalesce_us
 //                           (0 = off, the default); H = hold_us (outputs of a burst may wait that
-//                           long for the next bursts' under heavy load). The sender sleeps
+//                           long for the next bursts' under heavy load); R = SCHED_FIFO priority
+//                           of the stage process (0 = ordinary scheduling). The sender sleeps
 //                           between due frames and reports its own lateness; a separate receiver
 //                           thread timestamps arrivals and counts sequence gaps; the stage's
 //                           counters come back through a pipe. p99 is over every PhaseState of
@@ -54,6 +55,7 @@
 #include "aspace/stream/Publisher.h"
 #include "aspace/stream/SequenceTracker.h"
 #include "aspace/stream/SessionTracker.h"
+#include "aspace/stream/RealtimePriority.h"
 #include "aspace/stream/ShutdownSignal.h"
 #include "aspace/stream/Subscriber.h"
 
@@ -138,7 +140,7 @@ int lastCpu() { return static_cast<int>(std::thread::hardware_concurrency()) - 1
 /// pin_cpu >= 0 the process (so its ZeroMQ I/O thread too, created after) runs on that CPU only.
 /// Called before this process creates its ZeroMQ context.
 OnlineProcess startOnline(int in_port, int out_port, int publish_batch = 64, int pin_cpu = -1, int coalesce_us = 0,
-                          int hold_us = 1000) {
+                          int hold_us = 1000, int realtime = 0) {
   auto m = model();  // load before fork
   int fds[2];
   if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
@@ -150,6 +152,14 @@ OnlineProcess startOnline(int in_port, int out_port, int publish_batch = 64, int
   ::close(fds[0]);
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (pin_cpu >= 0) pinTo(pin_cpu);
+  if (realtime > 0) {  // the stage only: sender and receiver stay ordinary
+    try {
+      stream::RealtimePriority::apply(realtime);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "stage process: %s\n", e.what());
+      ::_exit(3);
+    }
+  }
   stream::ShutdownSignal::install();
   StageReport report;
   {
@@ -282,9 +292,9 @@ void BM_Relay30Hz(benchmark::State& state) {
 /// `sessions` concurrent 30 Hz sessions, one tick per benchmark iteration. Latency (µs) = arrival
 /// of a PhaseState at the receiver thread - the capture_ns the sender stamped when it sent the frame.
 void runPipeline(benchmark::State& state, int sessions, bool staggered, int publish_batch = 64, bool pinned = false,
-                 int coalesce_us = 0, int hold_us = 1000) {
+                 int coalesce_us = 0, int hold_us = 1000, int realtime = 0) {
   const int a = freePort(), b = freePort();
-  OnlineProcess online = startOnline(a, b, publish_batch, pinned ? lastCpu() : -1, coalesce_us, hold_us);
+  OnlineProcess online = startOnline(a, b, publish_batch, pinned ? lastCpu() : -1, coalesce_us, hold_us, realtime);
   if (pinned) pinToAllBut(lastCpu());  // this process (sender, receiver, their I/O thread) elsewhere
   StageReport report{};
   std::uint64_t sent = 0;
@@ -390,6 +400,7 @@ void runPipeline(benchmark::State& state, int sessions, bool staggered, int publ
   state.counters["pinned"] = pinned;
   state.counters["coalesce_us"] = coalesce_us;
   state.counters["hold_us"] = hold_us;
+  state.counters["realtime"] = realtime;
   state.counters["sent"] = static_cast<double>(sent);
   state.counters["drops"] = drops;
   state.counters["stage_in_lost"] = static_cast<double>(report.counters.frames_lost);
@@ -478,7 +489,7 @@ void BM_OnlineStageCpuPerFrame(benchmark::State& state) {
 void BM_Pipeline30Hz(benchmark::State& state) { runPipeline(state, 1, false); }
 void BM_Capacity(benchmark::State& state) {
   runPipeline(state, static_cast<int>(state.range(0)), true, static_cast<int>(state.range(1)), state.range(2) != 0,
-              static_cast<int>(state.range(3)), static_cast<int>(state.range(4)));
+              static_cast<int>(state.range(3)), static_cast<int>(state.range(4)), static_cast<int>(state.range(5)));
 }
 
 void BM_SessionTrackerRoundRobin(benchmark::State& state) {
@@ -517,14 +528,16 @@ BENCHMARK(BM_OnlineStageCpuPerFrame)
 // 30 Hz: 600 ticks = 20 s each; relay first so the pipeline can report its ratio.
 BENCHMARK(BM_Relay30Hz)->Iterations(600)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_Pipeline30Hz)->Iterations(600)->Unit(benchmark::kMicrosecond)->UseRealTime();
-// {sessions, publish_batch, pinned, coalesce_us, hold_us}: 150 ticks = 5 s each. Pinned: the stage
-// process on one CPU.
+// {sessions, publish_batch, pinned, coalesce_us, hold_us, realtime}: 150 ticks = 5 s each. Pinned:
+// the stage process on one CPU; realtime: the stage under SCHED_FIFO 10 (needs root or CAP_SYS_NICE;
+// the stage process exits with the error otherwise and the run reports ok = 0).
 BENCHMARK(BM_Capacity)
-    ->ArgsProduct({{500, 1000, 1500, 2000, 2500, 3000}, {64}, {1}, {0}, {1000}})  // the defaults
-    ->ArgsProduct({{1000, 2000}, {32}, {1}, {0}, {0}})  // no hold: the defaults before §4c
-    ->Args({1000, 1, 1, 0, 0})    // outputs sent one by one, as before output bursts
-    ->Args({1000, 32, 1, 500, 0})  // coalescing input: less CPU, more latency
-    ->Args({2000, 64, 0, 0, 1000})  // not pinned: the I/O thread may run on the other core
+    ->ArgsProduct({{500, 1000, 1500, 2000, 2500, 3000}, {64}, {1}, {0}, {1000}, {0}})  // the defaults
+    ->ArgsProduct({{2000, 2500, 3000, 3500}, {64}, {1}, {0}, {1000}, {10}})  // the defaults, real-time priority
+    ->ArgsProduct({{1000, 2000}, {32}, {1}, {0}, {0}, {0}})  // no hold: the defaults before §4c
+    ->Args({1000, 1, 1, 0, 0, 0})    // outputs sent one by one, as before output bursts
+    ->Args({1000, 32, 1, 500, 0, 0})  // coalescing input: less CPU, more latency
+    ->Args({2000, 64, 0, 0, 1000, 0})  // not pinned: the I/O thread may run on the other core
     ->Iterations(150)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -11,6 +11,7 @@
 #include "aspace/model/ModelFile.h"
 #include "aspace/stream/MonotonicClock.h"
 #include "aspace/stream/OnlineStage.h"
+#include "aspace/stream/RealtimePriority.h"
 #include "aspace/stream/ShutdownSignal.h"
 
 namespace aspace::cli {
@@ -24,12 +25,14 @@ struct OnlineCommandOptions {
   analysis::TrackerCalibration calibration;
   double seconds = 0;  // 0 = until a signal
   double report_s = 0;
+  int realtime = 0;  // SCHED_FIFO priority; 0 = the ordinary scheduler
   bool quiet = false;
 };
 
 int runOnline(OnlineCommandOptions& o) {
   ShutdownSignal::install();
   const auto model = OnlineModel::fromActionModel(model::ModelFile::load(o.model), o.calibration);
+  if (o.realtime > 0) RealtimePriority::apply(o.realtime);  // before the context: its I/O thread inherits it
   zmq::context_t context(1);
   OnlineStage stage(context, model, o.stage);
   if (!o.quiet)
@@ -99,6 +102,9 @@ std::function<int()> configureOnline(CLI::App& sub) {
                  "Under heavy load (over 3000 frames/s), outputs may wait this long for the next bursts' (0: never)")
       ->default_val(o->stage.hold_us)
       ->check(CLI::Range(0, 100000));
+  sub.add_option("--realtime", o->realtime,
+                 "Run under SCHED_FIFO at this priority (1-99; needs root or CAP_SYS_NICE); pin with taskset")
+      ->check(CLI::Range(1, 99));
   sub.add_option("--likelihood-scale", o->calibration.likelihood_scale, "Tracker likelihood scale")->check(CLI::PositiveNumber);
   sub.add_option("--min-stride-hz", o->calibration.min_stride_hz, "Speed prior: slowest stride frequency")->check(CLI::PositiveNumber);
   sub.add_option("--max-stride-hz", o->calibration.max_stride_hz, "Speed prior: fastest stride frequency")->check(CLI::PositiveNumber);
