@@ -7,6 +7,7 @@
 #include <string>
 
 #include "ChildProcess.h"
+#include "aspace/stream/OnlineStage.h"
 
 namespace aspace::test {
 
@@ -30,6 +31,17 @@ inline const std::string& subject07Model() {
   EXPECT_EQ(rc, 0) << train.err();
   if (rc == 0 && std::filesystem::exists(file)) path = file;
   return path;
+}
+
+/// Options of an in-process online stage reading one capture publisher over TCP loopback,
+/// publishing on a free loopback port, without state endpoints.
+inline stream::OnlineStageOptions loopbackStageOptions(const std::string& capture_endpoint) {
+  stream::OnlineStageOptions options;
+  options.frame_endpoints = {capture_endpoint};
+  options.frame_state_endpoints = {"-"};
+  options.publish = "tcp://127.0.0.1:0";
+  options.state = "-";
+  return options;
 }
 
 }  // namespace aspace::test

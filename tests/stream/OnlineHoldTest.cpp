@@ -33,11 +33,7 @@ HoldRun run(double heavy_above_hz) {
   const acquisition::FileFrameSource walk(acquisition::readRecording(test::kCmu + "35_01.amc"), 30.0);
   zmq::context_t stage_context(1), context(1);
   Publisher capture(context, "tcp://127.0.0.1:0", PublisherOptions{100000, 0});
-  OnlineStageOptions options;
-  options.frame_endpoints = {capture.endpoint()};
-  options.frame_state_endpoints = {"-"};
-  options.publish = "tcp://127.0.0.1:0";
-  options.state = "-";
+  OnlineStageOptions options = test::loopbackStageOptions(capture.endpoint());
   options.hold_us = 40000;
   options.coalesce_above_hz = heavy_above_hz;
   OnlineStage stage(stage_context, model, options);

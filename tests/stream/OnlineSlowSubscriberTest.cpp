@@ -30,11 +30,7 @@ TEST(OnlineStage, SlowSubscriberDoesNotSlowTheStageAndSeesItsDropsAsCountedGaps)
 
   zmq::context_t stage_context(1), context(1);
   Publisher capture(context, "tcp://127.0.0.1:0", PublisherOptions{100000, 0});
-  OnlineStageOptions options;
-  options.frame_endpoints = {capture.endpoint()};
-  options.frame_state_endpoints = {"-"};
-  options.publish = "tcp://127.0.0.1:0";
-  options.state = "-";
+  OnlineStageOptions options = test::loopbackStageOptions(capture.endpoint());
   options.hwm = 1000;
   OnlineStage stage(stage_context, model, options);
 
