@@ -2,10 +2,10 @@
 
 #include <algorithm>
 
-// AVX2 and baseline versions of each kernel, chosen when the library is loaded. Not under the
-// sanitizers (their run-time does not expect ifunc resolvers to run before it starts) and only where
-// the compiler supports the attribute on this target. "avx2" without "fma": a fused multiply-add
-// would round differently from the baseline version.
+// AVX2 and baseline versions of each kernel, chosen when the library is loaded: with GCC only
+// (Clang 14 does not make the clones) and not under the sanitizers (their run-time does not expect
+// ifunc resolvers to run before it starts). "avx2" without "fma": a fused multiply-add would round
+// differently from the baseline version.
 #if defined(__has_feature)
 #if __has_feature(address_sanitizer) || __has_feature(undefined_behavior_sanitizer) || __has_feature(memory_sanitizer)
 #define ASPACE_NO_CLONES 1
@@ -14,7 +14,7 @@
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_UNDEFINED__)
 #define ASPACE_NO_CLONES 1
 #endif
-#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(ASPACE_NO_CLONES)
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__clang__) && !defined(ASPACE_NO_CLONES)
 #define ASPACE_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define ASPACE_VECTOR_CLONES

@@ -1,10 +1,10 @@
 #pragma once
 // The arithmetic of PhaseTracker's belief update (private to the analysis module), as plain loops
-// over raw arrays. Each kernel is compiled twice, for AVX2 and for the baseline x86-64 ISA, and
-// the loader picks one (GCC/Clang target_clones); sanitizer and non-x86 builds get the baseline
-// only. The kernels are element-wise with every sum taken in one fixed order and no fused
-// multiply-add, so both versions give bit-identical results: a recorded session replays to the same
-// numbers on any machine.
+// over raw arrays. With GCC each kernel is compiled twice, for AVX2 and for the baseline x86-64
+// ISA, and the loader picks one (target_clones); Clang 14, sanitizer and non-x86 builds get the
+// baseline only. The kernels are element-wise with every sum taken in one fixed order and no fused
+// multiply-add, so both versions give bit-identical results: a recorded session replays to the
+// same numbers on any machine.
 //
 // Layout: a belief is `rows` frequency rows of `n` phase bins, row-major, in single precision
 // (half the memory traffic of a cold belief, twice the lanes; its values lie in [1e-28, 1]).

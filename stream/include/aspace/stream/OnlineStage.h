@@ -83,9 +83,12 @@ class OnlineStage {
   ~OnlineStage();
 
   /// Handles what arrives within timeout_ms (frames, session infos, state requests). Returns the
-  /// number of messages handled.
+  /// number of messages handled. Under heavy load outputs may be held for a later poll (at most
+  /// hold_us; the timeout is shortened to that deadline), so keep polling, or flush() before you stop.
   int poll(int timeout_ms);
-  /// poll() until ShutdownSignal::requested().
+  /// Sends every output still held, now.
+  void flush() { flushOutputs(); }
+  /// poll() until ShutdownSignal::requested(), then flush().
   void run();
 
   const OnlineStageCounters& counters() const { return counters_; }
