@@ -73,17 +73,22 @@ void PhaseTracker::reset() {
   event_count_ = 0;
 }
 
-bool PhaseTracker::likelihood(const double* y, float* weight) {
+bool PhaseTracker::likelihood(const double* y, float* weight, double* scratch) {
   const PhaseReference& ref = tables_->reference();
   // d_i = Σ_k w_k (y_k − r_ik)², vectorised over the phase bins.
   detail::weightedDistances(ref.samples.data(), ref.weights.data(), y, phase_bins_, ref.dimensions(), distance_.data());
   const double dmin = distance_.minCoeff();
   if (!std::isfinite(dmin)) return false;  // a non-finite posture carries no information
   const double half_scale = 0.5 * tables_->config().likelihood_scale;
-  // At least 1e-20: with the belief floor the belief then stays above 1e-28, clear of float's
-  // denormals (slow) and of zero; a likelihood ratio of 1e20 is far beyond any real one anyway.
-  Eigen::Map<Eigen::ArrayXf>(weight, phase_bins_) =
-      (-half_scale * (distance_.array() - dmin)).exp().max(1e-20).cast<float>();
+  // At least e^-46 ≈ 1e-20: with the belief floor the belief then stays above 1e-28, clear of
+  // float's denormals (slow) and of zero; a likelihood ratio of 1e20 is far beyond any real one.
+  // The exponent in double, exp in single precision (the belief's; Eigen's float exp is several
+  // times cheaper than its double one, and a cast inside the expression would make it scalar).
+  Eigen::Map<Eigen::ArrayXd> exponent(scratch, phase_bins_);
+  exponent = (-half_scale * (distance_.array() - dmin)).max(-46.0);
+  Eigen::Map<Eigen::ArrayXf> w(weight, phase_bins_);
+  w = exponent.cast<float>();
+  w = w.exp();
   return true;
 }
 
@@ -122,7 +127,7 @@ void PhaseTracker::advance(int steps, const double* y, std::span<const PhaseObse
   const int n = phase_bins_;
   const int rows = static_cast<int>(belief_.rows());
   const Scratch w = scratch(rows, n);
-  const bool weighted = y != nullptr && likelihood(y, w.weight);
+  const bool weighted = y != nullptr && likelihood(y, w.weight, w.window);
   const float mu = static_cast<float>(std::clamp(tables_->config().frequency_drift, 0.0, 0.25));
   // The belief is kept as scale·raw + offset (the normalisation and floor of the last frame are
   // folded into the next pass over it): prediction is linear and keeps a uniform belief uniform,

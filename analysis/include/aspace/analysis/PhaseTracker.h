@@ -88,7 +88,7 @@ class PhaseTracker {
  private:
   // Prediction over `steps` frames, the posture's likelihood and the observations, then summarise.
   void advance(int steps, const double* y, std::span<const PhaseObservation> observations, double time_s);
-  bool likelihood(const double* y, float* weight);  // false: the posture carries no information
+  bool likelihood(const double* y, float* weight, double* scratch);  // false: the posture carries no information
   void applyObservation(const PhaseObservation& o, double time_s, double* window);
   void summarise(double alpha, double gamma, const float* colsum, const float* rowsum);
   void emitCrossings(double previous_time, double time);
