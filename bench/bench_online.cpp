@@ -18,7 +18,9 @@
 //                           between due frames and reports its own lateness; a separate receiver
 //                           thread timestamps arrivals and counts sequence gaps; the stage's
 //                           counters come back through a pipe. p99 is over every PhaseState of
-//                           every session; drops = frames sent - PhaseStates received.
+//                           every session; stage_p99_us is the same over published_ns -
+//                           capture_ns (the stage's own share); drops = frames sent - PhaseStates
+//                           received.
 //  BM_SessionTrackerRoundRobin/N  the tracker alone over N sessions taken in turn (what the stage
 //                           does with N concurrent sessions: each tracker's state is cold in cache).
 // The model is trained once with `aspace evaluate --train` (the same binary the tests use).
