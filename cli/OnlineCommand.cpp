@@ -41,6 +41,10 @@ int runOnline(OnlineCommandOptions& o) {
               << " endpoint(s), publishing on " << stage.publishEndpoint() << ", state on " << stage.stateEndpoint()
               << "\n";
   if (!o.quiet) {
+    std::cerr << "online: outputs in bursts of up to " << o.stage.publish_batch << ", held up to " << o.stage.hold_us
+              << " us above " << o.stage.coalesce_above_hz << " frames/s; "
+              << (o.realtime > 0 ? "SCHED_FIFO priority " + std::to_string(o.realtime) : std::string("ordinary scheduling"))
+              << "\n";
     if (model->heel_peak_sd > 0 && model->right_heel_peak.known())
       std::cerr << "online: heel-peak observations on (right at " << 100 * model->right_heel_peak.phase << " %, left at "
                 << 100 * model->left_heel_peak.phase << " % of the cycle, SD " << model->heel_peak_sd << ")\n";
