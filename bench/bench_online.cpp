@@ -138,11 +138,20 @@ void unpin() {
 }
 int lastCpu() { return static_cast<int>(std::thread::hardware_concurrency()) - 1; }
 
+/// How the benchmark runs the stage process: the stage's own options (defaults as
+/// OnlineStageOptions), its CPU and its scheduling.
+struct StageSettings {
+  int publish_batch = stream::OnlineStageOptions{}.publish_batch;
+  int coalesce_us = stream::OnlineStageOptions{}.coalesce_us;
+  int hold_us = stream::OnlineStageOptions{}.hold_us;
+  bool pinned = false;  ///< the stage process on the last CPU, this process on the others
+  int realtime = 0;     ///< SCHED_FIFO priority of the stage process; 0 = ordinary scheduling
+};
+
 /// Forks a process running the online stage (frames from in_port, phase out on out_port). With
 /// pin_cpu >= 0 the process (so its ZeroMQ I/O thread too, created after) runs on that CPU only.
 /// Called before this process creates its ZeroMQ context.
-OnlineProcess startOnline(int in_port, int out_port, int publish_batch = 64, int pin_cpu = -1, int coalesce_us = 0,
-                          int hold_us = 1000, int realtime = 0) {
+OnlineProcess startOnline(int in_port, int out_port, const StageSettings& settings, int pin_cpu) {
   auto m = model();  // load before fork
   int fds[2];
   if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
@@ -154,9 +163,9 @@ OnlineProcess startOnline(int in_port, int out_port, int publish_batch = 64, int
   ::close(fds[0]);
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (pin_cpu >= 0) pinTo(pin_cpu);
-  if (realtime > 0) {  // the stage only: sender and receiver stay ordinary
+  if (settings.realtime > 0) {  // the stage only: sender and receiver stay ordinary
     try {
-      stream::RealtimePriority::apply(realtime);
+      stream::RealtimePriority::apply(settings.realtime);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "stage process: %s\n", e.what());
       ::_exit(3);
@@ -172,9 +181,9 @@ OnlineProcess startOnline(int in_port, int out_port, int publish_batch = 64, int
     o.publish = endpoint(out_port);
     o.state = "-";
     o.hwm = 1000000;
-    o.publish_batch = publish_batch;
-    o.coalesce_us = coalesce_us;
-    o.hold_us = hold_us;
+    o.publish_batch = settings.publish_batch;
+    o.coalesce_us = settings.coalesce_us;
+    o.hold_us = settings.hold_us;
     stream::OnlineStage stage(context, m, o);
     stage.run();
     report = {stage.counters(), stage.wireCounters(), stage.publisherCounters()};
@@ -293,10 +302,10 @@ void BM_Relay30Hz(benchmark::State& state) {
 
 /// `sessions` concurrent 30 Hz sessions, one tick per benchmark iteration. Latency (µs) = arrival
 /// of a PhaseState at the receiver thread - the capture_ns the sender stamped when it sent the frame.
-void runPipeline(benchmark::State& state, int sessions, bool staggered, int publish_batch = 64, bool pinned = false,
-                 int coalesce_us = 0, int hold_us = 1000, int realtime = 0) {
+void runPipeline(benchmark::State& state, int sessions, bool staggered, const StageSettings& settings = {}) {
+  const bool pinned = settings.pinned;
   const int a = freePort(), b = freePort();
-  OnlineProcess online = startOnline(a, b, publish_batch, pinned ? lastCpu() : -1, coalesce_us, hold_us, realtime);
+  OnlineProcess online = startOnline(a, b, settings, pinned ? lastCpu() : -1);
   if (pinned) pinToAllBut(lastCpu());  // this process (sender, receiver, their I/O thread) elsewhere
   StageReport report{};
   std::uint64_t sent = 0;
@@ -398,11 +407,11 @@ void runPipeline(benchmark::State& state, int sessions, bool staggered, int publ
   const std::uint64_t got = received.load();
   const double drops = static_cast<double>(sent) - static_cast<double>(got);
   state.counters["sessions"] = sessions;
-  state.counters["batch"] = publish_batch;
+  state.counters["batch"] = settings.publish_batch;
   state.counters["pinned"] = pinned;
-  state.counters["coalesce_us"] = coalesce_us;
-  state.counters["hold_us"] = hold_us;
-  state.counters["realtime"] = realtime;
+  state.counters["coalesce_us"] = settings.coalesce_us;
+  state.counters["hold_us"] = settings.hold_us;
+  state.counters["realtime"] = settings.realtime;
   state.counters["sent"] = static_cast<double>(sent);
   state.counters["drops"] = drops;
   state.counters["stage_in_lost"] = static_cast<double>(report.counters.frames_lost);
@@ -490,8 +499,13 @@ void BM_OnlineStageCpuPerFrame(benchmark::State& state) {
 
 void BM_Pipeline30Hz(benchmark::State& state) { runPipeline(state, 1, false); }
 void BM_Capacity(benchmark::State& state) {
-  runPipeline(state, static_cast<int>(state.range(0)), true, static_cast<int>(state.range(1)), state.range(2) != 0,
-              static_cast<int>(state.range(3)), static_cast<int>(state.range(4)), static_cast<int>(state.range(5)));
+  StageSettings settings;
+  settings.publish_batch = static_cast<int>(state.range(1));
+  settings.pinned = state.range(2) != 0;
+  settings.coalesce_us = static_cast<int>(state.range(3));
+  settings.hold_us = static_cast<int>(state.range(4));
+  settings.realtime = static_cast<int>(state.range(5));
+  runPipeline(state, static_cast<int>(state.range(0)), true, settings);
 }
 
 void BM_SessionTrackerRoundRobin(benchmark::State& state) {

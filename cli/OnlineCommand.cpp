@@ -42,7 +42,7 @@ int runOnline(OnlineCommandOptions& o) {
               << "\n";
   if (!o.quiet) {
     std::cerr << "online: outputs in bursts of up to " << o.stage.publish_batch << ", held up to " << o.stage.hold_us
-              << " us above " << o.stage.coalesce_above_hz << " frames/s; "
+              << " us above " << o.stage.heavy_load_hz << " frames/s; "
               << (o.realtime > 0 ? "SCHED_FIFO priority " + std::to_string(o.realtime) : std::string("ordinary scheduling"))
               << "\n";
     if (model->heel_peak_sd > 0 && model->right_heel_peak.known())

@@ -25,7 +25,8 @@ struct Workspace {
 thread_local Workspace t_workspace;
 
 // The workspace's parts: shifted belief (rows × n), the frame's likelihood (n), column sums (n),
-// row sums (rows), in single precision like the belief; an observation's window (n) in double.
+// row sums (rows), in single precision like the belief; n doubles for the likelihood's exponent and
+// then an observation's window.
 struct Scratch {
   float* shifted;
   float* weight;

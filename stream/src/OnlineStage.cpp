@@ -341,7 +341,7 @@ int OnlineStage::poll(int timeout_ms) {
       rate_window_frames_ = counters_.frames_received;
     }
   }
-  const bool heavy = input_rate_hz_ >= options_.coalesce_above_hz;
+  const bool heavy = input_rate_hz_ >= options_.heavy_load_hz;
   // Under heavy input, let frames gather for a moment before draining: one wake-up of this
   // thread (and of ZeroMQ's I/O thread) then serves many frames. Never at low rates, where it
   // would only add latency.

@@ -35,7 +35,7 @@ HoldRun run(double heavy_above_hz) {
   Publisher capture(context, "tcp://127.0.0.1:0", PublisherOptions{100000, 0});
   OnlineStageOptions options = test::loopbackStageOptions(capture.endpoint());
   options.hold_us = 40000;
-  options.coalesce_above_hz = heavy_above_hz;
+  options.heavy_load_hz = heavy_above_hz;
   OnlineStage stage(stage_context, model, options);
   Subscriber sub(context, SubscriberOptions{100000});
   sub.subscribe("phase/");

@@ -260,3 +260,20 @@ TEST(OnlineDemo, TrainsCachesAndRunsTheLivePipelineInOneCommand) {
   EXPECT_TRUE(std::filesystem::exists(cache + "/aspace/demo-cmu-07-35.aspace"));
   std::filesystem::remove_all(cache);
 }
+
+TEST(OnlineCommand, RejectsBadStageOptionsNamingThem) {
+  // Each option out of range, of the wrong type, empty or absurdly large: exit code non-zero and
+  // stderr names the option, before any socket is bound or model read.
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"--hold-us", "-1"},       {"--hold-us", "99999999999"}, {"--hold-us", ""},       {"--hold-us", "1ms"},
+      {"--publish-batch", "0"},  {"--publish-batch", "5000"},  {"--publish-batch", "x"}, {"--realtime", "0"},
+      {"--realtime", "100"},     {"--realtime", "high"}};
+  for (const auto& [option, value] : bad) {
+    ChildProcess p("online", {kBinary, "online", "--model", "/no/such.model", "--frames", "tcp://127.0.0.1:1",
+                              "--publish", "tcp://127.0.0.1:0", option, value});
+    const auto rc = p.wait(10000);
+    ASSERT_TRUE(rc.has_value()) << option << " " << value << ": did not exit";
+    EXPECT_NE(*rc, 0) << option << " " << value;
+    EXPECT_NE(p.err().find(option), std::string::npos) << option << " '" << value << "': " << p.err();
+  }
+}

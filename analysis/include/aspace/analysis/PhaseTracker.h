@@ -13,8 +13,8 @@
 // an observation multiplies in a Gaussian (plus uniform tail) around its phase carried forward along
 // each frequency row. It is causal (uses frames up to the current one), costs the same for every frame
 // (plus a bounded window per observation) and allocates nothing after construction. The read-only
-// part (PhaseTrackerTables) can be shared by many trackers. Frame gaps are bridged by prediction alone ("coasting"); gaps longer than
-// max_coast_s reset the belief so the tracker re-acquires.
+// part (PhaseTrackerTables) can be shared by many trackers. Frame gaps are bridged by prediction
+// alone ("coasting"); gaps longer than max_coast_s reset the belief so the tracker re-acquires.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
@@ -102,8 +102,8 @@ class PhaseTracker {
   Belief belief_;                     // frequency rows x phase_bins: the belief is scale·belief_ + offset
   double belief_scale_ = 1;
   double belief_offset_ = 0;
-  // Update scratch (shifted belief, an observation's window, the likelihood, column and row sums) lives in a per-thread workspace shared by all trackers
-  // (PhaseTracker.cpp says why).
+  // Update scratch (shifted belief, likelihood, column and row sums, a window of doubles) lives in
+  // a per-thread workspace shared by all trackers (PhaseTracker.cpp says why).
   Eigen::VectorXd distance_;          // per phase bin
   Eigen::VectorXd phase_marginal_;
   PhaseEstimate estimate_;

@@ -47,7 +47,7 @@ struct OnlineStageOptions {
   int publish_batch = 64;         ///< outputs queued at most before they are sent (1: each at once)
   /// Heavy load: above this many input frames/s (all sessions; 3000 = 100 sessions at 30 Hz) the
   /// two options below apply. Below it every burst's outputs are sent as soon as it is processed.
-  double coalesce_above_hz = 3000;
+  double heavy_load_hz = 3000;
   /// Under heavy load, drain the input at most every coalesce_us (0: never wait), so one wake-up
   /// serves many frames. Off: sleeping on a contended core oversleeps (docs/capacity.md).
   int coalesce_us = 0;

@@ -4,8 +4,6 @@
 // with ordinary tasks (docs/capacity.md §4c); a real-time priority removes that. The stage only
 // blocks in zmq_poll, so it cannot starve the CPU by spinning. Call before creating the ZeroMQ
 // context: its I/O thread inherits the policy.
-#include <string>
-
 namespace aspace::stream {
 
 class RealtimePriority {
