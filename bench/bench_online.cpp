@@ -56,7 +56,7 @@
 #include "aspace/stream/Pacer.h"
 #include "aspace/stream/Publisher.h"
 #include "aspace/stream/SequenceTracker.h"
-#include "aspace/stream/SessionTracker.h"
+#include "aspace/analysis/SessionTracker.h"
 #include "aspace/stream/RealtimePriority.h"
 #include "aspace/stream/ShutdownSignal.h"
 #include "aspace/stream/Subscriber.h"
@@ -79,8 +79,8 @@ std::string modelPath() {
   return path;
 }
 
-std::shared_ptr<const stream::OnlineModel> model() {
-  static auto m = stream::OnlineModel::fromActionModel(model::ModelFile::load(modelPath()));
+std::shared_ptr<const analysis::OnlineModel> model() {
+  static auto m = analysis::OnlineModel::fromActionModel(model::ModelFile::load(modelPath()));
   return m;
 }
 
@@ -244,7 +244,7 @@ std::vector<std::vector<double>> walkCoordinates() {
 double g_relay_p50 = NAN;
 
 void BM_SessionTrackerFrame(benchmark::State& state) {
-  stream::SessionTracker tracker(model(), walk().resampled().labels, 'y', 30.0);
+  analysis::SessionTracker tracker(model(), walk().resampled().labels, 'y', 30.0);
   const int F = walk().framesPerPass();
   const std::vector<std::vector<double>> frames = walkCoordinates();
   std::int64_t k = 0;
@@ -510,9 +510,9 @@ void BM_Capacity(benchmark::State& state) {
 
 void BM_SessionTrackerRoundRobin(benchmark::State& state) {
   const int sessions = static_cast<int>(state.range(0));
-  std::vector<std::unique_ptr<stream::SessionTracker>> trackers;
+  std::vector<std::unique_ptr<analysis::SessionTracker>> trackers;
   for (int s = 0; s < sessions; ++s)
-    trackers.push_back(std::make_unique<stream::SessionTracker>(model(), walk().resampled().labels, 'y', 30.0));
+    trackers.push_back(std::make_unique<analysis::SessionTracker>(model(), walk().resampled().labels, 'y', 30.0));
   const int F = walk().framesPerPass();
   const std::vector<std::vector<double>> frames = walkCoordinates();
   std::int64_t tick = 0;

@@ -19,6 +19,7 @@
 #include "aspace/replay/SessionReplayer.h"
 #include "aspace/replay/SessionWriter.h"
 #include "aspace/stream/Publisher.h"
+#include "aspace/stream/StatefulPublisher.h"
 #include "aspace/stream/Topic.h"
 
 namespace {
@@ -133,7 +134,8 @@ void BM_ReplayMax(benchmark::State& state) {
   }
   replay::SessionFile file(path);
   zmq::context_t context(1);
-  stream::Publisher publisher(context, "inproc://bench_replay", stream::PublisherOptions{1'000'000, 0});
+  stream::StatefulPublisher bus(context, "inproc://bench_replay", "", stream::PublisherOptions{1'000'000, 0});
+  stream::Publisher& publisher = bus.publisher();
   std::atomic<bool> done{false};
   std::atomic<std::uint64_t> received{0};
   std::thread drain([&] {
@@ -157,7 +159,7 @@ void BM_ReplayMax(benchmark::State& state) {
   std::uint64_t frames = 0;
   for (auto _ : state) {
     replay::SessionReplayer replayer(file, options);
-    frames += replayer.run(publisher).frames;
+    frames += replayer.run(bus).frames;
   }
   done = true;
   drain.join();

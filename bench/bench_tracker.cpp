@@ -11,14 +11,14 @@
 #include "aspace/acquisition/FileFrameSource.h"
 #include "aspace/acquisition/RecordingReader.h"
 #include "aspace/analysis/PhaseTracker.h"
-#include "aspace/stream/OnlineModel.h"
-#include "aspace/stream/SessionTracker.h"
+#include "aspace/analysis/OnlineModel.h"
+#include "aspace/analysis/SessionTracker.h"
 
 using namespace aspace;
 
 namespace {
 struct Fixture {
-  std::shared_ptr<const stream::OnlineModel> model;
+  std::shared_ptr<const analysis::OnlineModel> model;
   std::vector<Eigen::VectorXd> coords;  // aSpace coordinates of every valid frame of 35_01
 };
 
@@ -33,10 +33,10 @@ const Fixture& fixture() {
     }
     cli::TrainingOptions options;
     options.variant = "full";
-    out.model = stream::OnlineModel::fromActionModel(cli::trainFromFiles(files, options).model);
+    out.model = analysis::OnlineModel::fromActionModel(cli::trainFromFiles(files, options).model);
     const acquisition::Recording rec = acquisition::readRecording(std::string(ASPACE_DATA_DIR) + "/amc/cmu/35_01.amc");
     const acquisition::FileFrameSource source(rec, 30.0);
-    stream::SessionTracker tracker(out.model, source.resampled().labels, rec.declared_up_axis, 30.0);
+    analysis::SessionTracker tracker(out.model, source.resampled().labels, rec.declared_up_axis, 30.0);
     proto::MarkerFrame frame;
     std::vector<double> xyz(static_cast<std::size_t>(tracker.markerCount()) * 3);
     for (int k = 0; k < source.framesPerPass(); ++k) {

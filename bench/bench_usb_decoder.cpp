@@ -101,7 +101,8 @@ void BM_FramingDecoder(benchmark::State& state) {
 }
 BENCHMARK(BM_FramingDecoder);
 
-struct NullSink : DeviceFrameSink {
+struct NullSink : FrameSink {
+  void onSourceState(aspace::proto::SourceState, const std::string&) override {}  // DeviceFrameSource never calls it
   std::int64_t frames = 0;
   void onDescriptor(const aspace::proto::SessionInfo&) override {}
   void onFrame(aspace::proto::MarkerFrame& f) override { frames += f.xyz_size(); }

@@ -16,7 +16,8 @@
 #include "aspace/acquisition/DeviceFrameSource.h"
 #include "aspace/acquisition/FileFrameSource.h"
 #include "aspace/acquisition/TrcReader.h"
-#include "aspace/stream/DevicePublisher.h"
+#include "aspace/stream/SessionPublisher.h"
+#include "aspace/stream/StatefulPublisher.h"
 #include "aspace/stream/MonotonicClock.h"
 #include "aspace/stream/Publisher.h"
 #include "aspace/stream/Subscriber.h"
@@ -49,14 +50,15 @@ int main(int argc, char** argv) {
   acquisition::DeviceFrameEncoder::appendDescriptor(file.sessionInfo("lat", false), descriptor);
 
   zmq::context_t ctx(1);
-  stream::Publisher pub(ctx, "tcp://127.0.0.1:0");
+  stream::StatefulPublisher bus(ctx, "tcp://127.0.0.1:0", "");
+  stream::Publisher& pub = bus.publisher();
   stream::Subscriber sub(ctx);
   sub.connect(pub.endpoint());
   sub.subscribe(stream::Topic::prefix(stream::TopicKind::Frames));
   for (int i = 0; i < 200 && pub.counters().subscriptions == 0; ++i) pub.pollSubscriptions(10);
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
 
-  stream::DevicePublisher sink(pub, nullptr, "lat", "bench", 1);
+  stream::SessionPublisher sink(bus, "lat", 1);
   acquisition::DeviceFrameSource source(sink);
   auto feed = [&](const std::string& s, std::int64_t& completion) {
     for (std::size_t at = 0; at < s.size(); at += 512) {

@@ -1,6 +1,6 @@
 #pragma once
 // cli — the comparison of two walkers in a trained model's aSpace, shared by `aspace compare` and
-// `aspace demo` (METHOD.md §7-8, paper Sections 7-8): every stride synchronised to the model's
+// `aspace demo` (docs/method.md §7-8, paper Sections 7-8): every stride synchronised to the model's
 // key-frames by arc length; each performer's own p-action (Eqs. 16-17) synchronised likewise;
 // per limb x angle mean ± SD over strides, Welch/BH significance, RMS/max/ROM, limb ranking; and
 // the same comparison under linear time normalisation and DTW, with the phase variance each

@@ -149,7 +149,7 @@ int runDemo(const DemoOptions& o) {
   ShutdownSignal::install();
   const std::string model = modelPath(o);
   if (!o.no_report) {
-    // The offline comparison first (METHOD.md §7-8): CMU subject 07 against 35 in the model's aSpace.
+    // The offline comparison first (docs/method.md §7-8): CMU subject 07 against 35 in the model's aSpace.
     const fs::path out = cacheDir() / "demo-report-07-vs-35";
     ComparisonOptions co;
     co.modelPath = model;

@@ -16,7 +16,7 @@
 #include "aspace/acquisition/RecordingReader.h"
 #include "aspace/analysis/PhaseAccuracy.h"
 #include "aspace/model/ModelFile.h"
-#include "aspace/stream/SessionTracker.h"
+#include "aspace/analysis/SessionTracker.h"
 
 namespace aspace::cli {
 namespace {
@@ -41,11 +41,11 @@ double truthPhase(const std::vector<double>& strikes, double t) {
   return NAN;
 }
 
-json evaluateTrial(const std::shared_ptr<const stream::OnlineModel>& model, const std::string& path,
+json evaluateTrial(const std::shared_ptr<const analysis::OnlineModel>& model, const std::string& path,
                    std::ostream* trace) {
   const acquisition::Recording recording = acquisition::readRecording(path);
   const acquisition::FileFrameSource source(recording, 30.0);
-  stream::SessionTracker tracker(model, source.resampled().labels, recording.declared_up_axis, source.rate());
+  analysis::SessionTracker tracker(model, source.resampled().labels, recording.declared_up_axis, source.rate());
   PhaseAccuracyInput in;
   in.keyframe_count = static_cast<int>(model->reference.keyframe_phase.size());
   proto::MarkerFrame frame;
@@ -94,7 +94,7 @@ int runEvaluate(const EvaluateOptions& o) {
     throw std::invalid_argument("give exactly one of --model MODEL or --train FILE...");
   const ActionModel action = o.model.empty() ? trainOnRecordings(o.train, &std::cerr) : model::ModelFile::load(o.model);
   if (!o.save_model.empty()) model::ModelFile::save(action, o.save_model);
-  const auto model = stream::OnlineModel::fromActionModel(action, o.calibration);
+  const auto model = analysis::OnlineModel::fromActionModel(action, o.calibration);
   std::ofstream trace_file;
   if (!o.trace.empty()) {
     trace_file.open(o.trace);

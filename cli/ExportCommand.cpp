@@ -1,44 +1,29 @@
 // `aspace export FILE --c3d OUT.c3d [--session S] | --csv DIR [--sessions S...] | --model OUT`:
-// a recorded session as a standard C3D file (with detected events), as tidy CSV, or its model.
-#include <fstream>
+// a recorded session in other tools' formats. Every exporter of replay::ExporterRegistry is an
+// option here; this file only wires them.
 #include <iostream>
+#include <map>
 #include <memory>
 
 #include "Command.h"
-#include "aspace/acquisition/C3dWriter.h"
-#include "aspace/replay/SessionExporter.h"
+#include "aspace/replay/Exporter.h"
 
 namespace aspace::cli {
 namespace {
 
 struct ExportOptions {
-  std::string file, c3d, csv, model, session;
-  std::vector<std::string> sessions;
+  std::string file;
+  replay::ExportRequest request;
+  std::map<std::string, std::string, std::less<>> outputs;  // exporter name -> OUT
 };
 
 int runExport(const ExportOptions& o) {
   replay::SessionFile file(o.file);
   for (const auto& w : file.issues()) std::cerr << "warning: " << o.file << ": byte " << w.offset << ": " << w.what << "\n";
-  replay::SessionExporter exporter(file);
-  if (!o.c3d.empty()) {
-    const std::string session = o.session.empty() ? exporter.defaultSession() : o.session;
-    const auto rec = exporter.recording(session);
-    acquisition::C3dWriter::write(rec, o.c3d);
-    std::cerr << "export: " << session << " -> " << o.c3d << ": " << rec.frameCount() << " frames, "
-              << rec.markers.markerCount() << " markers, " << rec.events.size() << " events\n";
-  }
-  if (!o.csv.empty()) {
-    exporter.writeCsv(o.csv, o.sessions);
-    std::cerr << "export: " << o.csv << "/{frames,phase,events}.csv\n";
-  }
-  if (!o.model.empty()) {
-    std::string name;
-    const auto model = file.attachment(replay::SessionFormat::kAttachmentModel, &name);
-    if (!model) throw std::runtime_error(o.file + ": no model embedded (record with --model FILE)");
-    std::ofstream out(o.model, std::ios::binary | std::ios::trunc);
-    out.write(model->data(), static_cast<std::streamsize>(model->size()));
-    if (!out) throw std::runtime_error(o.model + ": write failed");
-    std::cerr << "export: model " << name << " (" << model->size() << " bytes) -> " << o.model << "\n";
+  for (const replay::Exporter* exporter : replay::ExporterRegistry::all()) {
+    const auto out = o.outputs.find(exporter->name());
+    if (out == o.outputs.end() || out->second.empty()) continue;
+    std::cerr << "export: " << exporter->write(file, o.request, out->second) << "\n";
   }
   return 0;
 }
@@ -46,19 +31,28 @@ int runExport(const ExportOptions& o) {
 std::function<int()> configureExport(CLI::App& sub) {
   auto o = std::make_shared<ExportOptions>();
   sub.add_option("file", o->file, "Session file")->required();
-  auto* c3d = sub.add_option("--c3d", o->c3d, "Write one session as a C3D file");
-  sub.add_option("--session", o->session, "Session for --c3d (default: the only one)");
-  auto* csv = sub.add_option("--csv", o->csv, "Write frames.csv, phase.csv, events.csv into DIR");
-  sub.add_option("--sessions", o->sessions, "Sessions for --csv (default: all)");
-  auto* model = sub.add_option("--model", o->model, "Write the embedded model file to OUT");
-  sub.callback([c3d, csv, model] {
-    if (c3d->count() + csv->count() + model->count() == 0) throw CLI::ValidationError("give --c3d, --csv or --model");
+  std::vector<CLI::Option*> formats;
+  for (const replay::Exporter* exporter : replay::ExporterRegistry::all()) {
+    std::string& out = o->outputs[std::string(exporter->name())];
+    formats.push_back(sub.add_option("--" + std::string(exporter->name()), out, std::string(exporter->description()))
+                          ->type_name(std::string(exporter->target())));
+  }
+  sub.add_option("--session", o->request.session, "Session for single-session formats (default: the only one)");
+  sub.add_option("--sessions", o->request.sessions, "Sessions for multi-session formats (default: all)");
+  sub.callback([formats] {
+    std::size_t given = 0;
+    std::string names;
+    for (CLI::Option* f : formats) {
+      given += f->count();
+      names += (names.empty() ? "" : ", ") + f->get_name();
+    }
+    if (given == 0) throw CLI::ValidationError("give at least one of " + names);
   });
   return [o] { return runExport(*o); };
 }
 
 }  // namespace
 
-ASPACE_REGISTER_COMMAND(export_, "export", "Export a recorded session to C3D or CSV", configureExport);
+ASPACE_REGISTER_COMMAND(export_, "export", "Export a recorded session to C3D, CSV or its model", configureExport);
 
 }  // namespace aspace::cli

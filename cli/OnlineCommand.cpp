@@ -31,7 +31,7 @@ struct OnlineCommandOptions {
 
 int runOnline(OnlineCommandOptions& o) {
   ShutdownSignal::install();
-  const auto model = OnlineModel::fromActionModel(model::ModelFile::load(o.model), o.calibration);
+  const auto model = analysis::OnlineModel::fromActionModel(model::ModelFile::load(o.model), o.calibration);
   if (o.realtime > 0) RealtimePriority::apply(o.realtime);  // before the context: its I/O thread inherits it
   zmq::context_t context(1);
   OnlineStage stage(context, model, o.stage);

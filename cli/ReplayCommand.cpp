@@ -28,27 +28,17 @@ int runReplay(ReplayCliOptions& o) {
   for (const auto& w : file.issues()) std::cerr << "warning: " << o.file << ": byte " << w.offset << ": " << w.what << "\n";
   replay::SessionReplayer replayer(file, o.replay);
   zmq::context_t context(1);
-  stream::Publisher publisher(context, o.publish, stream::PublisherOptions{o.hwm, 1000});
-  std::unique_ptr<stream::StateServer> state;
-  if (o.state != "-") {
-    std::string address = o.state;
-    if (address.empty() && stream::Endpoint::normalise(o.publish).starts_with("tcp://"))
-      address = stream::Endpoint::withPortOffset(o.publish, 1);  // as `aspace capture`
-    if (!address.empty()) state = std::make_unique<stream::StateServer>(context, address);
-  }
-  if (o.wait_subscriber_s > 0) {
-    const std::int64_t until = stream::MonotonicClock::nowNs() + static_cast<std::int64_t>(o.wait_subscriber_s * 1e9);
-    while (publisher.counters().subscriptions == 0 && stream::MonotonicClock::nowNs() < until &&
-           !stream::ShutdownSignal::requested())
-      publisher.pollSubscriptions(20);
-    publisher.pollSubscriptions(50);  // let subscribers that connected together settle
-  }
+  std::string state = o.state == "-" ? "" : o.state;
+  if (state.empty() && o.state != "-" && stream::Endpoint::normalise(o.publish).starts_with("tcp://"))
+    state = stream::Endpoint::withPortOffset(o.publish, 1);  // as `aspace capture`
+  stream::StatefulPublisher bus(context, o.publish, state, stream::PublisherOptions{o.hwm, 1000});
+  stream::Publisher& publisher = bus.publisher();
+  if (o.wait_subscriber_s > 0) bus.waitForSubscriber(o.wait_subscriber_s, [] { return stream::ShutdownSignal::requested(); });
   if (!o.quiet)
-    std::cerr << "replay: " << o.file << " -> " << publisher.endpoint() << ", " << replayer.sessions().size()
-              << " session(s)" << (state ? ", state on " + state->endpoint() : std::string()) << (o.replay.max ? ", --max" : "") << (o.replay.paused ? ", paused (SIGUSR1 resumes)" : "")
-              << "\n";
+    std::cerr << "replay: " << o.file << " -> " << bus.describe() << ", " << replayer.sessions().size() << " session(s)"
+              << (o.replay.max ? ", --max" : "") << (o.replay.paused ? ", paused (SIGUSR1 resumes)" : "") << "\n";
   const std::int64_t t0 = stream::MonotonicClock::nowNs();
-  const auto c = replayer.run(publisher, state.get());
+  const auto c = replayer.run(bus);
   const double elapsed = (stream::MonotonicClock::nowNs() - t0) * 1e-9;
   if (stream::ShutdownSignal::requested()) publisher.socket().set(zmq::sockopt::linger, 100);
   if (!o.quiet)

@@ -1,13 +1,11 @@
 #include "UsbCaptureOptions.h"
 
-#include <iostream>
-#include <stdexcept>
 
 namespace aspace::cli {
 
-void addUsbCaptureOptions(CLI::App& sub, stream::UsbCaptureOptions& usb) {
+void addUsbCaptureOptions(CLI::App& sub, UsbCaptureOptions& usb) {
   sub.add_option("--usb", usb.device, "Capture from a USB device VID:PID[:SERIAL] instead of FILEs (see `aspace devices`)");
-  sub.add_option("--interface", usb.interface_number, "USB interface number (default: first with a bulk/interrupt IN endpoint)")
+  sub.add_option("--interface", usb.source.pump.interface_number, "USB interface number (default: first with a bulk/interrupt IN endpoint)")
       ->check(CLI::Range(0, 255));
   sub.add_option_function<std::string>(
          "--endpoint",
@@ -20,24 +18,12 @@ void addUsbCaptureOptions(CLI::App& sub, stream::UsbCaptureOptions& usb) {
            }
            if (used != text.size() || v < 0x81 || v > 0x8F)
              throw CLI::ValidationError("--endpoint", "'" + text + "': expected an IN endpoint address 0x81-0x8f");
-           usb.endpoint_address = v;
+           usb.source.pump.endpoint_address = v;
          },
          "USB IN endpoint address, e.g. 0x81 (default: the interface's first bulk/interrupt IN)");
-  sub.add_flag("--detach-kernel-driver", usb.detach_kernel_driver, "Take the interface from a kernel driver bound to it");
-  sub.add_flag("--wait", usb.wait, "Wait for the USB device to appear instead of failing when it is absent");
-  sub.add_option("--transfers", usb.transfers, "USB transfers in flight")->check(CLI::Range(1, 64));
-}
-
-int runUsbCaptureCommand(stream::UsbCaptureOptions usb, const std::vector<std::string>& files,
-                         const std::vector<std::string>& sessions) {
-  if (!files.empty())
-    throw std::invalid_argument("capture: give either FILEs or --usb, not both (got " + std::to_string(files.size()) +
-                                " file(s) and --usb " + usb.device + ")");
-  if (sessions.size() > 1)
-    throw std::invalid_argument("capture --usb: one device is one session; --session given " +
-                                std::to_string(sessions.size()) + " times");
-  if (!sessions.empty()) usb.session = sessions[0];
-  return stream::runUsbCapture(usb, std::cerr);
+  sub.add_flag("--detach-kernel-driver", usb.source.pump.detach_kernel_driver, "Take the interface from a kernel driver bound to it");
+  sub.add_flag("--wait", usb.source.wait, "Wait for the USB device to appear instead of failing when it is absent");
+  sub.add_option("--transfers", usb.source.pump.transfers, "USB transfers in flight")->check(CLI::Range(1, 64));
 }
 
 }  // namespace aspace::cli

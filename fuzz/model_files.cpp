@@ -12,7 +12,7 @@
 #include "aspace/acquisition/MarkerSetFile.h"
 #include "aspace/acquisition/ReadError.h"
 #include "aspace/model/ModelFile.h"
-#include "aspace/stream/OnlineModel.h"
+#include "aspace/analysis/OnlineModel.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
@@ -25,7 +25,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       return 0;
     }
     try {
-      (void)aspace::stream::OnlineModel::fromActionModel(model);
+      (void)aspace::analysis::OnlineModel::fromActionModel(model);
     } catch (const std::invalid_argument&) {
     }
   } else {

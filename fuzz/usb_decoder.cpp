@@ -18,7 +18,8 @@ using namespace aspace::acquisition;
 
 namespace {
 
-struct CheckingSink : DeviceFrameSink {
+struct CheckingSink : FrameSink {
+  void onSourceState(aspace::proto::SourceState, const std::string&) override {}  // DeviceFrameSource never calls it
   int markers = 0;
   void onDescriptor(const aspace::proto::SessionInfo& info) override {
     if (info.labels_size() == 0 || !(info.rate_hz() > 0)) std::abort();

@@ -5,11 +5,17 @@
 
 namespace aspace::acquisition {
 
-DeviceFrameSource::DeviceFrameSource(DeviceFrameSink& sink, std::size_t max_payload)
-    : sink_(sink), decoder_(max_payload) {}
+DeviceFrameSource::DeviceFrameSource(FrameSink& sink, std::size_t max_payload)
+    : sink_(&sink), decoder_(max_payload) {}
 
 void DeviceFrameSource::consume(std::span<const std::uint8_t> bytes, std::int64_t completion_ns) {
   decoder_.feed(bytes, [&](const DeviceMessage& m) { onMessage(m, completion_ns); });
+}
+
+SourceCounters DeviceFrameSource::sourceCounters() const {
+  const auto& d = decoder_.counters();
+  return {counters_.frames, counters_.gaps, counters_.frames_lost,
+          counters_.invalid + counters_.before_descriptor + d.bad_header + d.bad_payload + d.bad_length + d.bad_version};
 }
 
 void DeviceFrameSource::detach() {
@@ -39,9 +45,12 @@ void DeviceFrameSource::acceptDescriptor(const DeviceMessage& message) {
   descriptor_.Swap(&incoming_descriptor_);
   descriptor_.set_units("m");
   descriptor_.set_source(proto::SOURCE_DEVICE);
+  if (!(descriptor_.source_rate_hz() > 0)) descriptor_.set_source_rate_hz(descriptor_.rate_hz());
+  descriptor_.set_frame_count(0);  // live: no end known
+  descriptor_.set_looping(false);
   has_descriptor_ = true;
   ++counters_.descriptors;
-  sink_.onDescriptor(descriptor_);
+  sink_->onDescriptor(descriptor_);
 }
 
 void DeviceFrameSource::countCounter(std::uint32_t counter) {
@@ -96,10 +105,12 @@ void DeviceFrameSource::acceptFrame(const DeviceMessage& message, std::int64_t c
     }
   }
   frame_.set_source_frame(message.counter);
+  frame_.set_frame(static_cast<std::uint32_t>(counters_.frames));  // live: frames since the source began
+  frame_.set_pass(0);
   frame_.set_capture_ns(completion_ns);
   frame_.mutable_latency()->set_capture_ns(completion_ns);
   ++counters_.frames;
-  sink_.onFrame(frame_);
+  sink_->onFrame(frame_);
 }
 
 }  // namespace aspace::acquisition

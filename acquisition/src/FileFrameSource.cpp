@@ -58,8 +58,26 @@ proto::SessionInfo FileFrameSource::sessionInfo(const std::string& session, bool
   return info;
 }
 
+FrameSource::PumpResult FileFrameSource::pump(FrameSink& sink, int) {
+  if (stopped_) return PumpResult::Ended;
+  if (!described_) {
+    described_ = true;
+    sink.onDescriptor(sessionInfo("", looping_));
+    return PumpResult::Delivered;
+  }
+  if (next_frame_ == framesPerPass()) {
+    if (!looping_) return PumpResult::Ended;
+    next_frame_ = 0;
+    ++pass_;
+  }
+  fill(next_frame_++, pass_, frame_);
+  sink.onFrame(frame_);
+  return next_frame_ == framesPerPass() && !looping_ ? PumpResult::Ended : PumpResult::Delivered;
+}
+
 void FileFrameSource::fill(int k, std::uint32_t pass, proto::MarkerFrame& out) const {
   const int markers = resampled_.markerCount();
+  out.set_capture_ns(0);  // no capture clock: the publisher stamps the release
   out.set_frame(static_cast<std::uint32_t>(k));
   out.set_pass(pass);
   out.set_source_frame(source_frame_[k]);

@@ -153,21 +153,18 @@ SessionReplayer::SessionReplayer(const SessionFile& file, ReplayOptions options)
   pass_span_ = max_pass + 1;
 }
 
-ReplayCounters SessionReplayer::run(stream::Publisher& publisher, stream::StateServer* state) {
+ReplayCounters SessionReplayer::run(stream::StatefulPublisher& bus) {
   ReplayCounters counters;
-  stream::StateCache cache;
   std::string topic_buffer;
   // Publishes and, for state topics, keeps the exact bytes sent for snapshots.
   auto send = [&](auto& message) {
-    publisher.publish(message);
-    if (state && stream::WireCodec::kindOf(message) != stream::TopicKind::Events) {
-      topic_buffer = stream::Topic::build(stream::WireCodec::kindOf(message), message.session());
-      cache.update(topic_buffer, publisher.lastPayload());
-    }
+    if (!bus.publisher().publish(message)) return;
+    const stream::TopicKind kind = stream::WireCodec::kindOf(message);
+    if (kind == stream::TopicKind::Events) return;  // events are not state
+    topic_buffer = stream::Topic::build(kind, message.session());
+    bus.keep(topic_buffer, bus.publisher().lastPayload());
   };
-  auto serve = [&](int timeout_ms) {
-    if (state) state->serve(cache, timeout_ms);
-  };
+  const auto interrupted = [] { return stream::ShutdownSignal::requested() || pauseFlag().load(); };
   installPauseSignal();
   if (options_.paused) pauseFlag().store(true);
   const std::uint64_t replay_epoch = static_cast<std::uint64_t>(
@@ -225,8 +222,7 @@ ReplayCounters SessionReplayer::run(stream::Publisher& publisher, stream::StateS
       // Pause, then wait for the release time.
       while (pauseFlag().load() && !stream::ShutdownSignal::requested()) {
         const std::int64_t t = MonotonicClock::nowNs();
-        if (state) serve(10);
-        else std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        bus.serve(10);
         if (!options_.max) pacer.shift(MonotonicClock::nowNs() - t);
       }
       if (stream::ShutdownSignal::requested()) {
@@ -235,19 +231,9 @@ ReplayCounters SessionReplayer::run(stream::Publisher& publisher, stream::StateS
       }
       if (!options_.max) {
         const std::int64_t due = pacer.dueAfterNs(static_cast<std::int64_t>(pass) * pass_ns + (r.receive_ns - start_ns_));
-        for (;;) {
-          const std::int64_t now = MonotonicClock::nowNs();
-          if (now >= due) {
-            counters.max_late_ns = std::max(counters.max_late_ns, now - due);
-            break;
-          }
-          // Sleep in slices so a signal (stop, pause) is seen within 100 ms.
-          if (state && due - now > 2'000'000)
-            serve(static_cast<int>(std::min<std::int64_t>((due - now) / 1'000'000 - 1, 100)));
-          else
-            stream::Pacer::sleepUntilNs(std::min(due, now + 100'000'000));
-          if (stream::ShutdownSignal::requested() || pauseFlag().load()) break;
-        }
+        // Waits in slices, serving snapshots, so a signal (stop, pause) is seen within 100 ms.
+        if (bus.waitUntil(due, interrupted))
+          counters.max_late_ns = std::max(counters.max_late_ns, MonotonicClock::nowNs() - due);
         if (stream::ShutdownSignal::requested()) {
           stop = true;
           return false;
@@ -287,10 +273,7 @@ ReplayCounters SessionReplayer::run(stream::Publisher& publisher, stream::StateS
         send(event);
         ++counters.outputs;
       }
-      if (options_.max && (counters.frames & 255) == 0) {
-        publisher.pollSubscriptions(0);
-        serve(0);
-      }
+      if (options_.max && (counters.frames & 255) == 0) bus.serve(0);
       return true;
     });
     ++counters.passes;

@@ -31,7 +31,7 @@ struct OnlineStage::Session {
   std::string name;
   proto::SessionInfo info;
   bool has_info = false;
-  std::unique_ptr<SessionTracker> tracker;
+  std::unique_ptr<analysis::SessionTracker> tracker;
   std::string unusable;  // why the labels cannot be tracked ("" = usable)
   std::vector<double> xyz;
   proto::PhaseState state;
@@ -49,7 +49,7 @@ struct OnlineStage::Session {
   std::int64_t stride_base = 0;  // strides completed before the tracker's last reset
 };
 
-OnlineStage::OnlineStage(zmq::context_t& context, std::shared_ptr<const OnlineModel> model, OnlineStageOptions options)
+OnlineStage::OnlineStage(zmq::context_t& context, std::shared_ptr<const analysis::OnlineModel> model, OnlineStageOptions options)
     : context_(context),
       model_(std::move(model)),
       options_(std::move(options)),
@@ -116,7 +116,7 @@ void OnlineStage::onSessionInfo(const proto::SessionInfo& info) {
   std::vector<std::string> labels(info.labels().begin(), info.labels().end());
   const char up = info.up_axis().size() == 1 ? info.up_axis()[0] : 0;
   try {
-    s.tracker = std::make_unique<SessionTracker>(model_, labels, up, info.rate_hz() > 0 ? info.rate_hz() : 30.0);
+    s.tracker = std::make_unique<analysis::SessionTracker>(model_, labels, up, info.rate_hz() > 0 ? info.rate_hz() : 30.0);
     s.unusable.clear();
     s.xyz.assign(static_cast<std::size_t>(s.tracker->markerCount()) * 3, NAN);
   } catch (const std::exception& e) {

@@ -19,7 +19,8 @@ using namespace aspace::acquisition;
 
 namespace {
 
-struct Recorder : DeviceFrameSink {
+struct Recorder : FrameSink {
+  void onSourceState(aspace::proto::SourceState, const std::string&) override {}  // DeviceFrameSource never calls it
   std::vector<aspace::proto::SessionInfo> descriptors;
   std::vector<aspace::proto::MarkerFrame> frames;
   void onDescriptor(const aspace::proto::SessionInfo& info) override { descriptors.push_back(info); }

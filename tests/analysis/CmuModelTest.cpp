@@ -247,7 +247,7 @@ TEST(CmuModel, PerformersOwnPActionSynchronisesToTheReference) {
 }
 
 TEST(CmuModel, SameComparisonUnderLinearAndDtwAlignment) {
-  // METHOD.md §8: the 7-vs-35 comparison under the three alignments, so the effect of key-frame
+  // docs/method.md §8: the 7-vs-35 comparison under the three alignments, so the effect of key-frame
   // synchronisation is measured. Curves are in posture space (back-projected aSpace coordinates).
   const ASpace a = model().aspace();
   const auto names = aspace::testing::fullBodyNames();

@@ -93,6 +93,6 @@ TEST(CaptureUsb, WaitPublishesDisconnectedStateAndStopsCleanlyOnSignal) {
     c.signal(sig);
     ASSERT_EQ(c.wait(3000), 0) << c.err();
     EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(1500));
-    EXPECT_THAT(c.err(), HasSubstr("capture: stopped by signal, 0 frames published"));
+    EXPECT_THAT(c.err(), HasSubstr("capture: stopped by signal, 0 frames"));
   }
 }

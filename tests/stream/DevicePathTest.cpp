@@ -1,7 +1,7 @@
 // The device path end to end over a real loopback socket: the real walk
 // (data/trc/opensim/subject01_walk1.trc) framed as a device sends it, cut into transfer-sized
-// chunks with garbage and a corrupted frame, through DeviceFrameSource -> DevicePublisher ->
-// Publisher -> Subscriber. This is the code a USB device's completed transfers run through
+// chunks with garbage and a corrupted frame, through DeviceFrameSource -> SessionPublisher ->
+// StatefulPublisher -> Subscriber. This is the code a USB device's completed transfers run through
 // (UsbTransferPump only calls DeviceFrameSource::consume). And the real-device test, which needs
 // a virtual USB host and gadget from the kernel, says why it is skipped when there is none.
 #include <gmock/gmock.h>
@@ -16,9 +16,9 @@
 #include "aspace/acquisition/DeviceFrameSource.h"
 #include "aspace/acquisition/FileFrameSource.h"
 #include "aspace/acquisition/TrcReader.h"
-#include "aspace/stream/DevicePublisher.h"
 #include "aspace/stream/MonotonicClock.h"
-#include "aspace/stream/Publisher.h"
+#include "aspace/stream/SessionPublisher.h"
+#include "aspace/stream/StatefulPublisher.h"
 #include "aspace/stream/SequenceTracker.h"
 #include "aspace/stream/StateCache.h"
 #include "aspace/stream/Subscriber.h"
@@ -34,7 +34,8 @@ std::span<const std::uint8_t> bytes(const std::string& s) {
 
 struct Loopback {
   zmq::context_t ctx{1};
-  stream::Publisher pub{ctx, "tcp://127.0.0.1:0"};
+  stream::StatefulPublisher bus{ctx, "tcp://127.0.0.1:0", "tcp://127.0.0.1:0"};
+  stream::Publisher& pub = bus.publisher();
   stream::Subscriber sub{ctx};
   Loopback() {
     sub.connect(pub.endpoint());
@@ -67,10 +68,9 @@ TEST(DevicePath, RealWalkFromChunksToSubscriber) {
   }
   Loopback net;
   ASSERT_GT(net.pub.counters().subscriptions, 0u);
-  stream::StateCache cache;
-  stream::DevicePublisher sink(net.pub, &cache, "dev1", "usb 1209:0001", 77);
+  stream::SessionPublisher sink(net.bus, "dev1", 77);
   acquisition::DeviceFrameSource source(sink);
-  sink.setSourceState(proto::SOURCE_CONNECTED, "connected");
+  sink.onSourceState(proto::SOURCE_CONNECTED, "connected");
   std::mt19937 rng(1);
   std::uniform_int_distribution<std::size_t> chunk(1, 512);  // full-speed bulk packets are 64, high-speed 512
   for (std::size_t at = 0; at < stream.size();) {
@@ -78,8 +78,8 @@ TEST(DevicePath, RealWalkFromChunksToSubscriber) {
     source.consume(bytes(stream).subspan(at, n), stream::MonotonicClock::nowNs());
     at += n;
   }
-  sink.updateCounters(source);
-  sink.setSourceState(proto::SOURCE_DISCONNECTED, "device gone: device unplugged; waiting for it to return");
+  sink.setSourceCounters(source.sourceCounters());
+  sink.onSourceState(proto::SOURCE_DISCONNECTED, "device gone: device unplugged; waiting for it to return");
 
   std::vector<proto::SessionInfo> infos;
   std::vector<proto::MarkerFrame> frames;
@@ -99,7 +99,7 @@ TEST(DevicePath, RealWalkFromChunksToSubscriber) {
   EXPECT_EQ(infos[1].labels_size(), 41);
   EXPECT_EQ(infos[1].rate_hz(), 30.0);
   EXPECT_EQ(infos[1].source(), proto::SOURCE_DEVICE);
-  EXPECT_EQ(infos[1].source_name(), "usb 1209:0001");
+  EXPECT_EQ(infos[1].source_name(), rec.file);  // the descriptor's; UsbFrameSource names itself instead
   EXPECT_EQ(infos[1].session(), "dev1");
   EXPECT_EQ(infos[2].source_state(), proto::SOURCE_DISCONNECTED);
   EXPECT_THAT(infos[2].source_detail(), HasSubstr("unplugged"));
@@ -124,7 +124,7 @@ TEST(DevicePath, RealWalkFromChunksToSubscriber) {
   }
   // The state endpoint's cache holds the last frame and the last SessionInfo, as sent.
   std::vector<std::pair<std::string, std::string>> snap;
-  cache.snapshot("dev1", snap);
+  net.bus.cache().snapshot("dev1", snap);
   ASSERT_EQ(snap.size(), 2u);
   proto::MarkerFrame last;
   for (const auto& [topic, payload] : snap)
@@ -158,7 +158,7 @@ TEST(DevicePath, EndToEndThroughARealUsbDevice) {
   if (!missing.empty())
     GTEST_SKIP() << "no real or virtual USB device can exist on this machine:" << why
                  << "\n  (the device path is covered above by DevicePath.RealWalkFromChunksToSubscriber, which "
-                    "runs the same DeviceFrameSource/DevicePublisher code a device's transfers run through)";
+                    "runs the same DeviceFrameSource/SessionPublisher code a device's transfers run through)";
   GTEST_SKIP() << "a virtual USB host and gadget are available, but the FunctionFS test gadget is not written yet "
                   "(see docs/usb-device-protocol.md, 'Testing with a real device')";
 }

@@ -20,6 +20,7 @@
 
 using namespace aspace;
 using namespace aspace::stream;
+using aspace::analysis::OnlineModel;
 
 namespace {
 struct HoldRun {

@@ -19,6 +19,7 @@
 
 using namespace aspace;
 using namespace aspace::stream;
+using aspace::analysis::OnlineModel;
 
 TEST(OnlineStage, SlowSubscriberDoesNotSlowTheStageAndSeesItsDropsAsCountedGaps) {
   const std::string model_path = test::subject07Model();

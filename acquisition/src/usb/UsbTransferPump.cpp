@@ -121,7 +121,6 @@ void UsbTransferPump::start() {
     ++in_flight_;
   }
   state_ = UsbPumpState::Running;
-  thread_ = std::thread([this] { eventLoop(); });
 }
 
 void UsbTransferPump::onTransfer(libusb_transfer* transfer) {
@@ -129,12 +128,8 @@ void UsbTransferPump::onTransfer(libusb_transfer* transfer) {
 }
 
 void UsbTransferPump::fail(UsbPumpState state, std::string why) {
-  {
-    std::lock_guard lock(mutex_);
-    if (detail_.empty()) detail_ = std::move(why);
-  }
-  UsbPumpState expected = UsbPumpState::Running;
-  state_.compare_exchange_strong(expected, state);
+  if (detail_.empty()) detail_ = std::move(why);
+  if (state_ == UsbPumpState::Running) state_ = state;
 }
 
 void UsbTransferPump::complete(libusb_transfer* t) {
@@ -145,11 +140,8 @@ void UsbTransferPump::complete(libusb_transfer* t) {
     case LIBUSB_TRANSFER_COMPLETED:
     case LIBUSB_TRANSFER_TIMED_OUT:  // partial data possible
       if (t->actual_length > 0) handler_({t->buffer, std::size_t(t->actual_length)}, now);
-      {
-        std::lock_guard lock(mutex_);
-        ++counters_.completed;
-        counters_.bytes += std::uint64_t(t->actual_length);
-      }
+      ++counters_.completed;
+      counters_.bytes += std::uint64_t(t->actual_length);
       break;
     case LIBUSB_TRANSFER_CANCELLED:
       resubmit = false;
@@ -159,7 +151,6 @@ void UsbTransferPump::complete(libusb_transfer* t) {
       resubmit = false;
       break;
     default: {  // ERROR, STALL, OVERFLOW: count and retry (no synchronous clear_halt inside a callback)
-      std::lock_guard lock(mutex_);
       ++counters_.errors;
       // Repeated errors without any data mean the device is wedged: give up after 100.
       if (counters_.errors > 100 && counters_.bytes == 0) resubmit = false;
@@ -178,40 +169,29 @@ void UsbTransferPump::complete(libusb_transfer* t) {
   }
 }
 
-void UsbTransferPump::eventLoop() {
-  bool cancelled = false;
-  std::int64_t reap_deadline = 0;
-  for (;;) {
-    const bool ending = stopping_ || state_ != UsbPumpState::Running;
-    if (ending && !cancelled) {
-      for (libusb_transfer* t : transfers_) libusb_cancel_transfer(t);  // not-in-flight ones return NOT_FOUND
-      cancelled = true;
-      reap_deadline = monotonicNs() + 2'000'000'000;
-    }
-    if (cancelled && (in_flight_ == 0 || monotonicNs() > reap_deadline)) break;
-    if (!ending || cancelled) {
-      timeval tv{0, 50000};
-      libusb_handle_events_timeout_completed(context_.get(), &tv, nullptr);
-    }
-    if (stopping_ && state_ == UsbPumpState::Running) state_ = UsbPumpState::Stopped;
-  }
+void UsbTransferPump::handleEvents(int timeout_ms) {
+  if (state_ != UsbPumpState::Running) return;
+  timeval tv{timeout_ms / 1000, (timeout_ms % 1000) * 1000};
+  libusb_handle_events_timeout_completed(context_.get(), &tv, nullptr);
 }
 
 void UsbTransferPump::stop() {
   stopping_ = true;
-  if (thread_.joinable()) thread_.join();
-  UsbPumpState s = state_.load();
-  if (s == UsbPumpState::Running || s == UsbPumpState::Idle) state_ = UsbPumpState::Stopped;
+  // Cancel whatever is in flight (the others return NOT_FOUND) and reap the cancellations: libusb
+  // must not hold a transfer when its buffer goes. A device that never answers gets 2 s.
+  if (in_flight_ > 0) {
+    for (libusb_transfer* t : transfers_) libusb_cancel_transfer(t);
+    const std::int64_t reap_deadline = monotonicNs() + 2'000'000'000;
+    while (in_flight_ > 0 && monotonicNs() < reap_deadline) {
+      timeval tv{0, 50000};
+      libusb_handle_events_timeout_completed(context_.get(), &tv, nullptr);
+    }
+  }
+  if (state_ == UsbPumpState::Running || state_ == UsbPumpState::Idle) state_ = UsbPumpState::Stopped;
 }
 
-std::string UsbTransferPump::detail() const {
-  std::lock_guard lock(mutex_);
-  return detail_;
-}
+std::string UsbTransferPump::detail() const { return detail_; }
 
-UsbPumpCounters UsbTransferPump::counters() const {
-  std::lock_guard lock(mutex_);
-  return counters_;
-}
+UsbPumpCounters UsbTransferPump::counters() const { return counters_; }
 
 }  // namespace aspace::acquisition::usb

@@ -9,20 +9,10 @@
 #include <string>
 
 #include "aspace/acquisition/DeviceFrameDecoder.h"
+#include "aspace/acquisition/FrameSource.h"
 #include "aspace/wire.pb.h"
 
 namespace aspace::acquisition {
-
-/// Receives what a device sends, on the thread that calls consume().
-class DeviceFrameSink {
- public:
-  virtual ~DeviceFrameSink() = default;
-  /// A (new or repeated) descriptor: labels, rate, names. Frames follow it.
-  virtual void onDescriptor(const proto::SessionInfo& info) = 0;
-  /// A frame consistent with the current descriptor. capture_ns and latency.capture_ns hold the
-  /// transfer's completion time; source_frame holds the device counter. The sink may modify it.
-  virtual void onFrame(proto::MarkerFrame& frame) = 0;
-};
 
 struct DeviceSourceCounters {
   std::uint64_t descriptors = 0;     ///< descriptors accepted
@@ -36,8 +26,11 @@ struct DeviceSourceCounters {
 
 class DeviceFrameSource {
  public:
-  /// max_payload as for DeviceFrameDecoder.
-  explicit DeviceFrameSource(DeviceFrameSink& sink, std::size_t max_payload = DeviceProtocol::kMaxPayload);
+  /// max_payload as for DeviceFrameDecoder. The sink gets onDescriptor() and onFrame() (frame =
+  /// frames handed over so far, pass 0, capture_ns = the chunk's completion time).
+  explicit DeviceFrameSource(FrameSink& sink, std::size_t max_payload = DeviceProtocol::kMaxPayload);
+  /// Sends what follows to another sink.
+  void rebind(FrameSink& sink) { sink_ = &sink; }
 
   /// One chunk of device bytes received at completion_ns (host monotonic clock).
   void consume(std::span<const std::uint8_t> bytes, std::int64_t completion_ns);
@@ -49,6 +42,9 @@ class DeviceFrameSource {
   const proto::SessionInfo& descriptor() const { return descriptor_; }
   const DeviceSourceCounters& counters() const { return counters_; }
   const DeviceFrameDecoder& decoder() const { return decoder_; }
+  /// The counts a FrameSource reports: errors are rejected messages, frames before any
+  /// descriptor and framing faults together.
+  SourceCounters sourceCounters() const;
   /// Why the most recent intact message was rejected ("" if none was).
   const std::string& lastError() const { return last_error_; }
 
@@ -59,7 +55,7 @@ class DeviceFrameSource {
   void countCounter(std::uint32_t counter);
   void invalid(std::string why);
 
-  DeviceFrameSink& sink_;
+  FrameSink* sink_;
   DeviceFrameDecoder decoder_;
   proto::SessionInfo descriptor_;
   proto::SessionInfo incoming_descriptor_;

@@ -1,16 +1,18 @@
 #pragma once
 // FileFrameSource: the recorded-file replayer's source. Turns a Recording into wire MarkerFrames
 // at a fixed output rate (30 Hz), standing in for a live optical system. Resampling is done once,
-// up front, so producing a frame is a copy into reused message storage.
+// up front, so producing a frame is a copy into reused message storage. As a FrameSource it is
+// Recorded: the caller paces it, one frame per pump(), again from the start when looping.
 #include <string>
 
+#include "aspace/acquisition/FrameSource.h"
 #include "aspace/acquisition/Recording.h"
 #include "aspace/analysis/MarkerSequence.h"
 #include "aspace/wire.pb.h"
 
 namespace aspace::acquisition {
 
-class FileFrameSource {
+class FileFrameSource : public FrameSource {
  public:
   /// Resamples `recording` to `rate_hz` with analysis::Resampler (cubic Hermite; gaps up to 0.1 s
   /// bridged, longer gaps stay missing; samples on the output grid copied exactly). Throws std::invalid_argument naming the file when the
@@ -29,6 +31,14 @@ class FileFrameSource {
   /// xyz, missing, residual. Session, sequence, epoch and clocks are the publisher's to fill.
   void fill(int k, std::uint32_t pass, proto::MarkerFrame& out) const;
 
+  // FrameSource: the descriptor first, then frame 0, 1, ... of pass 0 (and of every next pass when
+  // looping); Ended after the last frame of a pass that does not loop.
+  void setLooping(bool looping) { looping_ = looping; }
+  Timing timing() const override { return Timing::Recorded; }
+  std::string name() const override { return file_; }
+  PumpResult pump(FrameSink& sink, int timeout_ms) override;
+  void stop() override { stopped_ = true; }
+
  private:
   analysis::MarkerSequence resampled_;
   std::vector<long long> source_frame_;  // nearest file frame number per output frame
@@ -38,6 +48,13 @@ class FileFrameSource {
   std::string format_;
   char up_axis_ = 0;
   double source_rate_hz_ = 0.0;
+  // Cursor of pump().
+  proto::MarkerFrame frame_;
+  bool looping_ = false;
+  bool described_ = false;
+  bool stopped_ = false;
+  int next_frame_ = 0;
+  std::uint32_t pass_ = 0;
 };
 
 }  // namespace aspace::acquisition

@@ -1,6 +1,6 @@
 #pragma once
 // aspace::analysis — the aSpace Ω = (E, Λ, x̄): principal components of pooled training postures
-// (González et al. 2005, Eqs. 6-11; METHOD.md §5). compute() accumulates the n x n covariance in
+// (González et al. 2005, Eqs. 6-11; docs/method.md §5). compute() accumulates the n x n covariance in
 // blocks, so time is linear in the number of postures and memory is O(n²), never O(N²).
 #include <Eigen/Core>
 #include <vector>
@@ -46,7 +46,7 @@ class ASpace {
   /// x̂ = x̄ + E_m y.
   Eigen::VectorXd backProject(const Eigen::VectorXd& y) const;
   Eigen::MatrixXd backProjectRows(const Eigen::MatrixXd& Y) const;
-  /// Corrected Mahalanobis distance in aSpace coordinates: d(y) = Σ_k y_k² / λ_k (METHOD.md §6).
+  /// Corrected Mahalanobis distance in aSpace coordinates: d(y) = Σ_k y_k² / λ_k (docs/method.md §6).
   double whitenedDistance(const Eigen::VectorXd& y) const;
   /// 1/λ_k for k < m (weights of the whitened distance).
   Eigen::VectorXd inverseEigenvalues() const;

@@ -1,5 +1,5 @@
 #pragma once
-// aspace::analysis — trains an ActionModel from strides (METHOD.md §5-7): pooled PCA, one
+// aspace::analysis — trains an ActionModel from strides (docs/method.md §5-7): pooled PCA, one
 // manifold per stride, mean manifold, Mahalanobis profile, key-frames, p-action with arc
 // lengths, then every training stride is synchronised to report each key-frame's mean position
 // in the gait cycle. Strides that cannot be used are skipped and recorded with the reason.

@@ -1,5 +1,5 @@
 #pragma once
-// aspace::analysis — the 12-limb body model of METHOD.md §2-3: limb table, the Eq. 2 angles of a
+// aspace::analysis — the 12-limb body model of docs/method.md §2-3: limb table, the Eq. 2 angles of a
 // limb, relative angles by the limb hierarchy, and the layout of the posture vector.
 //
 // Posture layout (full body, 37 values): [0] = u (pelvis height / leg length), then for each limb

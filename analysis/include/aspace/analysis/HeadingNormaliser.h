@@ -1,5 +1,5 @@
 #pragma once
-// aspace::analysis — heading normalisation (METHOD.md §2, deviation from the paper): moves the
+// aspace::analysis — heading normalisation (docs/method.md §2, deviation from the paper): moves the
 // pelvis centre to the origin horizontally and turns the body about the vertical (+Y) axis so the
 // walking direction points along +Z. The walking direction is the smoothed horizontal pelvis
 // velocity; when the walker (nearly) stands still it is the pelvis' forward normal,

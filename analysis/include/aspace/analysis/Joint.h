@@ -1,5 +1,5 @@
 #pragma once
-// aspace::analysis — the 15 joints of the body model (METHOD.md §2) plus two optional foot
+// aspace::analysis — the 15 joints of the body model (docs/method.md §2) plus two optional foot
 // landmarks (heels) used only by foot-strike detection, and a frame of their positions.
 #include <Eigen/Core>
 #include <cstdint>
@@ -7,7 +7,7 @@
 
 namespace aspace::analysis {
 
-/// Joint indices, in METHOD.md §2 order. LeftHeel/RightHeel are landmarks, not joints of the model.
+/// Joint indices, in docs/method.md §2 order. LeftHeel/RightHeel are landmarks, not joints of the model.
 enum class Joint : int {
   Pelvis = 0,
   LeftHip,

@@ -1,6 +1,6 @@
 #pragma once
 // aspace::analysis — the mean manifold g(p): pointwise mean of the stride manifolds g_j at the
-// same normalised time p, sampled on a cyclic grid p_i = i / S (paper Eq. 12, METHOD.md §6).
+// same normalised time p, sampled on a cyclic grid p_i = i / S (paper Eq. 12, docs/method.md §6).
 // Decision: no iterative refinement by re-alignment. Refinement aligns strides to a mean that
 // they themselves define, which drifts and sharpens noise; key-frame synchronisation (Synchroniser)
 // is the alignment step of this method, so the mean manifold stays the plain, order-independent

@@ -11,7 +11,7 @@ struct PhaseReference {
   /// N x m: aSpace coordinates of the reference cycle at phase i / N.
   Eigen::MatrixXd samples;
   /// m: weights of the whitened distance d(y, φ) = Σ_k w_k (y_k − r_k(φ))². Calibrated on walkers
-  /// left out of training (METHOD.md §9), not on the training strides.
+  /// left out of training (docs/method.md §9), not on the training strides.
   Eigen::VectorXd weights;
   /// Gait phase in [0, 1) of each key-frame, in cycle order.
   std::vector<double> keyframe_phase;

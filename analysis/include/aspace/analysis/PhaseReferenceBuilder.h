@@ -3,7 +3,7 @@
 // cycle (mean manifold resampled to uniform gait phase, in aSpace coordinates), the weights of the
 // whitened distance (1/λ_k of the aSpace), the key-frames in cycle order, and the reference
 // postures (the back-projected cycle, for per-limb deviation). Also holds the tracker settings
-// calibrated by leaving one walker out (METHOD.md §9; docs/online.md gives the measurement).
+// calibrated by leaving one walker out (docs/method.md §9; docs/online.md gives the measurement).
 #include <Eigen/Core>
 
 #include "aspace/analysis/ActionModel.h"

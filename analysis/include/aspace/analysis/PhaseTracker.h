@@ -1,5 +1,5 @@
 #pragma once
-// Online gait-phase tracking against a trained reference cycle (METHOD.md §9).
+// Online gait-phase tracking against a trained reference cycle (docs/method.md §9).
 //
 // Inputs per frame: aSpace coordinates y (or "no usable posture"), the frame's capture time, and
 // any direct phase observations (heel peaks, StrikePhaseEstimator) seen since the last frame.

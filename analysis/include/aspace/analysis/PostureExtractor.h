@@ -1,5 +1,5 @@
 #pragma once
-// aspace::analysis — marker frames -> posture vectors (METHOD.md §2-3): joints from the bound
+// aspace::analysis — marker frames -> posture vectors (docs/method.md §2-3): joints from the bound
 // marker set, rotation to the internal Y-up frame, heading normalisation, Eq. 2 angles relative
 // to the parent limb, and u = pelvis height / leg length.
 //

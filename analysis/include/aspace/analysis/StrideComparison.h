@@ -1,5 +1,5 @@
 #pragma once
-// aspace::analysis — comparison of two performers (paper Section 8, Fig. 9; METHOD.md §8).
+// aspace::analysis — comparison of two performers (paper Section 8, Fig. 9; docs/method.md §8).
 // Input: for each performer, one curve per stride over a common synchronised phase grid (U x n,
 // posture space: back-projected from the aSpace), all aligned by the same method (key-frame
 // synchronisation, linear normalisation or DTW), so methods can be compared on equal terms.

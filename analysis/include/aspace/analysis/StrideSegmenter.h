@@ -1,5 +1,5 @@
 #pragma once
-// aspace::analysis — strides (performances H_j, METHOD.md §4): right foot strike to the next right
+// aspace::analysis — strides (performances H_j, docs/method.md §4): right foot strike to the next right
 // foot strike, from the file's events when it has them, otherwise from detected strikes.
 #include <string>
 #include <vector>

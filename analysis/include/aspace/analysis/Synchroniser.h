@@ -1,6 +1,6 @@
 #pragma once
 // aspace::analysis — synchronisation of a performance to a reference action (paper Sections
-// 6-7, Eqs. 16-18; METHOD.md §7). The performance is a curve over one cycle (a stride manifold,
+// 6-7, Eqs. 16-18; docs/method.md §7). The performance is a curve over one cycle (a stride manifold,
 // or a performer's own closed p-action). Its points corresponding to the reference key-frames
 // are found jointly as ONE monotone cyclic alignment (dynamic programming over curve samples x
 // key-frames, whitened squared distance as cost), never key-frame by key-frame. The curve is then

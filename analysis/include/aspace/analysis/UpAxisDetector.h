@@ -3,9 +3,10 @@
 // to the feet, and gives the rotation to the internal frame.
 //
 // Internal frame (used by every posture computation): right-handed, metres, +Y up; after heading
-// normalisation +Z is the walking direction and +X the walker's left (METHOD.md Eq. 2 takes y
+// normalisation +Z is the walking direction and +X the walker's left (docs/method.md §3, Eq. 2, takes y
 // vertical, so angles are computed directly in this frame).
 #include <Eigen/Core>
+#include <optional>
 
 #include "aspace/analysis/MarkerSequence.h"
 #include "aspace/analysis/MarkerSetBinding.h"
@@ -19,14 +20,29 @@ struct UpAxis {
   char letter() const { return "xyz"[axis]; }
   /// Rotation taking lab coordinates to the internal Y-up frame (proper rotation, det +1).
   Eigen::Matrix3d toInternal() const;
+  /// The axis a file declares ('x', 'y', 'z', either case; positive), or nullopt for anything else.
+  static std::optional<UpAxis> declared(char letter);
+  bool operator==(const UpAxis&) const = default;
+};
+
+/// The one up-axis rule, used offline over a trial and online on single frames: the vector from
+/// the feet (mean of the valid ankles and heels) up to the first valid of head, thorax, left and
+/// right shoulder, pelvis; its dominant component, with its sign, is up when it exceeds 10 cm (a
+/// standing body; anything shorter is not evidence).
+struct UpAxisRule {
+  static constexpr double kMinHeightM = 0.1;
+  /// Head-above-feet vector of one frame's joints (nullopt when no top or no foot is valid).
+  static std::optional<Eigen::Vector3d> headAboveFeet(const JointFrame& joints);
+  /// The up axis a head-above-feet vector shows, or nullopt when it is too short.
+  static std::optional<UpAxis> fromVector(const Eigen::Vector3d& head_above_feet);
 };
 
 class UpAxisDetector {
  public:
   enum class Status { Success, NoData };
 
-  /// Mean of (head or thorax or shoulders) minus (ankles or heels) over frames where both exist;
-  /// the dominant component is the up axis. Falls back to pelvis minus ankles.
+  /// UpAxisRule on the mean head-above-feet vector over the frames where it exists, using the
+  /// first top joint (head, thorax, shoulders, pelvis) the binding resolves and that gives a result.
   UpAxisDetector& compute(const MarkerSequence& markers, const MarkerSetBinding& binding);
   Status info() const { return status_; }
   UpAxis upAxis() const { return up_; }

@@ -11,8 +11,7 @@
 #include <vector>
 
 #include "aspace/replay/SessionFile.h"
-#include "aspace/stream/Publisher.h"
-#include "aspace/stream/StateServer.h"
+#include "aspace/stream/StatefulPublisher.h"
 
 namespace aspace::replay {
 
@@ -44,10 +43,10 @@ class SessionReplayer {
   /// session, a seek beyond the recording, or a stride that was never recorded.
   SessionReplayer(const SessionFile& file, ReplayOptions options);
 
-  /// Publishes until the window ends (or forever with loop) or ShutdownSignal is requested. With
-  /// `state`, the last SessionInfo, frame and phase state of every session are served to late
-  /// joiners as `aspace capture` serves them (zguide Clone snapshot).
-  ReplayCounters run(stream::Publisher& publisher, stream::StateServer* state = nullptr);
+  /// Publishes until the window ends (or forever with loop) or ShutdownSignal is requested. The last
+  /// SessionInfo, frame and phase state of every session are kept in `bus` and served to late
+  /// joiners when it has a state endpoint, as `aspace capture` serves them (zguide Clone snapshot).
+  ReplayCounters run(stream::StatefulPublisher& bus);
 
   std::int64_t windowStartNs() const { return start_ns_; }
   std::int64_t windowEndNs() const { return end_ns_; }

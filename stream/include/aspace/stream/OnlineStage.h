@@ -25,10 +25,10 @@
 #include <vector>
 #include <zmq.hpp>
 
-#include "aspace/stream/OnlineModel.h"
+#include "aspace/analysis/OnlineModel.h"
 #include "aspace/stream/Publisher.h"
 #include "aspace/stream/SequenceTracker.h"
-#include "aspace/stream/SessionTracker.h"
+#include "aspace/analysis/SessionTracker.h"
 #include "aspace/stream/StateCache.h"
 #include "aspace/stream/StateServer.h"
 #include "aspace/stream/StringIndex.h"
@@ -79,7 +79,7 @@ class OnlineStage {
  public:
   /// Binds publish (and state) endpoints and connects to the frame endpoints. Throws
   /// std::runtime_error naming the endpoint that cannot be bound or connected.
-  OnlineStage(zmq::context_t& context, std::shared_ptr<const OnlineModel> model, OnlineStageOptions options);
+  OnlineStage(zmq::context_t& context, std::shared_ptr<const analysis::OnlineModel> model, OnlineStageOptions options);
   ~OnlineStage();
 
   /// Handles what arrives within timeout_ms (frames, session infos, state requests). Returns the
@@ -119,7 +119,7 @@ class OnlineStage {
   };
 
   zmq::context_t& context_;
-  std::shared_ptr<const OnlineModel> model_;
+  std::shared_ptr<const analysis::OnlineModel> model_;
   OnlineStageOptions options_;
   Subscriber subscriber_;
   Publisher publisher_;

@@ -1,17 +1,14 @@
 #pragma once
 // UsbTransferPump: claims one interface of an opened device and keeps several asynchronous bulk
-// or interrupt IN transfers in flight on a dedicated libusb event thread. Each completed
-// transfer's bytes go to the handler, stamped with the host monotonic time of completion, on the
-// event thread. On unplug (or a fatal transfer error) it stops resubmitting and reports the
+// or interrupt IN transfers in flight. Events are handled on the caller's thread (handleEvents),
+// so each completed transfer's bytes reach the handler, stamped with the host monotonic time of
+// completion, with no thread hop and no lock. On unplug (or a fatal transfer error) it stops resubmitting and reports the
 // state; stop() cancels and reaps every transfer, releases the interface and re-attaches a kernel
 // driver it detached. Nothing here decodes: the handler is DeviceFrameSource::consume's caller.
-#include <atomic>
 #include <cstdint>
 #include <functional>
-#include <mutex>
 #include <span>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "aspace/acquisition/usb/UsbContext.h"
@@ -49,12 +46,15 @@ class UsbTransferPump {
   UsbTransferPump(const UsbTransferPump&) = delete;
   UsbTransferPump& operator=(const UsbTransferPump&) = delete;
 
-  /// Submits the transfers and starts the event thread. Throws UsbError when none can be submitted.
+  /// Submits the transfers. Throws UsbError when none can be submitted.
   void start();
-  /// Cancels and reaps all transfers, joins the event thread, releases the interface. Idempotent.
+  /// Handles libusb events for up to timeout_ms on this thread: completions call the handler and
+  /// are resubmitted. Does nothing once the pump is not running.
+  void handleEvents(int timeout_ms);
+  /// Cancels and reaps all transfers. Idempotent; the destructor releases the interface.
   void stop();
 
-  UsbPumpState state() const { return state_.load(); }
+  UsbPumpState state() const { return state_; }
   /// Why the pump is not running ("" while running).
   std::string detail() const;
   const UsbDeviceInfo& device() const { return device_.info(); }
@@ -66,7 +66,6 @@ class UsbTransferPump {
  private:
   static void onTransfer(libusb_transfer* transfer);
   void complete(libusb_transfer* transfer);
-  void eventLoop();
   void fail(UsbPumpState state, std::string why);
 
   UsbContext& context_;
@@ -81,11 +80,9 @@ class UsbTransferPump {
   bool detached_ = false;
   std::vector<libusb_transfer*> transfers_;
   std::vector<std::vector<std::uint8_t>> buffers_;
-  int in_flight_ = 0;  // event thread only (after start)
-  std::atomic<UsbPumpState> state_{UsbPumpState::Idle};
-  std::atomic<bool> stopping_{false};
-  std::thread thread_;
-  mutable std::mutex mutex_;  // guards detail_ and counters_
+  int in_flight_ = 0;
+  UsbPumpState state_ = UsbPumpState::Idle;
+  bool stopping_ = false;
   std::string detail_;
   UsbPumpCounters counters_;
 };

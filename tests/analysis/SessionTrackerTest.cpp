@@ -8,15 +8,15 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "OnlineFixture.h"
+#include "stream/OnlineFixture.h"
 #include "aspace/acquisition/FileFrameSource.h"
 #include "aspace/acquisition/RecordingReader.h"
 #include "aspace/model/ModelFile.h"
-#include "aspace/stream/SessionTracker.h"
+#include "aspace/analysis/SessionTracker.h"
 #include "common/AllocationCounter.h"
 
 using namespace aspace;
-using namespace aspace::stream;
+using namespace aspace::analysis;
 using analysis::PhaseTrackerEvent;
 using analysis::TrackingStatus;
 

@@ -1,11 +1,10 @@
-#include "aspace/stream/SessionTracker.h"
+#include "aspace/analysis/SessionTracker.h"
 
 #include <cmath>
 #include <stdexcept>
 
-namespace aspace::stream {
+namespace aspace::analysis {
 
-using namespace aspace::analysis;
 
 namespace {
 std::string joinJoints(const std::vector<Joint>& joints) {
@@ -18,13 +17,13 @@ std::string joinJoints(const std::vector<Joint>& joints) {
 SessionTracker::SessionTracker(std::shared_ptr<const OnlineModel> model, const std::vector<std::string>& labels,
                                char declared_up_axis, double rate_hz)
     : model_(std::move(model)),
-      declared_up_axis_(declared_up_axis),
+      declared_up_axis_(UpAxis::declared(declared_up_axis)),
       rate_hz_(rate_hz),
       tracker_(model_->tracker_tables ? PhaseTracker(model_->tracker_tables)
                                       : PhaseTracker(model_->reference, model_->tracker)),
       deviation_(model_->reference_posture_rows
-                     ? analysis::StrideDeviation(model_->reference_posture_rows)
-                     : analysis::StrideDeviation(model_->reference_postures)) {
+                     ? StrideDeviation(model_->reference_posture_rows)
+                     : StrideDeviation(model_->reference_postures)) {
   if (!(rate_hz > 0)) throw std::invalid_argument("session rate " + std::to_string(rate_hz) + " Hz, expected > 0");
   MarkerSetChoice choice = MarkerSetCatalog::choose(labels);
   if (choice.set == nullptr)
@@ -59,44 +58,34 @@ void SessionTracker::reset() {
   summary_ready_ = false;
 }
 
-bool SessionTracker::findUpAxis(const double* xyz) {
-  // One frame is enough: head (or thorax / shoulders / pelvis) above the feet by far more than any
-  // horizontal offset. The dominant component of that vector, with its sign, is the up axis.
+void SessionTracker::useUpAxis(const UpAxis& up, UpAxisSource source) {
+  up_axis_source_ = source;
+  if (up_axis_ && *up_axis_ == up && extractor_) return;  // the declared axis confirmed: keep the filters
+  up_axis_ = up;
+  PostureExtractor::Options options;
+  options.variant = model_->variant;
+  options.to_internal = up.toInternal();
+  extractor_.emplace(binding_, options, rate_hz_);
+}
+
+void SessionTracker::findUpAxis(const double* xyz) {
+  // The data decide (UpAxisRule, one frame is enough); a declared axis serves until they can, and
+  // a declaration the data contradict is reported, not followed.
   binding_.computeJoints(xyz, joints_);
-  const Joint tops[] = {Joint::Head, Joint::Thorax, Joint::LeftShoulder, Joint::RightShoulder, Joint::Pelvis};
-  const Joint bottoms[] = {Joint::LeftAnkle, Joint::RightAnkle, Joint::LeftHeel, Joint::RightHeel};
-  for (Joint top : tops) {
-    if (!joints_.isValid(top)) continue;
-    Eigen::Vector3d feet = Eigen::Vector3d::Zero();
-    int count = 0;
-    for (Joint b : bottoms)
-      if (joints_.isValid(b)) {
-        feet += joints_.at(b);
-        ++count;
-      }
-    if (count == 0) return false;
-    const Eigen::Vector3d v = joints_.at(top) - feet / count;
-    Eigen::Index axis = 0;
-    v.cwiseAbs().maxCoeff(&axis);
-    if (!(std::fabs(v[axis]) > 0.1)) return false;  // under 10 cm: not a standing body
-    UpAxis up;
-    up.axis = static_cast<int>(axis);
-    up.sign = v[axis] > 0 ? 1 : -1;
-    up_axis_ = up;
-    PostureExtractor::Options options;
-    options.variant = model_->variant;
-    options.to_internal = up.toInternal();
-    extractor_.emplace(binding_, options, rate_hz_);
-    return true;
+  const auto v = UpAxisRule::headAboveFeet(joints_);
+  if (const auto detected = v ? UpAxisRule::fromVector(*v) : std::nullopt) {
+    up_axis_conflict_ = declared_up_axis_.has_value() && declared_up_axis_->axis != detected->axis;
+    useUpAxis(*detected, UpAxisSource::Detected);
+  } else if (declared_up_axis_ && up_axis_source_ == UpAxisSource::None) {
+    useUpAxis(*declared_up_axis_, UpAxisSource::Declared);
   }
-  return false;
 }
 
 const PhaseEstimate& SessionTracker::process(const double* xyz, double time_s) {
   posture_valid_ = false;
   summary_ready_ = false;
-  if (xyz != nullptr && (extractor_ || findUpAxis(xyz)))
-    posture_valid_ = extractor_->extract(xyz, posture_.data());
+  if (xyz != nullptr && up_axis_source_ != UpAxisSource::Detected) findUpAxis(xyz);
+  if (xyz != nullptr && extractor_) posture_valid_ = extractor_->extract(xyz, posture_.data());
   if (posture_valid_) {
     centred_ = posture_ - model_->mean;
     y_.noalias() = model_->projection * centred_;
@@ -136,4 +125,4 @@ const PhaseEstimate& SessionTracker::process(const double* xyz, double time_s) {
   return e;
 }
 
-}  // namespace aspace::stream
+}  // namespace aspace::analysis

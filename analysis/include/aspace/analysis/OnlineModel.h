@@ -13,36 +13,36 @@
 #include "aspace/analysis/PhaseReferenceBuilder.h"
 #include "aspace/analysis/StrideDeviation.h"
 
-namespace aspace::stream {
+namespace aspace::analysis {
 
 struct OnlineModel {
-  analysis::PostureVariant variant = analysis::PostureVariant::FullBody;
+  PostureVariant variant = PostureVariant::FullBody;
   Eigen::VectorXd mean;                 ///< x̄, n
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> projection;  ///< E_mᵀ, m x n
-  analysis::PhaseReference reference;
-  analysis::PhaseTrackerConfig tracker;
+  PhaseReference reference;
+  PhaseTrackerConfig tracker;
   /// reference + tracker as the tables every session's PhaseTracker shares (built by fromActionModel;
   /// when null, each SessionTracker builds its own from reference and tracker).
-  std::shared_ptr<const analysis::PhaseTrackerTables> tracker_tables;
+  std::shared_ptr<const PhaseTrackerTables> tracker_tables;
   Eigen::MatrixXd reference_postures;   ///< bins x n
   /// The same, row-major, shared by every session's StrideDeviation (one cache-warm copy).
-  std::shared_ptr<const analysis::StrideDeviation::Reference> reference_posture_rows;
+  std::shared_ptr<const StrideDeviation::Reference> reference_posture_rows;
   std::vector<std::string> limb_names;  ///< limbs of the variant, posture order
   std::vector<std::vector<int>> limb_entries;  ///< posture entries of each limb
   /// Phases of the right / left heel peaks in the training strides (unknown: no heel observations).
-  analysis::HeelPeakPhase right_heel_peak, left_heel_peak;
+  HeelPeakPhase right_heel_peak, left_heel_peak;
   double heel_peak_sd = 0;  ///< SD (cycles) of a heel-peak observation; 0 = off
 
   int dimension() const { return static_cast<int>(mean.size()); }
   int m() const { return static_cast<int>(projection.rows()); }
 
   /// Throws std::invalid_argument when the model's variant is unknown or its parts disagree.
-  static std::shared_ptr<const OnlineModel> fromActionModel(const analysis::ActionModel& model,
-                                                            const analysis::TrackerCalibration& calibration = {},
+  static std::shared_ptr<const OnlineModel> fromActionModel(const ActionModel& model,
+                                                            const TrackerCalibration& calibration = {},
                                                             double frame_rate_hz = 30.0);
 };
 
 /// "full-body-37" / "lower-body-16" (ActionModel::variant) -> variant; also accepts "full"/"lower".
-analysis::PostureVariant postureVariantOf(const std::string& model_variant);
+PostureVariant postureVariantOf(const std::string& model_variant);
 
-}  // namespace aspace::stream
+}  // namespace aspace::analysis

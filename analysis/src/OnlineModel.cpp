@@ -1,11 +1,9 @@
-#include "aspace/stream/OnlineModel.h"
+#include "aspace/analysis/OnlineModel.h"
 
 #include <stdexcept>
 
-namespace aspace::stream {
+namespace aspace::analysis {
 
-using analysis::BodyModel;
-using analysis::PostureVariant;
 
 PostureVariant postureVariantOf(const std::string& v) {
   if (v.find("lower") != std::string::npos) return PostureVariant::LowerBody;
@@ -13,8 +11,8 @@ PostureVariant postureVariantOf(const std::string& v) {
   throw std::invalid_argument("model variant '" + v + "': expected one naming 'full' or 'lower'");
 }
 
-std::shared_ptr<const OnlineModel> OnlineModel::fromActionModel(const analysis::ActionModel& model,
-                                                               const analysis::TrackerCalibration& calibration,
+std::shared_ptr<const OnlineModel> OnlineModel::fromActionModel(const ActionModel& model,
+                                                               const TrackerCalibration& calibration,
                                                                double frame_rate_hz) {
   auto out = std::make_shared<OnlineModel>();
   const int n = model.dimension();
@@ -35,14 +33,14 @@ std::shared_ptr<const OnlineModel> OnlineModel::fromActionModel(const analysis::
                                 " x >= m = " + std::to_string(model.m));
   out->mean = model.mean;
   out->projection = model.eigenvectors.leftCols(model.m).transpose();
-  out->reference = analysis::PhaseReferenceBuilder::build(model, calibration.phase_bins);
+  out->reference = PhaseReferenceBuilder::build(model, calibration.phase_bins);
   out->tracker = calibration.trackerConfig(frame_rate_hz);
-  out->tracker_tables = std::make_shared<const analysis::PhaseTrackerTables>(out->reference, out->tracker);
+  out->tracker_tables = std::make_shared<const PhaseTrackerTables>(out->reference, out->tracker);
   out->right_heel_peak = model.rightHeelPeak;
   out->left_heel_peak = model.leftHeelPeak;
   out->heel_peak_sd = calibration.heel_peak_sd;
-  out->reference_postures = analysis::PhaseReferenceBuilder::referencePostures(model, out->reference);
-  out->reference_posture_rows = std::make_shared<const analysis::StrideDeviation::Reference>(out->reference_postures);
+  out->reference_postures = PhaseReferenceBuilder::referencePostures(model, out->reference);
+  out->reference_posture_rows = std::make_shared<const StrideDeviation::Reference>(out->reference_postures);
   // Group posture entries "<limb>.<angle>" by limb ("u" belongs to none).
   for (int i = 0; i < n; ++i) {
     const std::string name = BodyModel::entryName(out->variant, i);
@@ -58,4 +56,4 @@ std::shared_ptr<const OnlineModel> OnlineModel::fromActionModel(const analysis::
   return out;
 }
 
-}  // namespace aspace::stream
+}  // namespace aspace::analysis

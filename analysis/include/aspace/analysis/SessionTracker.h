@@ -22,24 +22,26 @@
 #include "aspace/analysis/PostureExtractor.h"
 #include "aspace/analysis/StrideDeviation.h"
 #include "aspace/analysis/UpAxisDetector.h"
-#include "aspace/stream/OnlineModel.h"
+#include "aspace/analysis/OnlineModel.h"
 
-namespace aspace::stream {
+namespace aspace::analysis {
 
 class SessionTracker {
  public:
-  /// Binds the best marker-set preset to `labels`. `declared_up_axis`: 'x', 'y', 'z' or 0 (then
-  /// the up axis is found from the first frame where head and feet are visible). Throws
+  /// Binds the best marker-set preset to `labels`. The up axis is found by UpAxisRule from the
+  /// first frame where a top joint and a foot are visible; `declared_up_axis` ('x', 'y', 'z', or 0
+  /// when the source does not say) is used until then, and reported when the data contradict it
+  /// (upAxisConflict()), so a wrong declaration never bends the postures. Throws
   /// std::invalid_argument naming what is missing when the labels cannot give the model's posture.
   SessionTracker(std::shared_ptr<const OnlineModel> model, const std::vector<std::string>& labels,
                  char declared_up_axis, double rate_hz);
 
   /// One frame: `xyz` holds markerCount() * 3 values in metres (NaN = missing), or nullptr when
   /// the frame never arrived. Times must increase; gaps are bridged by the tracker.
-  const analysis::PhaseEstimate& process(const double* xyz, double time_s);
+  const PhaseEstimate& process(const double* xyz, double time_s);
   /// Events of the last process() call.
-  std::span<const analysis::PhaseTrackerEvent> events() const { return tracker_.events(); }
-  const analysis::PhaseEstimate& estimate() const { return tracker_.estimate(); }
+  std::span<const PhaseTrackerEvent> events() const { return tracker_.events(); }
+  const PhaseEstimate& estimate() const { return tracker_.estimate(); }
   /// aSpace coordinates of the last frame (valid when postureValid()).
   const Eigen::VectorXd& aspace() const { return y_; }
   bool postureValid() const { return posture_valid_; }
@@ -55,33 +57,40 @@ class SessionTracker {
   const OnlineModel& model() const { return *model_; }
   const std::string& markerSetName() const { return marker_set_; }
   int markerCount() const { return marker_count_; }
-  /// Up axis in use (nullopt until found).
-  const std::optional<analysis::UpAxis>& upAxis() const { return up_axis_; }
+  /// Up axis in use (nullopt until found or declared).
+  const std::optional<UpAxis>& upAxis() const { return up_axis_; }
+  enum class UpAxisSource { None, Declared, Detected };
+  UpAxisSource upAxisSource() const { return up_axis_source_; }
+  /// True when the source declared an axis that the detected one contradicts.
+  bool upAxisConflict() const { return up_axis_conflict_; }
   void reset();
 
  private:
-  bool findUpAxis(const double* xyz);
+  void findUpAxis(const double* xyz);
+  void useUpAxis(const UpAxis& up, UpAxisSource source);
 
   std::shared_ptr<const OnlineModel> model_;
-  analysis::MarkerSetBinding binding_;
+  MarkerSetBinding binding_;
   std::string marker_set_;
   int marker_count_ = 0;
-  char declared_up_axis_ = 0;
+  std::optional<UpAxis> declared_up_axis_;
+  UpAxisSource up_axis_source_ = UpAxisSource::None;
+  bool up_axis_conflict_ = false;
   double rate_hz_ = 30.0;
-  std::optional<analysis::UpAxis> up_axis_;
-  std::optional<analysis::PostureExtractor> extractor_;
-  analysis::PhaseTracker tracker_;
+  std::optional<UpAxis> up_axis_;
+  std::optional<PostureExtractor> extractor_;
+  PhaseTracker tracker_;
   // Heel peaks (right, left) observed causally and turned into phase observations.
-  std::array<analysis::OnlineStrikeDetector, 2> heel_peaks_{};
+  std::array<OnlineStrikeDetector, 2> heel_peaks_{};
   bool heel_landmark_[2] = {false, false};  // heel (true) or ankle for each side
-  std::array<analysis::PhaseObservation, 2> observations_{};
+  std::array<PhaseObservation, 2> observations_{};
   std::uint64_t heel_observations_ = 0;
-  analysis::StrideDeviation deviation_;
-  analysis::JointFrame joints_{};
+  StrideDeviation deviation_;
+  JointFrame joints_{};
   Eigen::VectorXd posture_, centred_, y_, rms_, limb_deviation_;
   bool posture_valid_ = false;
   bool summary_ready_ = false;
   std::int64_t summary_stride_ = 0;
 };
 
-}  // namespace aspace::stream
+}  // namespace aspace::analysis
