@@ -46,7 +46,8 @@ nlohmann::json describe(const acquisition::Recording& r, const analysis::TrialAn
   j["units"] = r.units;
   j["up_axis"] = std::string(1, a.up_axis.letter());
   j["up_axis_sign"] = a.up_axis.sign;
-  j["up_axis_source"] = a.up_axis_detected ? "detected" : "given";
+  j["up_axis_source"] = a.upAxisSourceName();
+  j["up_axis_declared"] = r.declared_up_axis ? json(std::string(1, r.declared_up_axis)) : json(nullptr);
   json events = json::array();
   for (const auto& e : r.events) events.push_back({{"label", e.label}, {"context", e.context}, {"time_s", e.time_s}});
   j["events"] = events;
@@ -71,7 +72,12 @@ nlohmann::json describe(const acquisition::Recording& r, const analysis::TrialAn
                        {"first_frame_30hz", s.first_frame},
                        {"last_frame_30hz", s.last_frame}});
   j["strides"] = strides;
-  if (!r.warnings.empty()) j["warnings"] = r.warnings;
+  std::vector<std::string> warnings = r.warnings;
+  const auto declared = analysis::UpAxis::declared(r.declared_up_axis);
+  if (declared && a.up_axis_detected && declared->axis != a.up_axis.axis)
+    warnings.push_back(std::string("the file declares ") + r.declared_up_axis + " up but the body stands along " +
+                       a.up_axis.letter() + "; using the detected axis");
+  if (!warnings.empty()) j["warnings"] = warnings;
   return j;
 }
 
@@ -120,13 +126,14 @@ int run(const InspectOptions& o) {
     }
   }
   if (!o.up_axis.empty()) ao.up_axis = analysis::UpAxis{o.up_axis == "x" ? 0 : o.up_axis == "y" ? 1 : 2, 1};
-  const analysis::TrialAnalyser analyser(ao);
   nlohmann::json all = nlohmann::json::array();
   int status = 0;
   for (const auto& file : o.files) {
     try {
       const acquisition::Recording r = acquisition::readRecording(file);
-      const auto a = analyser.analyse(r.markers, r.timeOfRow(0), acquisition::footStrikeTimes(r, true));
+      analysis::TrialAnalyser::Options per_file = ao;
+      per_file.declared_up_axis = r.declared_up_axis;
+      const auto a = analysis::TrialAnalyser(per_file).analyse(r.markers, r.timeOfRow(0), acquisition::footStrikeTimes(r, true));
       nlohmann::json j = describe(r, a);
       if (o.json)
         all.push_back(std::move(j));

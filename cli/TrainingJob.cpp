@@ -49,6 +49,7 @@ Analysed analyseFile(const std::string& file, const analysis::MarkerSet* set) {
   out.report.rateHz = rec.rate();
   analysis::TrialAnalyser::Options o;
   o.marker_set = set;
+  o.declared_up_axis = rec.declared_up_axis;
   out.t0 = rec.timeOfRow(0);
   out.analysis = analysis::TrialAnalyser(o).analyse(rec.markers, out.t0, rightStrikes(rec));
   const auto& a = out.analysis;

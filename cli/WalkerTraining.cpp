@@ -36,7 +36,9 @@ std::vector<double> rightFootStrikes(const acquisition::Recording& recording, st
   }
   source = "detected";
   strikes.clear();
-  const TrialAnalysis a = TrialAnalyser().analyse(recording.markers, recording.timeOfRow(0), {});
+  TrialAnalyser::Options options;
+  options.declared_up_axis = recording.declared_up_axis;
+  const TrialAnalysis a = TrialAnalyser(options).analyse(recording.markers, recording.timeOfRow(0), {});
   for (const FootStrike& s : a.detected_strikes)
     if (s.right) strikes.push_back(s.time_s);
   return strikes;

@@ -5,19 +5,34 @@
 
 namespace aspace::analysis {
 
+const char* TrialAnalysis::upAxisSourceName() const {
+  switch (up_axis_source) {
+    case UpAxisSource::Given: return "given";
+    case UpAxisSource::Detected: return "detected";
+    case UpAxisSource::Declared: return "declared";
+    case UpAxisSource::Assumed: break;
+  }
+  return "assumed";
+}
+
 TrialAnalysis TrialAnalyser::analyse(const MarkerSequence& markers, double t0,
                                      const std::vector<double>& right_strike_events) const {
   TrialAnalysis out;
   out.marker_set = options_.marker_set ? MarkerSetCatalog::use(*options_.marker_set, markers)
                                        : MarkerSetCatalog::choose(markers);
+  // The same order as online (SessionTracker): what the caller says, else the data, else the file.
+  UpAxisDetector d;
+  const auto declared = UpAxis::declared(options_.declared_up_axis);
   if (options_.up_axis) {
     out.up_axis = *options_.up_axis;
-  } else if (out.marker_set.set) {
-    UpAxisDetector d;
-    if (d.compute(markers, out.marker_set.binding).info() == UpAxisDetector::Status::Success) {
-      out.up_axis = d.upAxis();
-      out.up_axis_detected = true;
-    }
+    out.up_axis_source = TrialAnalysis::UpAxisSource::Given;
+  } else if (out.marker_set.set && d.compute(markers, out.marker_set.binding).info() == UpAxisDetector::Status::Success) {
+    out.up_axis = d.upAxis();
+    out.up_axis_detected = true;
+    out.up_axis_source = TrialAnalysis::UpAxisSource::Detected;
+  } else if (declared) {
+    out.up_axis = *declared;
+    out.up_axis_source = TrialAnalysis::UpAxisSource::Declared;
   }
   if (!out.marker_set.set) return out;
   const MarkerSetBinding& b = out.marker_set.binding;

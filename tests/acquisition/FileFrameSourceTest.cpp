@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "aspace/acquisition/FileFrameSource.h"
 #include "aspace/acquisition/TrcReader.h"
@@ -126,4 +127,57 @@ TEST(FileFrameSource, RejectsEmptyRecordingAndBadRate) {
   const auto recording = TrcReader::read(kTrc + "opensim/subject01_walk1.trc");
   EXPECT_THROW(FileFrameSource(recording, 0.0), std::invalid_argument);
   EXPECT_THROW(FileFrameSource(recording, std::nan("")), std::invalid_argument);
+}
+
+namespace {
+// Keeps what a FrameSource hands over, in order.
+struct Collected : aspace::acquisition::FrameSink {
+  std::vector<aspace::proto::SessionInfo> descriptors;
+  std::vector<aspace::proto::MarkerFrame> frames;
+  int states = 0;
+  void onDescriptor(const aspace::proto::SessionInfo& d) override { descriptors.push_back(d); }
+  void onFrame(aspace::proto::MarkerFrame& f) override { frames.push_back(f); }
+  void onSourceState(aspace::proto::SourceState, const std::string&) override { ++states; }
+};
+}  // namespace
+
+TEST(FileFrameSource, AsAFrameSourceDescribesThenYieldsEachFrameAndEndsWithTheLast) {
+  using aspace::acquisition::FrameSource;
+  const auto recording = TrcReader::read(kTrc + "opensim/subject01_walk1.trc");
+  FileFrameSource source(recording, 30.0);
+  EXPECT_EQ(source.timing(), FrameSource::Timing::Recorded);
+  EXPECT_EQ(source.kind(), aspace::proto::SOURCE_FILE);
+  EXPECT_EQ(source.name(), recording.file);
+  Collected sink;
+  EXPECT_EQ(source.pump(sink, 0), FrameSource::PumpResult::Delivered);
+  ASSERT_EQ(sink.descriptors.size(), 1u);  // the descriptor alone first
+  EXPECT_TRUE(sink.frames.empty());
+  EXPECT_EQ(sink.descriptors[0].labels_size(), 41);
+  EXPECT_EQ(sink.descriptors[0].frame_count(), 76u);
+  EXPECT_FALSE(sink.descriptors[0].looping());
+  int calls = 0;
+  while (source.pump(sink, 0) == FrameSource::PumpResult::Delivered) ++calls;
+  EXPECT_EQ(calls, 75);                  // 75 Delivered, then Ended together with frame 75
+  ASSERT_EQ(sink.frames.size(), 76u);
+  for (int k = 0; k < 76; ++k) {
+    EXPECT_EQ(sink.frames[k].frame(), static_cast<unsigned>(k));
+    EXPECT_EQ(sink.frames[k].capture_ns(), 0);  // no capture clock: the publisher stamps the release
+  }
+  EXPECT_FLOAT_EQ(sink.frames[75].xyz(3 * 40), 0.614139710f);  // Top.Head at 2.5 s, as fill() gives
+  EXPECT_EQ(source.pump(sink, 0), FrameSource::PumpResult::Ended);
+  EXPECT_EQ(sink.frames.size(), 76u);
+  EXPECT_EQ(sink.states, 0);
+
+  // Looping: pass 1 follows frame 75 of pass 0, until stop().
+  FileFrameSource looping(recording, 30.0);
+  looping.setLooping(true);
+  Collected loop_sink;
+  for (int i = 0; i < 1 + 76 + 3; ++i) EXPECT_EQ(looping.pump(loop_sink, 0), FrameSource::PumpResult::Delivered);
+  EXPECT_TRUE(loop_sink.descriptors[0].looping());
+  ASSERT_EQ(loop_sink.frames.size(), 79u);
+  EXPECT_EQ(loop_sink.frames[76].frame(), 0u);
+  EXPECT_EQ(loop_sink.frames[76].pass(), 1u);
+  EXPECT_EQ(loop_sink.frames[78].frame(), 2u);
+  looping.stop();
+  EXPECT_EQ(looping.pump(loop_sink, 0), FrameSource::PumpResult::Ended);
 }

@@ -6,10 +6,12 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include <unistd.h>
 
 #include "aspace/acquisition/ReadError.h"
+#include "aspace/acquisition/ReaderRegistry.h"
 #include "aspace/acquisition/RecordingReader.h"
 
 using namespace aspace::acquisition;
@@ -86,4 +88,33 @@ TEST(RecordingReader, GaitC3dAndTrcAgree) {
               distances[distances.size() / 2] * 1000, distances.back() * 1000);
   EXPECT_LT(distances[distances.size() / 2], 0.001);
   EXPECT_LT(distances.back(), 0.01);
+}
+
+TEST(ReaderRegistry, OneRowPerFormatRecognisingRealFiles) {
+  // The table: every format once, found by any-case extension, and by the first bytes of a real
+  // file of its kind (and of no other kind).
+  const std::vector<std::pair<std::string, std::string>> real = {
+      {"c3d", kData + "/c3d/btk/Gait.c3d"},
+      {"trc", kData + "/trc/btk/Gait.trc"},
+      {"amc", kData + "/amc/cmu/07_01.amc"},
+      {"bvh", kData + "/bvh/cmu/131_01.bvh"}};
+  ASSERT_EQ(ReaderRegistry::formats().size(), real.size());
+  for (const auto& [name, path] : real) {
+    const RecordingFormat* by_ext = ReaderRegistry::byExtension("some/Trial." + name);
+    ASSERT_NE(by_ext, nullptr) << name;
+    EXPECT_EQ(by_ext->name, name);
+    std::ifstream in(path, std::ios::binary);
+    char head[ReaderRegistry::kHeadBytes] = {};
+    in.read(head, sizeof head);
+    const std::string_view bytes(head, static_cast<std::size_t>(in.gcount()));
+    int recognised = 0;
+    for (const RecordingFormat& f : ReaderRegistry::formats()) recognised += f.recognises(bytes);
+    EXPECT_EQ(recognised, 1) << path;
+    ASSERT_NE(ReaderRegistry::byContent(bytes), nullptr) << path;
+    EXPECT_EQ(ReaderRegistry::byContent(bytes)->name, name) << path;
+  }
+  EXPECT_EQ(ReaderRegistry::byExtension("walk.C3D")->name, "c3d");
+  EXPECT_EQ(ReaderRegistry::byExtension("walk.mot"), nullptr);
+  EXPECT_EQ(ReaderRegistry::byContent("Motion file"), nullptr);
+  EXPECT_EQ(ReaderRegistry::extensionList(), ".c3d, .trc, .amc or .bvh");
 }

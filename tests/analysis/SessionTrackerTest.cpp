@@ -201,3 +201,59 @@ TEST(Evaluate, TraceWritesEveryFrameAndAnUnwritableTraceIsAClearError) {
   EXPECT_EQ(bad.wait(60000), 1);
   EXPECT_NE(bad.err().find("/no/such/dir/trace.csv: cannot open for writing"), std::string::npos) << bad.err();
 }
+
+TEST(SessionTracker, DeclaredUpAxisServesUntilTheDataDecideAndAContradictionIsReported) {
+  const auto m = model07();
+  ASSERT_TRUE(m);
+  // CMU 35_02 stands along +y (the ASF says so too). Declared z, as a mislabelled file would:
+  // the first frames lack the legs, so nothing contradicts the declaration yet and it is used;
+  // once the feet are seen the data decide, and the contradiction is reported.
+  const auto rec = acquisition::readRecording(test::kCmu + "35_02.amc");
+  const acquisition::FileFrameSource src(rec, 30.0);
+  const auto& labels = src.resampled().labels;
+  std::vector<int> legs;
+  for (int i = 0; i < static_cast<int>(labels.size()); ++i)
+    for (const char* l : {"ltibia", "rtibia", "lfoot", "rfoot", "ltoes", "rtoes"})
+      if (labels[i] == l) legs.push_back(i);
+  ASSERT_EQ(legs.size(), 6u);
+  SessionTracker declared_z(m, labels, 'z', 30.0);
+  SessionTracker declared_y(m, labels, 'y', 30.0);
+  EXPECT_EQ(declared_z.upAxisSource(), SessionTracker::UpAxisSource::None);
+  int strides_z = 0, strides_y = 0;
+  for (int k = 0; k < src.framesPerPass(); ++k) {
+    auto xyz = framesOf(src, k);
+    if (k < 5)
+      for (int i : legs) xyz[3 * i] = xyz[3 * i + 1] = xyz[3 * i + 2] = NAN;
+    declared_z.process(xyz.data(), k / 30.0);
+    declared_y.process(xyz.data(), k / 30.0);
+    if (k == 0) {
+      EXPECT_EQ(declared_z.upAxisSource(), SessionTracker::UpAxisSource::Declared);
+      ASSERT_TRUE(declared_z.upAxis());
+      EXPECT_EQ(declared_z.upAxis()->axis, 2);
+      EXPECT_FALSE(declared_z.upAxisConflict());
+    }
+    for (const auto& e : declared_z.events()) strides_z += e.kind == PhaseTrackerEvent::Kind::StrideCompleted;
+    for (const auto& e : declared_y.events()) strides_y += e.kind == PhaseTrackerEvent::Kind::StrideCompleted;
+  }
+  EXPECT_EQ(declared_z.upAxisSource(), SessionTracker::UpAxisSource::Detected);
+  EXPECT_EQ(declared_z.upAxis()->axis, 1);
+  EXPECT_EQ(declared_z.upAxis()->sign, 1);
+  EXPECT_TRUE(declared_z.upAxisConflict());
+  EXPECT_FALSE(declared_y.upAxisConflict());
+  // After the first frames the wrong declaration leaves no trace: the same strides are tracked.
+  EXPECT_EQ(strides_z, 3);
+  EXPECT_EQ(strides_z, strides_y);
+}
+
+TEST(UpAxisRule, DominantComponentAboveTenCentimetres) {
+  using analysis::UpAxisRule;
+  EXPECT_FALSE(UpAxisRule::fromVector(Eigen::Vector3d(0.02, 0.09, -0.05)));  // not a standing body
+  const auto down = UpAxisRule::fromVector(Eigen::Vector3d(0.3, -1.4, 0.2));
+  ASSERT_TRUE(down);
+  EXPECT_EQ(down->axis, 1);
+  EXPECT_EQ(down->sign, -1);
+  EXPECT_EQ(UpAxisRule::fromVector(Eigen::Vector3d(0.1, 0.2, 0.9))->axis, 2);
+  EXPECT_EQ(analysis::UpAxis::declared('Z')->axis, 2);
+  EXPECT_FALSE(analysis::UpAxis::declared(0));
+  EXPECT_FALSE(analysis::UpAxis::declared('w'));
+}

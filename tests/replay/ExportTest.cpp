@@ -7,9 +7,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "ReplayTestSupport.h"
 #include "aspace/acquisition/C3dReader.h"
+#include "aspace/replay/Exporter.h"
 #include "aspace/replay/SessionExporter.h"
 #include "aspace/replay/SessionFile.h"
 #include "aspace/stream/Publisher.h"
@@ -284,6 +286,27 @@ TEST_F(Export, ErrorsNameTheFileAndTheProblem) {
   EXPECT_NE(log.find(file_ + ": no frames of session 'nope' recorded"), std::string::npos) << log;
   EXPECT_EQ(testing::runAspace({"export", file_, "--model", dir_->file("m.bin")}, dir_->file("e2.log"), &log), 1);
   EXPECT_NE(log.find("no model embedded"), std::string::npos) << log;
+}
+
+TEST_F(Export, EveryRegisteredExporterIsAnOptionAndWritesItsOutput) {
+  // The command offers exactly the registry's exporters; each writes what it says it writes.
+  std::vector<std::string> names;
+  for (const Exporter* e : ExporterRegistry::all()) names.emplace_back(e->name());
+  EXPECT_EQ(names, (std::vector<std::string>{"c3d", "csv", "model"}));
+  EXPECT_EQ(ExporterRegistry::find("c3d"), ExporterRegistry::all()[0]);
+  EXPECT_EQ(ExporterRegistry::find("mp4"), nullptr);
+  std::string help;
+  ASSERT_EQ(testing::runAspace({"export", "--help"}, dir_->file("help.log"), &help), 0);
+  for (const auto& n : names) EXPECT_NE(help.find("--" + n), std::string::npos) << n << "\n" << help;
+  std::string log;
+  EXPECT_NE(testing::runAspace({"export", file_}, dir_->file("none.log"), &log), 0);
+  EXPECT_NE(log.find("give at least one of --c3d, --csv, --model"), std::string::npos) << log;
+  // Two formats in one call, one summary line each, in registry order.
+  const std::string c3d = dir_->file("both.c3d"), csv = dir_->file("both_csv");
+  ASSERT_EQ(testing::runAspace({"export", file_, "--csv", csv, "--c3d", c3d}, dir_->file("both.log"), &log), 0) << log;
+  EXPECT_LT(log.find("export: pig -> " + c3d), log.find("export: " + csv + "/{frames,phase,events}.csv")) << log;
+  EXPECT_GT(std::filesystem::file_size(c3d), 512u);
+  EXPECT_TRUE(std::filesystem::exists(csv + "/events.csv"));
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 #pragma once
 // aspace::analysis — the offline path for one recording, end to end: marker set (auto-picked or
-// given), up axis (detected or given), resampling to 30 Hz, posture vectors, foot strikes and
+// given), up axis (given, else detected by UpAxisRule, else the file's declaration, else +y), resampling to 30 Hz, posture vectors, foot strikes and
 // strides (from the file's right foot-strike events when there are at least two, else detected).
 #include <optional>
 #include <string>
@@ -17,7 +17,11 @@ namespace aspace::analysis {
 struct TrialAnalysis {
   MarkerSetChoice marker_set;             ///< set == nullptr: no preset fits, nothing below is computed
   UpAxis up_axis{};
-  bool up_axis_detected = false;          ///< false: given by the caller (or undetectable: y assumed)
+  bool up_axis_detected = false;          ///< up_axis_source == Detected
+  enum class UpAxisSource { Given, Detected, Declared, Assumed };
+  UpAxisSource up_axis_source = UpAxisSource::Assumed;
+  /// "given", "detected", "declared", "assumed" (+y: nothing else said anything).
+  const char* upAxisSourceName() const;
   std::optional<PostureVariant> variant;  ///< none when the joints cover neither variant
   MarkerSequence resampled;               ///< markers at rate_hz (lab frame)
   PostureSequence postures;               ///< at rate_hz; row 0 at t0
@@ -30,6 +34,8 @@ class TrialAnalyser {
   struct Options {
     const MarkerSet* marker_set = nullptr;  ///< nullptr: MarkerSetCatalog::choose
     std::optional<UpAxis> up_axis;          ///< empty: detect
+    char declared_up_axis = 0;              ///< the file's declaration ('x','y','z'; 0 = none): used
+                                            ///< when detection cannot decide
     double rate_hz = 30.0;
     double max_gap_s = 0.1;
   };
