@@ -1,6 +1,6 @@
 #pragma once
 // aspace::acquisition::usb — the thin libusb-1.0 layer: context and enumeration (UsbContext),
-// device selection (UsbDeviceSelector), and asynchronous IN transfers on an event thread
+// device selection (UsbDeviceSelector), and asynchronous IN transfers whose events the caller handles
 // (UsbTransferPump) whose completed bytes go to the shared DeviceFrameSource path.
 // UsbError: what a user meets (no such device, permission denied, busy, gone), with a message
 // that says what to do about it.
