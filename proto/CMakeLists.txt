@@ -5,6 +5,11 @@ target_link_libraries(aspace_proto PUBLIC protobuf::libprotobuf)
 target_include_directories(aspace_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 protobuf_generate(TARGET aspace_proto LANGUAGE cpp IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
                   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
-# Python bindings for the example subscribers and for tests written in Python.
+# Python bindings for the example subscribers and for tests written in Python, in python/aspace/.
+# protoc does not create its --python_out folder and only Ninja creates the folders of a custom
+# command's outputs, so make it here for every generator (Unix Makefiles failed without it).
+set(python_out ${CMAKE_CURRENT_BINARY_DIR}/python)
+file(MAKE_DIRECTORY ${python_out})
 protobuf_generate(TARGET aspace_proto LANGUAGE python IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
-                  PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/python)
+                  PROTOC_OUT_DIR ${python_out})
+
