@@ -41,6 +41,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
+include(GNUInstallDirs)  # install layout: bin/, share/aspace/, share/doc/aspace/ (see README, "Install")
+
 # Each module globs its own sources so that adding a class is adding two files.
 function(aspace_module name)
   cmake_parse_arguments(M "" "" "DEPS" ${ARGN})

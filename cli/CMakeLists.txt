@@ -12,4 +12,7 @@ add_executable(aspace ${cli_srcs})
 target_include_directories(aspace PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aspace PRIVATE aspace_cli_jobs aspace_report aspace_replay aspace_stream aspace_acquisition aspace_model aspace_analysis
                       aspace_proto CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_compile_definitions(aspace PRIVATE ASPACE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+# Where the bundled data is: see DataDirectory.h (environment, then the install, then the source tree).
+file(RELATIVE_PATH installed_data_dir ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/aspace/data)
+target_compile_definitions(aspace PRIVATE ASPACE_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+                           ASPACE_INSTALLED_DATA_DIR="${installed_data_dir}")

@@ -22,6 +22,7 @@
 
 #include "Command.h"
 #include "ComparisonJob.h"
+#include "DataDirectory.h"
 #include "WalkerTraining.h"
 #include "aspace/model/ModelFile.h"
 #include "aspace/stream/MonotonicClock.h"
@@ -38,7 +39,7 @@ namespace fs = std::filesystem;
 
 struct DemoOptions {
   double seconds = 20;
-  std::string data = ASPACE_DATA_DIR;
+  std::string data = dataDirectory();
   std::string model;
   bool retrain = false;
   bool no_report = false;
@@ -255,7 +256,7 @@ int runDemo(const DemoOptions& o) {
 std::function<int()> configureDemo(CLI::App& sub) {
   auto o = std::make_shared<DemoOptions>();
   sub.add_option("--seconds", o->seconds, "How long to run the live pipeline")->default_val(20.0)->check(CLI::PositiveNumber);
-  sub.add_option("--data", o->data, "Bundled data directory (holds amc/cmu)")->default_val(ASPACE_DATA_DIR);
+  sub.add_option("--data", o->data, "Bundled data directory (holds amc/cmu)")->default_val(dataDirectory());
   sub.add_option("--model", o->model, "Use this model instead of the cached demo model");
   sub.add_flag("--retrain", o->retrain, "Train the demo model again even when cached");
   sub.add_flag("--no-report", o->no_report, "Skip the 07 vs 35 comparison report");
