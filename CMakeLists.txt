@@ -67,6 +67,19 @@ add_subdirectory(stream)
 add_subdirectory(replay)
 add_subdirectory(cli)
 
+# Installed besides the binary (cli/) and the contracts (proto/): the bundled data `aspace demo` reads
+# (CMU subjects 02, 07, 35 with their skeletons) with its provenance, and the documentation, laid out
+# as in the source tree so that the paths the docs name hold. Tests, benchmarks, fuzzers and the
+# static libraries are not installed.
+install(DIRECTORY data/amc/cmu DESTINATION ${CMAKE_INSTALL_DATADIR}/aspace/data/amc)
+install(FILES data/SOURCES.md DESTINATION ${CMAKE_INSTALL_DATADIR}/aspace/data)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+file(GLOB doc_pages CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/docs/*.md)
+install(FILES ${doc_pages} DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
+install(FILES data/SOURCES.md DESTINATION ${CMAKE_INSTALL_DOCDIR}/data)
+# Chart.js is embedded in every report the binary writes; its MIT licence asks for the notice.
+install(FILES third_party/chartjs/LICENSE.md DESTINATION ${CMAKE_INSTALL_DOCDIR}/third_party/chartjs)
+
 enable_testing()
 add_subdirectory(tests)
 if(ASPACE_BENCH)
@@ -75,3 +88,4 @@ endif()
 if(ASPACE_FUZZ)
   add_subdirectory(fuzz)
 endif()
+

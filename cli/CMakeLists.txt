@@ -16,3 +16,4 @@ target_link_libraries(aspace PRIVATE aspace_cli_jobs aspace_report aspace_replay
 file(RELATIVE_PATH installed_data_dir ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/aspace/data)
 target_compile_definitions(aspace PRIVATE ASPACE_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
                            ASPACE_INSTALLED_DATA_DIR="${installed_data_dir}")
+install(TARGETS aspace RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

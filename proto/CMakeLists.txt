@@ -11,5 +11,9 @@ protobuf_generate(TARGET aspace_proto LANGUAGE cpp IMPORT_DIRS ${CMAKE_CURRENT_S
 set(python_out ${CMAKE_CURRENT_BINARY_DIR}/python)
 file(MAKE_DIRECTORY ${python_out})
 protobuf_generate(TARGET aspace_proto LANGUAGE python IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
-                  PROTOC_OUT_DIR ${python_out})
+                  PROTOC_OUT_DIR ${python_out} OUT_VAR python_modules)
 
+# Installed: the contracts and their Python modules, laid out as in the build tree, so that
+# PYTHONPATH=<prefix>/share/aspace/python makes `from aspace import wire_pb2` work.
+install(FILES ${protos} DESTINATION ${CMAKE_INSTALL_DATADIR}/aspace/proto/aspace)
+install(FILES ${python_modules} DESTINATION ${CMAKE_INSTALL_DATADIR}/aspace/python/aspace)
