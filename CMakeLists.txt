@@ -89,3 +89,19 @@ if(ASPACE_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
+# `cpack -G DEB` in the build folder: a Debian package of what install() above puts in /usr.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME aspace)
+set(CPACK_PACKAGE_VENDOR "aspace")
+set(CPACK_PACKAGE_CONTACT "aspace maintainers <aspace@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "real-time gait analysis with action spaces (aSpaces)")
+set(CPACK_PACKAGE_DESCRIPTION "Reads C3D, TRC, ASF/AMC and BVH recordings, trains an aSpace model of walking, \
+compares performers limb by limb and tracks the gait phase online from 30 Hz marker frames over ZeroMQ. \
+Ships the aspace command, the protobuf contracts and their Python modules, and bundled CMU walks for `aspace demo`.")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+# Depends from the linked shared libraries (dpkg-shlibdeps, Debian's dpkg-dev): libzmq5, libprotobuf32,
+# libusb-1.0-0 and the C/C++ runtime on Debian 12. The Python modules need python3-protobuf.
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-protobuf, python3-zmq")
+include(CPack)
