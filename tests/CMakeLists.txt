@@ -18,3 +18,10 @@ foreach(mod acquisition analysis stream replay cli)
     gtest_discover_tests(test_${mod} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)
   endif()
 endforeach()
+
+# `cmake --install` of this build into a fresh DESTDIR, then the installed aspace, data and Python
+# modules used from there (tests/install/install_test.sh). Debian's python3 has python3-protobuf.
+add_test(NAME Install.RunsFromAFreshPrefix
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR}
+                 ${PROJECT_VERSION} /usr/bin/python3)
+set_tests_properties(Install.RunsFromAFreshPrefix PROPERTIES TIMEOUT 120)
