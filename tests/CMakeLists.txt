@@ -15,7 +15,9 @@ foreach(mod acquisition analysis stream replay cli)
       ASPACE_BINARY="$<TARGET_FILE:aspace>"
       ASPACE_PROTO_PYTHON_DIR="${CMAKE_BINARY_DIR}/proto/python")
     add_dependencies(test_${mod} aspace)
-    gtest_discover_tests(test_${mod} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)
+    # A test that calls GTEST_SKIP shows in CTest as skipped, not passed.
+    gtest_discover_tests(test_${mod} DISCOVERY_TIMEOUT 120
+                         PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
   endif()
 endforeach()
 
