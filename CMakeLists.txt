@@ -99,6 +99,9 @@ set(CPACK_PACKAGE_DESCRIPTION "Reads C3D, TRC, ASF/AMC and BVH recordings, train
 compares performers limb by limb and tracks the gait phase online from 30 Hz marker frames over ZeroMQ. \
 Ships the aspace command, the protobuf contracts and their Python modules, and bundled CMU walks for `aspace demo`.")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+# The package's binary is stripped (130 MB with RelWithDebInfo debug info, 2.5 MB without);
+# `cmake --install` keeps them.
+set(CPACK_STRIP_FILES ON)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 # Depends from the linked shared libraries (dpkg-shlibdeps, Debian's dpkg-dev): libzmq5, libprotobuf32,
 # libusb-1.0-0 and the C/C++ runtime on Debian 12. The Python modules need python3-protobuf.
