@@ -41,6 +41,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
+include(GNUInstallDirs)  # install layout: bin/, share/aspace/, share/doc/aspace/ (see README, "Install")
+
 # Each module globs its own sources so that adding a class is adding two files.
 function(aspace_module name)
   cmake_parse_arguments(M "" "" "DEPS" ${ARGN})
@@ -65,6 +67,19 @@ add_subdirectory(stream)
 add_subdirectory(replay)
 add_subdirectory(cli)
 
+# Installed besides the binary (cli/) and the contracts (proto/): the bundled data `aspace demo` reads
+# (CMU subjects 02, 07, 35 with their skeletons) with its provenance, and the documentation, laid out
+# as in the source tree so that the paths the docs name hold. Tests, benchmarks, fuzzers and the
+# static libraries are not installed.
+install(DIRECTORY data/amc/cmu DESTINATION ${CMAKE_INSTALL_DATADIR}/aspace/data/amc)
+install(FILES data/SOURCES.md DESTINATION ${CMAKE_INSTALL_DATADIR}/aspace/data)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+file(GLOB doc_pages CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/docs/*.md)
+install(FILES ${doc_pages} DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
+install(FILES data/SOURCES.md DESTINATION ${CMAKE_INSTALL_DOCDIR}/data)
+# Chart.js is embedded in every report the binary writes; its MIT licence asks for the notice.
+install(FILES third_party/chartjs/LICENSE.md DESTINATION ${CMAKE_INSTALL_DOCDIR}/third_party/chartjs)
+
 enable_testing()
 add_subdirectory(tests)
 if(ASPACE_BENCH)
@@ -73,3 +88,23 @@ endif()
 if(ASPACE_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# `cpack -G DEB` in the build folder: a Debian package of what install() above puts in /usr.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME aspace)
+set(CPACK_PACKAGE_VENDOR "aspace")
+set(CPACK_PACKAGE_CONTACT "aspace maintainers <aspace@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "real-time gait analysis with action spaces (aSpaces)")
+set(CPACK_PACKAGE_DESCRIPTION "Reads C3D, TRC, ASF/AMC and BVH recordings, trains an aSpace model of walking, \
+compares performers limb by limb and tracks the gait phase online from 30 Hz marker frames over ZeroMQ. \
+Ships the aspace command, the protobuf contracts and their Python modules, and bundled CMU walks for `aspace demo`.")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+# The package's binary is stripped (130 MB with RelWithDebInfo debug info, 2.5 MB without);
+# `cmake --install` keeps them.
+set(CPACK_STRIP_FILES ON)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+# Depends from the linked shared libraries (dpkg-shlibdeps, Debian's dpkg-dev): libzmq5, libprotobuf32,
+# libusb-1.0-0 and the C/C++ runtime on Debian 12. The Python modules need python3-protobuf.
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-protobuf, python3-zmq")
+include(CPack)
