@@ -199,20 +199,43 @@ TEST(CaptureListen, SigtermStopsEachProcessCleanlyWithinASecond) {
 }
 
 TEST(CaptureListen, ListenerRecoversWhenCaptureRestarts) {
+  // Paced by what the processes say, not by fixed sleeps: on a loaded CI machine (or under ASan) a
+  // capture can take seconds to start, and a fixed window once missed the second run entirely.
   const int port = freePortPair();
   const std::string ep = "tcp://127.0.0.1:" + std::to_string(port);
-  ChildProcess listen("listen", {kBinary, "listen", ep, "--json", "--no-state", "--timeout", "4"});
+  ChildProcess listen("listen", {kBinary, "listen", ep, "--json", "--no-state", "--timeout", "60"});
   {
     ChildProcess first("capture1", {kBinary, "capture", kWalk1, "--publish", ep, "--loop", "--speed", "2"});
-    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+    ASSERT_TRUE(first.waitForErr("publishing 1 session(s)", 20000)) << first.err();
+    const auto t_first = std::chrono::steady_clock::now();
+    // Its SessionInfo (the one at start may go before the listener has connected; the heartbeat
+    // follows within a second).
+    while (listen.out().find("\"type\":\"session\"") == std::string::npos &&
+           std::chrono::steady_clock::now() - t_first < std::chrono::seconds(20))
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
     first.signal(SIGTERM);
-    ASSERT_EQ(first.wait(1000), 0) << first.err();
+    ASSERT_EQ(first.wait(5000), 0) << first.err();
   }
+  const std::size_t before_restart = listen.out().size();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ChildProcess second("capture2", {kBinary, "capture", kWalk1, "--publish", ep, "--loop", "--speed", "2"});
-  ASSERT_EQ(listen.wait(8000), 0) << listen.err();
+  ASSERT_TRUE(second.waitForErr("publishing 1 session(s)", 20000)) << second.err();
+  // The second run's SessionInfo (sent at start and every second) and 60 lines after it.
+  const auto t0 = std::chrono::steady_clock::now();
+  auto secondRunSeen = [&] {
+    const std::string out = listen.out();
+    if (out.size() <= before_restart) return false;
+    const auto info = out.find("\"type\":\"session\"", before_restart);
+    return info != std::string::npos && std::count(out.begin() + long(info), out.end(), '\n') >= 60;
+  };
+  while (!secondRunSeen() &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20))
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  listen.signal(SIGTERM);
+  ASSERT_EQ(listen.wait(5000), 0) << listen.err();
   second.signal(SIGTERM);
-  EXPECT_EQ(second.wait(1000), 0);
+  EXPECT_EQ(second.wait(5000), 0);
   std::uint64_t epoch = 0;
   int epochs = 0, after_restart = 0;
   for (const auto& j : jsonLines(listen.out())) {
