@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(aspace VERSION 0.1.0 LANGUAGES CXX)
 
 # aspace: real-time gait analysis with aSpaces (González et al. 2005).
-# Dependency direction: analysis (Eigen) <- acquisition <- stream <- replay <- cli.
+# Dependency direction: analysis (Eigen) <- acquisition <- stream <- replay, monitor <- cli.
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -65,6 +65,7 @@ add_subdirectory(report)
 add_subdirectory(acquisition)
 add_subdirectory(stream)
 add_subdirectory(replay)
+add_subdirectory(monitor)
 add_subdirectory(cli)
 
 # Installed besides the binary (cli/) and the contracts (proto/): the bundled data `aspace demo` reads

@@ -1,8 +1,9 @@
 // `aspace demo [--seconds N]`: the whole live pipeline on bundled real data in one command. Loads
 // the demo model from the cache (or trains it from CMU subjects 07 and 35 and caches it), then
 // starts `aspace capture` (replaying CMU subject 02, a walker not in the model) and `aspace online`
-// as child processes of this binary on loopback TCP, listens to their phase states and events
-// here, prints them live and ends with a per-session summary.
+// as child processes of this binary on loopback TCP, serves the live monitor page (aspace monitor,
+// in this process) and prints its URL, listens to their phase states and events here, prints them
+// live and ends with a per-session summary.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <signal.h>
@@ -25,6 +26,7 @@
 #include "DataDirectory.h"
 #include "WalkerTraining.h"
 #include "aspace/model/ModelFile.h"
+#include "aspace/monitor/MonitorServer.h"
 #include "aspace/stream/MonotonicClock.h"
 #include "aspace/stream/ShutdownSignal.h"
 #include "aspace/stream/Subscriber.h"
@@ -43,6 +45,8 @@ struct DemoOptions {
   std::string model;
   bool retrain = false;
   bool no_report = false;
+  bool no_monitor = false;
+  std::string http = "127.0.0.1:8090";
 };
 
 fs::path cacheDir() {
@@ -175,6 +179,23 @@ int runDemo(const DemoOptions& o) {
   const pid_t online = spawnSelf({"online", "--model", model, "--frames", cap_ep, "--publish", onl_ep, "--quiet"});
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const pid_t capture = spawnSelf({"capture", walk1, walk2, "--publish", cap_ep, "--loop", "--quiet"});
+  // The live monitor on both publishers: phase and events from the stage, frames from the capture.
+  std::unique_ptr<monitor::MonitorServer> live_monitor;
+  if (!o.no_monitor) {
+    monitor::MonitorOptions mo;
+    mo.bus.endpoints = {onl_ep, cap_ep};
+    mo.model = model;
+    mo.http = o.http;
+    try {
+      live_monitor = std::make_unique<monitor::MonitorServer>(mo);
+    } catch (const std::runtime_error& e) {
+      std::cout << "demo: " << e.what() << "; the monitor takes any free port instead\n";
+      mo.http = "127.0.0.1:0";
+      live_monitor = std::make_unique<monitor::MonitorServer>(mo);
+    }
+    live_monitor->start();
+    std::cout << "demo: live monitor at " << live_monitor->url() << " (open it in a browser while the demo runs)\n" << std::flush;
+  }
 
   std::map<std::string, SessionSummary> sessions;
   Envelope env;
@@ -226,6 +247,7 @@ int runDemo(const DemoOptions& o) {
       }
     }
   }
+  if (live_monitor) live_monitor->stop();
   const int capture_rc = stopChild(capture);
   const int online_rc = stopChild(online);
   std::cout << "\ndemo summary (" << o.seconds << " s, model " << model << "):\n";
@@ -260,12 +282,14 @@ std::function<int()> configureDemo(CLI::App& sub) {
   sub.add_option("--model", o->model, "Use this model instead of the cached demo model");
   sub.add_flag("--retrain", o->retrain, "Train the demo model again even when cached");
   sub.add_flag("--no-report", o->no_report, "Skip the 07 vs 35 comparison report");
+  sub.add_flag("--no-monitor", o->no_monitor, "Do not serve the live monitor page");
+  sub.add_option("--http", o->http, "Where the live monitor listens (port 0: any free port)")->default_val("127.0.0.1:8090");
   return [o] { return runDemo(*o); };
 }
 
 }  // namespace
 
-ASPACE_REGISTER_COMMAND(demo, "demo", "Live pipeline on bundled data: capture, online stage and listener on loopback",
+ASPACE_REGISTER_COMMAND(demo, "demo", "Live pipeline on bundled data: capture, online stage, monitor page and listener on loopback",
                         configureDemo);
 
 }  // namespace aspace::cli

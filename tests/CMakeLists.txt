@@ -1,13 +1,13 @@
 # One GoogleTest executable per module folder: tests/<module>/*.cpp.
 find_package(GTest REQUIRED)
 include(GoogleTest)
-foreach(mod acquisition analysis stream replay cli)
+foreach(mod acquisition analysis stream replay monitor cli)
   file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/*.cpp)
   if(test_srcs)
     file(GLOB common_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
     add_executable(test_${mod} ${test_srcs} ${common_srcs})
     target_include_directories(test_${mod} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(test_${mod} PRIVATE aspace_cli_jobs aspace_report aspace_replay aspace_stream aspace_acquisition
+    target_link_libraries(test_${mod} PRIVATE aspace_cli_jobs aspace_report aspace_monitor aspace_replay aspace_stream aspace_acquisition
                           aspace_model aspace_analysis aspace_proto nlohmann_json::nlohmann_json GTest::gtest_main GTest::gmock)
     target_compile_definitions(test_${mod} PRIVATE
       ASPACE_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
@@ -27,3 +27,11 @@ add_test(NAME Install.RunsFromAFreshPrefix
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR}
                  ${PROJECT_VERSION} /usr/bin/python3)
 set_tests_properties(Install.RunsFromAFreshPrefix PROPERTIES TIMEOUT 120)
+
+# Browser tests: the monitor page in Debian's headless Chromium, driven by puppeteer-core (npm),
+# against the real processes on loopback. Skipped (77) without node/chromium, failed under CI=true.
+add_test(NAME browser.MonitorPage
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/browser/monitor.test.cjs ${CMAKE_BINARY_DIR}/tests/browser/work)
+set_tests_properties(browser.MonitorPage PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180
+  ENVIRONMENT "ASPACE_BINARY=$<TARGET_FILE:aspace>;ASPACE_DATA_DIR=${CMAKE_SOURCE_DIR}/data")

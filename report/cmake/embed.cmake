@@ -1,16 +1,23 @@
-# Writes OUTPUT: a C++ source defining aspace::report::chartJsSource() with INPUT's text, as
-# raw string literals of at most 16 000 characters (compilers limit one literal's length).
+# Writes OUTPUT: a C++ source defining NAMESPACE::FUNCTION() (default aspace::report::chartJsSource)
+# returning INPUT's text, as raw string literals of at most 16 000 characters (compilers limit one
+# literal's length). Used for Chart.js in the report and for the monitor's page files.
+if(NOT DEFINED NAMESPACE)
+  set(NAMESPACE aspace::report)
+endif()
+if(NOT DEFINED FUNCTION)
+  set(FUNCTION chartJsSource)
+endif()
 file(READ ${INPUT} text)
 string(LENGTH "${text}" total)
 if(text MATCHES "\\)js_chunk\"")
   message(FATAL_ERROR "${INPUT} contains the raw-string delimiter )js_chunk\"")
 endif()
-set(out "// Generated from ${INPUT} by report/cmake/embed.cmake. Do not edit.\nnamespace aspace::report {\nconst char* chartJsSource() {\n  static const char text[] =\n")
+set(out "// Generated from ${INPUT} by report/cmake/embed.cmake. Do not edit.\nnamespace ${NAMESPACE} {\nconst char* ${FUNCTION}() {\n  static const char text[] =\n")
 set(pos 0)
 while(pos LESS total)
   string(SUBSTRING "${text}" ${pos} 16000 chunk)
   string(APPEND out "R\"js_chunk(${chunk})js_chunk\"\n")
   math(EXPR pos "${pos} + 16000")
 endwhile()
-string(APPEND out "  ;\n  return text;\n}\n}  // namespace aspace::report\n")
+string(APPEND out "  ;\n  return text;\n}\n}  // namespace ${NAMESPACE}\n")
 file(WRITE ${OUTPUT} "${out}")

@@ -93,7 +93,12 @@ TEST(CompareCommand, ClearErrors) {
 
 TEST(CompareCommand, ReportRendersInHeadlessChromium) {
   const std::string browser = chromium();
-  if (browser.empty()) GTEST_SKIP() << "chromium not installed (scripts/install-deps installs Debian's chromium)";
+  if (browser.empty()) {
+    // Under CI the browser checks must run: a missing browser is a failure there, not a skip.
+    const char* ci = std::getenv("CI");
+    if (ci && std::string(ci) == "true") FAIL() << "chromium not installed, and CI=true: scripts/install-deps installs it";
+    GTEST_SKIP() << "chromium not installed (scripts/install-deps installs Debian's chromium)";
+  }
   const std::string dir = reportDir();
   const std::string profile = (std::filesystem::temp_directory_path() / "aspace_chromium_profile").string();
   std::filesystem::remove_all(profile);
