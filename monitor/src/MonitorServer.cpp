@@ -204,25 +204,26 @@ struct MonitorServer::Impl {
     struct StreamState {
       bool hello_pending = true;
       std::int64_t last_write_ns = MonotonicClock::nowNs();
+      std::string body, frame;  // kept: their capacity is reused by every update of this page
     };
     auto state = std::make_shared<StreamState>();
     res.set_chunked_content_provider(
         "text/event-stream",
         [this, client, state, who](std::size_t, httplib::DataSink& sink) {
           if (stopping) return false;
-          std::string frame;
+          std::string& frame = state->frame;
+          std::string& body = state->body;
+          frame.clear();
           if (state->hello_pending) {
             state->hello_pending = false;
             frame = "retry: 500\nevent: hello\ndata: {\"client\":" + std::to_string(client->id()) + ",\"model\":" + model_json +
                     ",\"body\":" + body_json + ",\"update_hz\":" + json(options.update_hz).dump() +
                     ",\"started_ms\":" + std::to_string(static_cast<std::int64_t>(started_ms)) + "}\n\n";
           } else {
-            std::string body;
             if (hub.next(*client, 250, body)) {
               char stamp[64];
               std::snprintf(stamp, sizeof stamp, "%.3f", wallMs());
-              frame.reserve(body.size() + 64);
-              frame = "event: update\ndata: {\"server_ms\":";
+              frame += "event: update\ndata: {\"server_ms\":";
               frame += stamp;
               frame += ',';
               frame += body;

@@ -3,28 +3,18 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
-#include <nlohmann/json.hpp>
 
 #include "aspace/analysis/MarkerSetCatalog.h"
+#include "aspace/monitor/JsonWriter.h"
 #include "aspace/monitor/SideView.h"
 
 namespace aspace::monitor {
 
-using nlohmann::json;
 using stream::SequenceVerdict;
 
 namespace {
 
 constexpr double kRadToDeg = 57.29577951308232;
-
-/// Rounded to `digits` decimals (shorter JSON; the page shows at most that).
-double rounded(double x, int digits = 3) {
-  if (!std::isfinite(x)) return 0;
-  const double scale = std::pow(10.0, digits);
-  return std::round(x * scale) / scale;
-}
-
-json finiteOrNull(double x, int digits = 3) { return std::isfinite(x) ? json(rounded(x, digits)) : json(nullptr); }
 
 const char* statusName(int status) {
   return status == 0 ? "no-phase" : stream::trackingStatusName(status);
@@ -49,6 +39,7 @@ struct SessionBoard::Session {
   // SessionInfo
   bool has_info = false;
   std::vector<std::string> labels;
+  std::string labels_json;  // written once per label set: every detail carries it
   std::string source, subject, marker_set, up_axis_text;
   double rate_hz = 0;
   bool looping = false;
@@ -195,6 +186,11 @@ void SessionBoard::onInfo(Session& s, const proto::SessionInfo& info) {
   if (same_labels) return;
   s.labels.assign(info.labels().begin(), info.labels().end());
   s.markers = static_cast<int>(s.labels.size());
+  s.labels_json.clear();
+  JsonWriter labels(s.labels_json);
+  labels.beginArray();
+  for (const auto& l : s.labels) labels.string(l);
+  labels.endArray();
   const auto n = static_cast<std::size_t>(s.markers);
   s.xyz.assign(3 * n, NAN);
   s.last_seen.assign(3 * n, NAN);
@@ -269,116 +265,120 @@ void SessionBoard::onPhase(Session& s, const proto::PhaseState& p, std::int64_t 
 
 void SessionBoard::onEvent(Session& s, const proto::PhaseEvent& e) {
   ++counters_.events;
-  json j = {{"seq", event_seq_ + 1}, {"session", s.name}, {"gen", s.generation}, {"frame", e.frame()},
-            {"time_s", rounded(e.time_s())}};
+  std::string text;
+  JsonWriter j(text);
+  j.beginObject().member("seq", event_seq_ + 1);
+  j.key("session").string(s.name).member("gen", s.generation).member("frame", e.frame());
+  j.key("time_s").number(e.kind_case() == proto::PhaseEvent::kKeyframe ? e.keyframe().time_s() : e.time_s());
   switch (e.kind_case()) {
     case proto::PhaseEvent::kKeyframe:
-      j["type"] = "keyframe";
-      j["keyframe"] = e.keyframe().index();
-      j["time_s"] = rounded(e.keyframe().time_s());
+      j.key("type").string("keyframe").member("keyframe", e.keyframe().index());
       break;
     case proto::PhaseEvent::kStride:
-      j["type"] = "stride";
-      j["stride"] = e.stride().stride();
-      j["duration_s"] = rounded(e.stride().duration_s());
-      j["cadence"] = rounded(e.stride().cadence_steps_per_min(), 1);
+      j.key("type").string("stride").member("stride", e.stride().stride());
+      j.key("duration_s").number(e.stride().duration_s());
+      j.key("cadence").number(e.stride().cadence_steps_per_min(), 1);
       if (e.stride().duration_s() > 0) s.last_stride_s = e.stride().duration_s();
       break;
     case proto::PhaseEvent::kTracking:
-      j["type"] = "tracking";
-      j["from"] = stream::trackingStatusName(e.tracking().from());
-      j["to"] = stream::trackingStatusName(e.tracking().to());
-      j["reason"] = e.tracking().reason();
+      j.key("type").string("tracking");
+      j.key("from").string(stream::trackingStatusName(e.tracking().from()));
+      j.key("to").string(stream::trackingStatusName(e.tracking().to()));
+      j.key("reason").string(e.tracking().reason());
       break;
     case proto::PhaseEvent::kSummary: {
-      j["type"] = "summary";
-      j["stride"] = e.summary().stride();
+      j.key("type").string("summary").member("stride", e.summary().stride());
       Session::Summary summary;
       summary.stride = e.summary().stride();
-      json limbs = json::object();
+      j.key("limbs_deg").beginObject();
       for (const auto& l : e.summary().limbs()) {
         summary.limbs.emplace_back(l.limb(), l.deviation() * kRadToDeg);
-        limbs[l.limb()] = rounded(l.deviation() * kRadToDeg, 2);
+        j.key(l.limb()).number(l.deviation() * kRadToDeg, 2);
       }
-      j["limbs_deg"] = std::move(limbs);
+      j.endObject();
       s.summaries.push_back(std::move(summary));
       if (static_cast<int>(s.summaries.size()) > limits_.summaries) s.summaries.pop_front();
       break;
     }
-    default: j["type"] = "event"; break;  // a kind this build does not know (a newer minor)
+    default: j.key("type").string("event"); break;  // a kind this build does not know (a newer minor)
   }
-  s.events.push_back({++event_seq_, ++s.event_number, std::make_shared<const std::string>(j.dump())});
+  j.endObject();
+  s.events.push_back({++event_seq_, ++s.event_number, std::make_shared<const std::string>(std::move(text))});
   if (static_cast<int>(s.events.size()) > limits_.events) s.events.pop_front();
   ++s.event_changes;
 }
 
-std::string SessionBoard::rowJson(const Session& s, std::int64_t now_ns) const {
+std::string SessionBoard::rowJson(const Session& s, std::int64_t now_ns) {
   const bool silent = now_ns - s.last_message_ns > static_cast<std::int64_t>(limits_.silent_after_s * 1e9);
-  std::vector<std::int32_t> lags(s.lag_us.begin(), s.lag_us.begin() + s.lag_filled);
-  auto pct = [&lags](double q) -> json {
-    if (lags.empty()) return nullptr;
-    const auto k = std::min(lags.size() - 1, static_cast<std::size_t>(q * static_cast<double>(lags.size())));
-    std::nth_element(lags.begin(), lags.begin() + static_cast<std::ptrdiff_t>(k), lags.end());
-    return rounded(lags[k] / 1000.0, 2);
+  lag_scratch_.assign(s.lag_us.begin(), s.lag_us.begin() + s.lag_filled);
+  auto pct = [this](double q) -> double {
+    if (lag_scratch_.empty()) return NAN;
+    const auto k = std::min(lag_scratch_.size() - 1, static_cast<std::size_t>(q * static_cast<double>(lag_scratch_.size())));
+    std::nth_element(lag_scratch_.begin(), lag_scratch_.begin() + static_cast<std::ptrdiff_t>(k), lag_scratch_.end());
+    return lag_scratch_[k] / 1000.0;
   };
-  const json p50 = pct(0.5), p99 = pct(0.99);
-  json problems = json::array();
-  const std::string status = silent ? "silent" : statusName(s.status);
-  if (silent || s.status == proto::TRACKING_LOST || s.status == proto::TRACKING_COASTING) problems.push_back(status);
-  if (s.missing_now > 0) problems.push_back("markers");
-  if (s.last_loss_ns > 0 && now_ns - s.last_loss_ns < 10'000'000'000) problems.push_back("frames lost");
-  if (p99.is_number() && p99.get<double>() > 100) problems.push_back("lag");
-  if (s.has_info && !s.bound) problems.push_back("marker set");
-  json j = {{"session", s.name},
-            {"index", s.index},
-            {"gen", s.generation},
-            {"status", status},
-            {"phase", s.has_phase ? json(rounded(s.phase)) : json(nullptr)},
-            {"stride", s.has_phase ? json(s.stride) : json(nullptr)},
-            {"cadence", s.has_phase ? json(rounded(s.cadence, 1)) : json(nullptr)},
-            {"last_stride_s", s.last_stride_s > 0 ? json(rounded(s.last_stride_s)) : json(nullptr)},
-            {"confidence", s.has_phase ? json(rounded(s.confidence)) : json(nullptr)},
-            {"lag_p50_ms", p50},
-            {"lag_p99_ms", p99},
-            {"frames_lost", s.frames_lost},
-            {"bus_lost", s.bus_lost},
-            {"markers", s.markers},
-            {"missing", s.missing_now},
-            {"frames", s.frames},
-            {"restarts", s.restarts},
-            {"source", s.source},
-            {"marker_set", s.binding_set},
-            {"age_s", s.last_message_ns > 0 ? rounded((now_ns - s.last_message_ns) / 1e9, 1) : 0.0},
-            {"problems", std::move(problems)}};
-  return j.dump();
+  const double p50 = pct(0.5), p99 = pct(0.99);
+  const char* status = silent ? "silent" : statusName(s.status);
+  const double nan = NAN;
+  std::string text;
+  text.reserve(512);
+  JsonWriter j(text);
+  j.beginObject();
+  j.key("session").string(s.name).member("index", s.index).member("gen", s.generation).key("status").string(status);
+  j.key("phase").number(s.has_phase ? s.phase : nan);
+  if (s.has_phase) j.member("stride", s.stride);
+  else j.key("stride").null();
+  j.key("cadence").number(s.has_phase ? s.cadence : nan, 1);
+  j.key("last_stride_s").number(s.last_stride_s > 0 ? s.last_stride_s : nan);
+  j.key("confidence").number(s.has_phase ? s.confidence : nan);
+  j.key("lag_p50_ms").number(p50, 2).key("lag_p99_ms").number(p99, 2);
+  j.member("frames_lost", s.frames_lost).member("bus_lost", s.bus_lost).member("markers", s.markers);
+  j.member("missing", s.missing_now).member("frames", s.frames).member("restarts", s.restarts);
+  j.key("source").string(s.source).key("marker_set").string(s.binding_set);
+  j.key("age_s").number(s.last_message_ns > 0 ? (now_ns - s.last_message_ns) / 1e9 : 0.0, 1);
+  j.key("problems").beginArray();
+  if (silent || s.status == proto::TRACKING_LOST || s.status == proto::TRACKING_COASTING) j.string(status);
+  if (s.missing_now > 0) j.string("markers");
+  if (s.last_loss_ns > 0 && now_ns - s.last_loss_ns < 10'000'000'000) j.string("frames lost");
+  if (p99 > 100) j.string("lag");
+  if (s.has_info && !s.bound) j.string("marker set");
+  j.endArray().endObject();
+  return text;
 }
 
 std::string SessionBoard::detailJson(Session& s, std::int64_t now_ns) {
-  json j = {{"session", s.name}, {"gen", s.generation}, {"labels", s.labels}, {"marker_set", s.binding_set},
-            {"status", statusName(s.status)}, {"frame", s.frame}};
+  std::string text;
+  text.reserve(2048);
+  JsonWriter j(text);
+  j.beginObject();
+  j.key("session").string(s.name).member("gen", s.generation);
+  j.key("labels").raw(s.labels_json.empty() ? "[]" : s.labels_json);
+  j.key("marker_set").string(s.binding_set).key("status").string(statusName(s.status)).member("frame", s.frame);
   if (s.has_phase) {
-    j["phase"] = rounded(s.phase);
-    j["stride"] = s.stride;
-    j["confidence"] = rounded(s.confidence);
-    j["cadence"] = rounded(s.cadence, 1);
-    j["distance"] = rounded(s.distance);
-    j["phase_rate_hz"] = rounded(s.phase_rate);
-    j["time_s"] = rounded(s.time_s);
+    j.key("phase").number(s.phase).member("stride", s.stride).key("confidence").number(s.confidence);
+    j.key("cadence").number(s.cadence, 1).key("distance").number(s.distance);
+    j.key("phase_rate_hz").number(s.phase_rate).key("time_s").number(s.time_s);
     // The latency ledger of the latest phase state, microseconds per hop (monotonic clock, one host).
     const auto& l = s.latency;
-    auto hop = [](std::int64_t a, std::int64_t b) -> json { return a > 0 && b > 0 ? json((b - a) / 1000) : json(nullptr); };
-    j["ledger_us"] = {{"capture_to_online", hop(l.capture_ns(), l.received_ns())},
-                      {"online_compute", hop(l.received_ns(), l.computed_ns())},
-                      {"online_to_bus", hop(l.computed_ns(), l.published_ns())},
-                      {"bus_to_monitor", hop(l.published_ns(), s.phase_received_ns)},
-                      {"monitor_to_tick", hop(s.phase_received_ns, now_ns)}};
+    auto hop = [&j](const char* name, std::int64_t a, std::int64_t b) {
+      j.key(name);
+      if (a > 0 && b > 0) j.integer((b - a) / 1000);
+      else j.null();
+    };
+    j.key("ledger_us").beginObject();
+    hop("capture_to_online", l.capture_ns(), l.received_ns());
+    hop("online_compute", l.received_ns(), l.computed_ns());
+    hop("online_to_bus", l.computed_ns(), l.published_ns());
+    hop("bus_to_monitor", l.published_ns(), s.phase_received_ns);
+    hop("monitor_to_tick", s.phase_received_ns, now_ns);
+    j.endObject();
   }
   // Per-marker dropout over the last frames (fraction missing), and the frame's stick figure.
-  json dropout = json::array();
+  j.key("dropout").beginArray();
   for (int k = 0; k < s.markers; ++k)
-    dropout.push_back(s.dropout_filled ? rounded(double(s.dropout_count[static_cast<std::size_t>(k)]) / s.dropout_filled, 2) : 0.0);
-  j["dropout"] = std::move(dropout);
-  j["dropout_window_s"] = s.rate_hz > 0 ? rounded(s.dropout_filled / s.rate_hz, 1) : 0.0;
+    j.number(s.dropout_filled ? double(s.dropout_count[static_cast<std::size_t>(k)]) / s.dropout_filled : 0.0, 2);
+  j.endArray();
+  j.key("dropout_window_s").number(s.rate_hz > 0 ? s.dropout_filled / s.rate_hz : 0.0, 1);
   if (s.has_info && s.frames > 0) {
     const auto n = static_cast<std::size_t>(s.markers);
     scratch_xyz_.resize(3 * n);
@@ -391,37 +391,33 @@ std::string SessionBoard::detailJson(Session& s, std::int64_t now_ns) {
       if (auto v = analysis::UpAxisRule::headAboveFeet(joints)) s.up = analysis::UpAxisRule::fromVector(*v);
     SideView view;
     if (s.up && view.fit(joints, *s.up)) {
-      json markers = json::array(), missing = json::array(), jpos = json::array();
+      auto point = [&j](const Eigen::Vector2d& q) { j.beginArray().number(q.x()).number(q.y()).endArray(); };
+      j.key("figure").beginObject().key("markers").beginArray();
       for (std::size_t k = 0; k < n; ++k) {
         const float* src = s.missing[k] ? &s.last_seen[3 * k] : &s.xyz[3 * k];
-        if (!std::isfinite(src[0])) {
-          markers.push_back(nullptr);
-        } else {
-          const Eigen::Vector2d q = view.project(Eigen::Vector3d(src[0], src[1], src[2]));
-          markers.push_back({rounded(q.x()), rounded(q.y())});
-        }
-        if (s.missing[k]) missing.push_back(k);
+        if (!std::isfinite(src[0])) j.null();
+        else point(view.project(Eigen::Vector3d(src[0], src[1], src[2])));
       }
+      j.endArray().key("missing").beginArray();
+      for (std::size_t k = 0; k < n; ++k)
+        if (s.missing[k]) j.unsignedInteger(k);
+      j.endArray().key("joints").beginArray();
       for (int k = 0; k < analysis::kJointCount; ++k) {
-        if (!joints.isValid(k)) {
-          jpos.push_back(nullptr);
-          continue;
-        }
-        const Eigen::Vector2d q = view.project(joints.position.col(k));
-        jpos.push_back({rounded(q.x()), rounded(q.y())});
+        if (joints.isValid(k)) point(view.project(joints.position.col(k)));
+        else j.null();
       }
-      j["figure"] = {{"markers", std::move(markers)}, {"missing", std::move(missing)}, {"joints", std::move(jpos)},
-                     {"up", std::string(1, s.up->letter())}};
+      const char up[2] = {s.up->letter(), 0};
+      j.endArray().key("up").string(up).endObject();
     }
   }
-  json summaries = json::array();
+  j.key("summaries").beginArray();
   for (const auto& sum : s.summaries) {
-    json limbs = json::object();
-    for (const auto& [limb, deg] : sum.limbs) limbs[limb] = rounded(deg, 2);
-    summaries.push_back({{"stride", sum.stride}, {"limbs_deg", std::move(limbs)}});
+    j.beginObject().member("stride", sum.stride).key("limbs_deg").beginObject();
+    for (const auto& [limb, deg] : sum.limbs) j.key(limb).number(deg, 2);
+    j.endObject().endObject();
   }
-  j["summaries"] = std::move(summaries);
-  return j.dump();
+  j.endArray().endObject();
+  return text;
 }
 
 std::shared_ptr<const BoardSnapshot> SessionBoard::snapshot(std::int64_t now_ns,

@@ -75,6 +75,7 @@
     // A new connection receives every row and the watched sessions' history again.
     state.rows.clear();
     if (newServer) {
+      state.modelMismatch = null;
       state.events.clear();
       state.lastEventSeq.clear();
       state.trails.clear();
@@ -132,6 +133,10 @@
       e.seen_ms = Date.now();
       list.push(e);
       if (list.length > EVENTS_SHOWN * 3) list.splice(0, list.length - EVENTS_SHOWN * 3);
+      // A key-frame the monitor's model does not have: the online stage runs another model.
+      if (e.type === 'keyframe' && state.model && state.model.loaded && e.keyframe >= state.model.keyframes.length) {
+        state.modelMismatch = `key-frame K${e.keyframe} from the stage, but the monitor's model has ${state.model.keyframes.length}: give the monitor the stage's --model`;
+      }
       dirtyPanels.add(e.session);
     }
     state.stats = u.stats;
@@ -366,10 +371,11 @@
     if (!p.modelDrawn) drawModel(p);
     const status = row ? row.status : d ? d.status : 'no-phase';
     setText(p.status, status, 'badge status st-' + status);
+    if (state.modelMismatch) setText(p.readout, state.modelMismatch, 'readout hot');
     if (d) {
       const readout = d.phase === undefined ? `frame ${d.frame} · no phase yet`
         : `phase ${d.phase.toFixed(3)} · stride ${d.stride} · ${d.cadence.toFixed(1)} steps/min · conf ${d.confidence.toFixed(2)}`;
-      setText(p.readout, readout);
+      if (!state.modelMismatch) setText(p.readout, readout);
       drawDial(p, d);
       drawFigure(p, d);
       drawDropout(p, d);

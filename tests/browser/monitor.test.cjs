@@ -84,7 +84,7 @@ async function main() {
     return events.length;
   };
   step(`events in order (${await checkEvents()} checked)`);
-  if (shots) await page.screenshot({ path: path.join(shots, 'monitor.png') });
+  if (shots) await page.screenshot({ path: path.join(shots, 'monitor.png'), fullPage: true });
 
   // 4. The capture restarts: the page shows the sessions again with a new generation and live phase.
   const before = await rows();
@@ -115,7 +115,7 @@ async function main() {
   }, seqBefore), 15000);
   step(`monitor restart survived (down ${((upAt - downAt) / 1000).toFixed(1)} s)`);
   await checkEvents();
-  if (shots) await page.screenshot({ path: path.join(shots, 'monitor-restarted.png') });
+  if (shots) await page.screenshot({ path: path.join(shots, 'monitor-restarted.png'), fullPage: true });
 
   // 6. No script errors; console errors only for the refused connections while the monitor was down.
   const perf = await page.evaluate(() => window.aspaceMonitor.perf);

@@ -76,7 +76,7 @@ class SessionBoard {
   void onEvent(Session& s, const proto::PhaseEvent& event);
   /// Starts a new generation of the session: its capture restarted.
   void restart(Session& s);
-  std::string rowJson(const Session& s, std::int64_t now_ns) const;
+  std::string rowJson(const Session& s, std::int64_t now_ns);
   std::string detailJson(Session& s, std::int64_t now_ns);
 
   BoardLimits limits_;
@@ -87,6 +87,7 @@ class SessionBoard {
   std::uint64_t tick_ = 0;
   std::uint64_t event_seq_ = 0;
   std::vector<double> scratch_xyz_;
+  std::vector<std::int32_t> lag_scratch_;
 };
 
 }  // namespace aspace::monitor
