@@ -7,7 +7,9 @@
 //       measured side by side over the same seconds (utime + stime from /proc).
 //   page [SESSIONS=20] [SECONDS=10]
 //       headless Chromium with one session view open per session: lag from the server's send
-//       (server_ms, wall clock) to the paint callback (Date.now()), p50/p99; frames per second.
+//       (server_ms, wall clock) to the paint callback (Date.now()), p50/p99, beside a plain
+//       event-stream reader's in the same run; frames per second, beside the same page with no
+//       session view open in the same run.
 //   scale [SESSIONS=500] [SECONDS=10]
 //       headless Chromium, overview only: row updates per second of every session (min, p5,
 //       median) and frames per second while scrolling the overview.
@@ -130,16 +132,34 @@ async function page() {
   const tab = await browser.newPage();
   await tab.goto(c.url);
   await P.waitFor('every session', () => tab.evaluate((n) => window.aspaceMonitor.state.rows.size >= n, sessions), 20000);
+  await P.sleep(2000);
+  // Baseline in the same run: the same page and traffic with no session view open.
+  const fpsOverview = await tab.evaluate((ms) => window.aspaceMonitor.measureFps(ms), seconds * 500);
   await tab.evaluate((names) => names.forEach((n) => window.aspaceMonitor.open(n)), c.names);
   await P.waitFor('every panel drawn', () => tab.evaluate((n) => window.aspaceMonitor.state.details.size >= n, sessions), 20000);
   await P.sleep(2000);
-  await tab.evaluate(() => { window.aspaceMonitor.perf.lags.length = 0; });
+  // A plain event-stream reader in this process, watching the same sessions: the lag without drawing.
+  const reader = sseReader(c.url, c.names);
+  await P.sleep(1000);
+  reader.lags.length = 0;
+  await tab.evaluate(() => { const p = window.aspaceMonitor.perf; p.lags.length = 0; p.t0 = { o: p.overviewMs, p: p.panelsMs, j: p.parseMs, b: p.bytes, d: p.panelDraws }; });
   const fps = await tab.evaluate((ms) => window.aspaceMonitor.measureFps(ms), seconds * 1000);
-  const perf = await tab.evaluate(() => ({ lags: window.aspaceMonitor.perf.lags, coalesced: window.aspaceMonitor.state.clientStats.coalesced }));
+  const perf = await tab.evaluate(() => {
+    const p = window.aspaceMonitor.perf;
+    return { lags: p.lags, coalesced: window.aspaceMonitor.state.clientStats.coalesced, overview: p.overviewMs - p.t0.o,
+             panels: p.panelsMs - p.t0.p, parse: p.parseMs - p.t0.j, bytes: p.bytes - p.t0.b, draws: p.panelDraws - p.t0.d,
+             visible: [...window.aspaceMonitor.panels.values()].filter((x) => x.visible).length };
+  });
+  reader.close();
+  const lag = (v) => ({ n: v.length, p50: percentile(v, 0.5), p99: percentile(v, 0.99), max: percentile(v, 1) });
   console.log(JSON.stringify({
-    bench: 'monitor-page', sessions, panels: sessions, seconds,
-    lag_send_to_paint_ms: { n: perf.lags.length, p50: percentile(perf.lags, 0.5), p99: percentile(perf.lags, 0.99), max: percentile(perf.lags, 1) },
-    fps: +fps.fps.toFixed(1), p95_frame_ms: +fps.p95_frame_ms.toFixed(1), coalesced: perf.coalesced, load_average: loadAverage(),
+    bench: 'monitor-page', sessions, panels: sessions, panels_in_view: perf.visible, seconds,
+    lag_send_to_paint_ms: lag(perf.lags), lag_send_to_reader_ms: lag(reader.lags),
+    draws_per_s_per_view_in_sight: +(perf.draws / seconds / Math.max(1, perf.visible)).toFixed(1),
+    fps: +fps.fps.toFixed(1), p95_frame_ms: +fps.p95_frame_ms.toFixed(1), fps_overview_only: +fpsOverview.fps.toFixed(1),
+    ratio_fps_to_overview_only: +(fps.fps / fpsOverview.fps).toFixed(3),
+    main_thread_ms_per_s: { overview: +(perf.overview / seconds).toFixed(1), panels: +(perf.panels / seconds).toFixed(1), parse: +(perf.parse / seconds).toFixed(1) },
+    stream_kB_per_s: +(perf.bytes / 1024 / seconds).toFixed(1), coalesced: perf.coalesced, load_average: loadAverage(),
   }));
   if (process.env.ASPACE_SCREENSHOTS) await tab.screenshot({ path: path.join(process.env.ASPACE_SCREENSHOTS, 'monitor-20-panels.png'), fullPage: false });
   await browser.close();

@@ -23,11 +23,6 @@ const char* statusName(int status) {
 }  // namespace
 
 struct SessionBoard::Session {
-  struct Summary {
-    std::uint32_t stride = 0;
-    std::vector<std::pair<std::string, double>> limbs;  // degrees
-  };
-
   std::string name;
   SharedText name_text;
   std::size_t index = 0;
@@ -76,7 +71,7 @@ struct SessionBoard::Session {
   std::deque<EventEntry> events;
   std::uint64_t event_number = 0;
   double last_stride_s = 0;
-  std::deque<Summary> summaries;
+  std::uint64_t summaries = 0;  // stride summaries received (their deviations travel in the events)
 
   std::int64_t last_message_ns = 0;
   std::int64_t last_loss_ns = 0;  // when frames were last lost (online input or our subscription)
@@ -288,16 +283,10 @@ void SessionBoard::onEvent(Session& s, const proto::PhaseEvent& e) {
       break;
     case proto::PhaseEvent::kSummary: {
       j.key("type").string("summary").member("stride", e.summary().stride());
-      Session::Summary summary;
-      summary.stride = e.summary().stride();
       j.key("limbs_deg").beginObject();
-      for (const auto& l : e.summary().limbs()) {
-        summary.limbs.emplace_back(l.limb(), l.deviation() * kRadToDeg);
-        j.key(l.limb()).number(l.deviation() * kRadToDeg, 2);
-      }
+      for (const auto& l : e.summary().limbs()) j.key(l.limb()).number(l.deviation() * kRadToDeg, 2);
       j.endObject();
-      s.summaries.push_back(std::move(summary));
-      if (static_cast<int>(s.summaries.size()) > limits_.summaries) s.summaries.pop_front();
+      ++s.summaries;
       break;
     }
     default: j.key("type").string("event"); break;  // a kind this build does not know (a newer minor)
@@ -410,13 +399,9 @@ std::string SessionBoard::detailJson(Session& s, std::int64_t now_ns) {
       j.endArray().key("up").string(up).endObject();
     }
   }
-  j.key("summaries").beginArray();
-  for (const auto& sum : s.summaries) {
-    j.beginObject().member("stride", sum.stride).key("limbs_deg").beginObject();
-    for (const auto& [limb, deg] : sum.limbs) j.key(limb).number(deg, 2);
-    j.endObject().endObject();
-  }
-  j.endArray().endObject();
+  // The strides' per-limb deviation travels once, in its summary event, not in every detail.
+  j.key("summaries").unsignedInteger(s.summaries);
+  j.endObject();
   return text;
 }
 

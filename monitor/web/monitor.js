@@ -8,7 +8,11 @@
   const ROW_HEIGHT = 24;
   const EVENTS_SHOWN = 10;
   const TRAIL_SHOWN = 90;
-  const STATUS_NAMES = ['unspecified', 'acquiring', 'locked', 'coasting', 'lost'];
+  const PANEL_BUDGET_MS = 10;  // session-view drawing per animation frame, at most (one view always drawn)
+  const LEDGER_ROWS = [
+    ['capture → online', 'capture_to_online'], ['online compute', 'online_compute'], ['online → bus', 'online_to_bus'],
+    ['bus → monitor', 'bus_to_monitor'], ['monitor → send', 'monitor_to_tick'], ['send → paint', 'paint'], ['total', 'total'],
+  ];
   const COLUMNS = [
     ['session', 'session'], ['status', 'status'], ['phase', 'phase'], ['stride', 'stride'], ['cadence', 'cadence'],
     ['last_stride_s', 'last stride s'], ['confidence', 'conf.'], ['lag_p50_ms', 'lag p50'], ['lag_p99_ms', 'lag p99'],
@@ -29,6 +33,7 @@
   };
   const perf = {
     updates: 0, bytes: 0, frames: 0, lags: [], rowUpdates: new Map(), connects: 0, hellos: 0, pageErrors: [],
+    overviewMs: 0, panelsMs: 0, parseMs: 0, panelDraws: 0, panelsDeferred: 0,  // main-thread time drawing the overview, the panels; parsing updates
   };
   const panels = new Map();  // session -> panel object
   let source = null;
@@ -36,6 +41,16 @@
   let rowsDirty = true, orderDirty = true, scrolled = true;
   const pendingStamps = [];
   const dirtyPanels = new Set();
+  let deviationBudget = 2;  // Chart.js bar updates per frame (each costs milliseconds of text layout)
+  // Panels scrolled out of view are not drawn; they are drawn as soon as they come into view.
+  const visibility = new IntersectionObserver((entries) => {
+    for (const e of entries) {
+      const p = panels.get(e.target.dataset.session);
+      if (!p) continue;
+      p.visible = e.isIntersecting;
+      if (p.visible) { dirtyPanels.add(p.name); schedule(); }
+    }
+  });
 
   // ---------------------------------------------------------------- connection
   function setConnection(what) {
@@ -51,8 +66,10 @@
     source = new EventSource('events');
     source.addEventListener('hello', (e) => onHello(JSON.parse(e.data)));
     source.addEventListener('update', (e) => {
+      const t0 = performance.now();
       perf.bytes += e.data.length;
       onUpdate(JSON.parse(e.data));
+      perf.parseMs += performance.now() - t0;
     });
     source.onerror = () => {
       setConnection('reconnecting');
@@ -80,7 +97,11 @@
       state.lastEventSeq.clear();
       state.trails.clear();
       state.details.clear();
-      for (const p of panels.values()) p.modelDrawn = false;
+      for (const p of panels.values()) {
+        p.modelDrawn = false;
+        p.eventsEl.textContent = '';
+        p.lastEventSeq = 0;
+      }
     }
     document.getElementById('model-name').textContent = hello.model.loaded
       ? `model ${hello.model.file.split('/').pop()} (${hello.model.variant}, m = ${hello.model.m}, ${hello.model.keyframes.length} key-frames)`
@@ -153,13 +174,24 @@
   // One paint per animation frame, however many updates arrived since the last.
   function paint() {
     scheduled = false;
+    const t0 = performance.now();
     renderOverview();
+    const t1 = performance.now();
+    deviationBudget = 2;
+    // A frame budget for the session views: when many are in view and drawing is slow, the ones not
+    // drawn this frame stay dirty and go first next frame (a Set keeps insertion order: round robin),
+    // so the page keeps its frame rate and each view its latest state.
     for (const name of dirtyPanels) {
+      if (performance.now() - t1 > PANEL_BUDGET_MS) { ++perf.panelsDeferred; break; }
       const p = panels.get(name);
-      if (p) renderPanel(p);
+      if (p && !renderPanel(p)) continue;  // left for the next frame
+      dirtyPanels.delete(name);
+      if (p && p.visible) ++perf.panelDraws;
     }
-    dirtyPanels.clear();
     renderStats();
+    perf.overviewMs += t1 - t0;
+    perf.panelsMs += performance.now() - t1;
+    if (dirtyPanels.size) schedule();
     ++perf.frames;
     const now = Date.now();
     for (const t of pendingStamps) perf.lags.push(now - t);
@@ -310,20 +342,27 @@
       dial: node.querySelector('canvas.dial'), figure: node.querySelector('canvas.figure'),
       dropout: node.querySelector('canvas.dropout'), ledger: node.querySelector('.ledger'), eventsEl: node.querySelector('.events'),
       status: node.querySelector('.status'), readout: node.querySelector('.readout'),
-      dropoutCaption: node.querySelector('.dropout-caption'),
+      dropoutCaption: node.querySelector('.dropout-caption'), trail: node.querySelector('canvas.trail'),
+      visible: true, ledgerAt: 0, dial: node.querySelector('canvas.dial'), dialBackground: null,
     };
+    p.ledgerCells = LEDGER_ROWS.map(([label]) => {
+      const tr = p.ledger.insertRow();
+      tr.insertCell().textContent = label;
+      return tr.insertCell();
+    });
     p.trajectory = new Chart(node.querySelector('canvas.trajectory'), {
       type: 'scatter',
+      // The model's layer only; the live trajectory is drawn over it on its own canvas, every frame,
+      // through this chart's scales (fixed, so the two layers agree).
       data: { datasets: [
         { label: 'mean manifold', data: [], showLine: true, borderColor: '#b0b7c3', pointRadius: 0, borderWidth: 1.5 },
         { label: 'key-frames', data: [], pointRadius: 4, pointBackgroundColor: '#c77c00', borderColor: '#c77c00' },
-        { label: 'live', data: [], showLine: true, borderColor: '#2962ff', pointRadius: 0, borderWidth: 1.5 },
-        { label: 'now', data: [], pointRadius: 5, pointBackgroundColor: '#c62828', borderColor: '#c62828' },
       ] },
       options: {
         animation: false, responsive: false, events: [], parsing: false, normalized: true,
         plugins: { legend: { display: false }, tooltip: { enabled: false } },
-        scales: { x: { ticks: { maxTicksLimit: 4, font: { size: 9 } } }, y: { ticks: { maxTicksLimit: 4, font: { size: 9 } } } },
+        scales: { x: { min: -2, max: 2, ticks: { maxTicksLimit: 5, font: { size: 9 } } },
+                  y: { min: -2, max: 2, ticks: { maxTicksLimit: 5, font: { size: 9 } } } },
       },
     });
     p.deviation = new Chart(node.querySelector('canvas.deviation'), {
@@ -332,10 +371,12 @@
       options: {
         animation: false, responsive: false, events: [],
         plugins: { legend: { display: true, labels: { boxWidth: 8, font: { size: 9 } } }, tooltip: { enabled: false } },
-        scales: { x: { ticks: { font: { size: 8 }, autoSkip: false, maxRotation: 60 } }, y: { beginAtZero: true, ticks: { font: { size: 9 } } } },
+        scales: { x: { ticks: { font: { size: 8 }, autoSkip: false, minRotation: 60, maxRotation: 60 } },
+                  y: { beginAtZero: true, ticks: { font: { size: 9 }, maxTicksLimit: 5 } } },
       },
     });
     panels.set(name, p);
+    visibility.observe(node);
     sendWatch();
     rowsDirty = true;
     dirtyPanels.add(name);
@@ -347,6 +388,7 @@
     if (!p) return;
     p.trajectory.destroy();
     p.deviation.destroy();
+    visibility.unobserve(p.node);
     p.node.remove();
     panels.delete(name);
     state.watch.delete(name);
@@ -362,13 +404,24 @@
     if (manifold.length) manifold.push(manifold[0]);
     p.trajectory.data.datasets[0].data = manifold;
     p.trajectory.data.datasets[1].data = m.keyframes.map((k) => ({ x: k.coords[0], y: k.coords[1] }));
+    const range = (values) => {
+      const lo = Math.min(...values), hi = Math.max(...values), pad = 0.35 * (hi - lo || 1);
+      return [lo - pad, hi + pad];
+    };
+    const [x0, x1] = range(m.manifold.map((c) => c[0])), [y0, y1] = range(m.manifold.map((c) => c[1]));
+    Object.assign(p.trajectory.options.scales.x, { min: x0, max: x1 });
+    Object.assign(p.trajectory.options.scales.y, { min: y0, max: y1 });
+    p.trajectory.update('none');
     p.modelDrawn = true;
   }
 
+  /** Draws a panel; false when part of it (a deviation chart) waits for the next frame. */
   function renderPanel(p) {
+    if (!p.visible) return true;  // drawn when it comes into view
     const d = state.details.get(p.name);
     const row = state.rows.get(p.name);
     if (!p.modelDrawn) drawModel(p);
+    let done = true;
     const status = row ? row.status : d ? d.status : 'no-phase';
     setText(p.status, status, 'badge status st-' + status);
     if (state.modelMismatch) setText(p.readout, state.modelMismatch, 'readout hot');
@@ -380,35 +433,32 @@
       drawFigure(p, d);
       drawDropout(p, d);
       drawLedger(p, d);
-      drawDeviation(p, d);
+      done = drawDeviation(p);
     }
     drawTrail(p);
     drawEvents(p);
+    return done;
   }
 
-  function drawDial(p, d) {
-    const g = p.dial.getContext('2d');
-    const w = p.dial.width, h = p.dial.height, cx = w / 2, cy = h / 2, r = Math.min(w, h) / 2 - 16;
-    g.clearRect(0, 0, w, h);
+  // The dial's fixed part (ring, key-frame ticks and labels), drawn once per model.
+  function dialBackground(w, h) {
+    const c = document.createElement('canvas');
+    c.width = w;
+    c.height = h;
+    const g = c.getContext('2d');
+    const cx = w / 2, cy = h / 2, r = Math.min(w, h) / 2 - 16;
     g.lineWidth = 8;
     g.strokeStyle = '#e4e7ec';
     g.beginPath();
     g.arc(cx, cy, r, 0, 2 * Math.PI);
     g.stroke();
-    const angle = (phase) => phase * 2 * Math.PI - Math.PI / 2;  // 0 (right foot strike) at the top, clockwise
-    if (d.phase !== undefined) {
-      g.strokeStyle = status2colour(d.status);
-      g.beginPath();
-      g.arc(cx, cy, r, -Math.PI / 2, angle(d.phase));
-      g.stroke();
-    }
     g.font = '10px system-ui';
     g.textAlign = 'center';
     g.textBaseline = 'middle';
     const m = state.model;
     if (m && m.loaded) {
       for (const k of m.keyframes) {
-        const a = angle(k.phase);
+        const a = dialAngle(k.phase);
         g.strokeStyle = '#c77c00';
         g.lineWidth = 2;
         g.beginPath();
@@ -419,6 +469,30 @@
         g.fillText('K' + k.index, cx + (r + 12) * Math.cos(a), cy + (r + 12) * Math.sin(a));
       }
     }
+    return c;
+  }
+
+  const dialAngle = (phase) => phase * 2 * Math.PI - Math.PI / 2;  // 0 (right foot strike) at the top, clockwise
+
+  function drawDial(p, d) {
+    const g = p.dial.getContext('2d');
+    const w = p.dial.width, h = p.dial.height, cx = w / 2, cy = h / 2, r = Math.min(w, h) / 2 - 16;
+    if (!p.dialBackground || p.dialModel !== state.model) {
+      p.dialBackground = dialBackground(w, h);
+      p.dialModel = state.model;
+    }
+    g.clearRect(0, 0, w, h);
+    g.drawImage(p.dialBackground, 0, 0);
+    const angle = dialAngle;
+    g.lineWidth = 8;
+    if (d.phase !== undefined) {
+      g.strokeStyle = status2colour(d.status);
+      g.beginPath();
+      g.arc(cx, cy, r, -Math.PI / 2, angle(d.phase));
+      g.stroke();
+    }
+    g.textAlign = 'center';
+    g.textBaseline = 'middle';
     // Events of the last two seconds, where the phase was when they arrived.
     const events = state.events.get(p.name) || [];
     const now = Date.now();
@@ -494,6 +568,9 @@
   }
 
   function drawDropout(p, d) {
+    const key = d.dropout.join(',') + d.dropout_window_s;
+    if (key === p.dropoutKey) return;
+    p.dropoutKey = key;
     const g = p.dropout.getContext('2d');
     const w = p.dropout.width, h = p.dropout.height;
     g.clearRect(0, 0, w, h);
@@ -517,30 +594,29 @@
 
   function drawLedger(p, d) {
     const l = d.ledger_us;
-    if (!l) return;
-    const ms = (us) => (us === null || us === undefined ? '–' : (us / 1000).toFixed(2));
-    const lastStamp = state.lastPaintLag;
-    const rows = [
-      ['capture → online', l.capture_to_online], ['online compute', l.online_compute], ['online → bus', l.online_to_bus],
-      ['bus → monitor', l.bus_to_monitor], ['monitor → send', l.monitor_to_tick],
-    ];
-    let html = '';
+    const now = performance.now();
+    if (!l || now - p.ledgerAt < 250) return;  // numbers a person can read: four times a second
+    p.ledgerAt = now;
     let total = 0;
-    for (const [name, us] of rows) {
-      html += `<tr><td>${name}</td><td>${ms(us)}</td></tr>`;
-      total += us || 0;
-    }
-    html += `<tr><td>send → paint</td><td>${lastStamp === undefined ? '–' : lastStamp.toFixed(1)}</td></tr>`;
-    html += `<tr><td><b>total</b></td><td><b>${(total / 1000 + (lastStamp || 0)).toFixed(1)}</b></td></tr>`;
-    if (p.ledgerHtml !== html) { p.ledger.innerHTML = html; p.ledgerHtml = html; }
+    LEDGER_ROWS.forEach(([, key], i) => {
+      let ms;
+      if (key === 'paint') ms = state.lastPaintLag;
+      else if (key === 'total') ms = total;
+      else ms = l[key] === null || l[key] === undefined ? undefined : l[key] / 1000;
+      if (ms !== undefined && key !== 'total') total += ms;
+      setText(p.ledgerCells[i], ms === undefined ? '–' : ms.toFixed(2));
+    });
   }
 
-  function drawDeviation(p, d) {
-    if (!d.summaries.length) return;
-    const last = d.summaries[d.summaries.length - 1].stride;
-    if (last === p.lastSummary) return;
+  function drawDeviation(p) {
+    const summaries = (state.events.get(p.name) || []).filter((e) => e.type === 'summary');
+    if (!summaries.length) return true;
+    const last = summaries[summaries.length - 1].seq;
+    if (last === p.lastSummary) return true;
+    if (deviationBudget <= 0) return false;
+    --deviationBudget;
     p.lastSummary = last;
-    const shown = d.summaries.slice(-3);
+    const shown = summaries.slice(-3);
     const limbs = state.model && state.model.loaded ? state.model.limbs : Object.keys(shown[0].limbs_deg);
     const colours = ['#c5cae9', '#7986cb', '#283593'];
     p.deviation.data.labels = limbs.map((l) => l.replace('left_', 'L ').replace('right_', 'R '));
@@ -549,6 +625,7 @@
       backgroundColor: colours[i + 3 - shown.length],
     }));
     p.deviation.update('none');
+    return true;
   }
 
   function drawTrail(p) {
@@ -559,11 +636,28 @@
     p.lastTrailSeq = lastSeq;
     p.lastTrailGen = t.gen;
     const pts = t.points.slice(-TRAIL_SHOWN);
-    const ds = p.trajectory.data.datasets;
-    ds[2].data = pts.map((q) => ({ x: q[2], y: q[3] }));
+    const sx = p.trajectory.scales.x, sy = p.trajectory.scales.y;
+    const g = p.trail.getContext('2d');
+    g.clearRect(0, 0, p.trail.width, p.trail.height);
+    g.save();
+    g.beginPath();
+    g.rect(sx.left, sy.top, sx.right - sx.left, sy.bottom - sy.top);
+    g.clip();
+    g.strokeStyle = '#2962ff';
+    g.lineWidth = 1.5;
+    g.beginPath();
+    pts.forEach((q, i) => {
+      const x = sx.getPixelForValue(q[2]), y = sy.getPixelForValue(q[3]);
+      if (i === 0) g.moveTo(x, y);
+      else g.lineTo(x, y);
+    });
+    g.stroke();
     const now = pts[pts.length - 1];
-    ds[3].data = [{ x: now[2], y: now[3] }];
-    p.trajectory.update('none');
+    g.fillStyle = '#c62828';
+    g.beginPath();
+    g.arc(sx.getPixelForValue(now[2]), sy.getPixelForValue(now[3]), 4.5, 0, 2 * Math.PI);
+    g.fill();
+    g.restore();
   }
 
   function drawEvents(p) {
@@ -571,10 +665,11 @@
     const newest = list.length ? list[list.length - 1].seq : 0;
     if (newest === p.lastEventSeq) return;
     p.lastEventSeq = newest;
-    const shown = list.slice(-EVENTS_SHOWN);
     const items = p.eventsEl;
-    items.textContent = '';
-    for (const e of shown) {
+    const shownSeq = items.lastElementChild ? Number(items.lastElementChild.dataset.seq) : 0;
+    if (list.length && list[0].seq > shownSeq) items.textContent = '';  // a new server: start again
+    for (const e of list.slice(-EVENTS_SHOWN)) {
+      if (e.seq <= shownSeq && items.childElementCount) continue;
       const li = document.createElement('li');
       li.className = 'ev-' + e.type;
       li.dataset.seq = e.seq;
@@ -590,6 +685,7 @@
       li.textContent = text;
       items.appendChild(li);
     }
+    while (items.childElementCount > EVENTS_SHOWN) items.firstElementChild.remove();
   }
 
   // ---------------------------------------------------------------- measurements (used by the tests)

@@ -95,14 +95,18 @@ async function model(dir) {
 /** Debian's Chromium, headless, with a fresh profile and nothing that reaches the network. */
 async function browser() {
   const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'aspace-chromium-'));
+  const [width, height] = (process.env.ASPACE_VIEWPORT || '1400x1000').split('x').map(Number);
   const b = await puppeteer.launch({
     executablePath: process.env.ASPACE_CHROMIUM || '/usr/bin/chromium',
     headless: true,
     args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
-           '--disable-component-update', '--disable-sync', `--user-data-dir=${profile}`, '--window-size=1400,1000'],
-    defaultViewport: { width: 1400, height: 1000 },
+           '--disable-component-update', '--disable-sync', `--user-data-dir=${profile}`, `--window-size=${width},${height}`],
+    defaultViewport: { width, height },
   });
-  b.on('disconnected', () => fs.rmSync(profile, { recursive: true, force: true }));
+  b.on('disconnected', () => {
+    // Chromium may still be writing its profile as it exits: retry, and never fail the run on it.
+    try { fs.rmSync(profile, { recursive: true, force: true, maxRetries: 5, retryDelay: 200 }); } catch (_) { /* left in /tmp */ }
+  });
   return b;
 }
 

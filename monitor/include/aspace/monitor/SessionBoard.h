@@ -29,7 +29,6 @@ struct BoardLimits {
   int trail = 150;            ///< trajectory points kept per session (5 s at 30 Hz)
   int dropout_frames = 150;   ///< frames over which per-marker dropout is counted
   int lag_samples = 256;      ///< capture -> monitor lags kept for p50 / p99
-  int summaries = 8;          ///< stride summaries (per-limb deviation) kept
   double silent_after_s = 2;  ///< no message for this long: the session shows as silent
   double overview_interval_s = 0.25;  ///< an overview row is rebuilt at most this often (4 Hz)
 };
