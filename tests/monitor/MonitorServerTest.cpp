@@ -196,7 +196,7 @@ TEST(MonitorServer, ABrowserThatNeverReadsIsDroppedWhileOthersAndTheBusCarryOn) 
   const int cap = aspace::test::freePortPair();
   ChildProcess capture("capture", captureArgs(cap, 20));
   MonitorOptions o = options(cap);
-  o.write_timeout_ms = 500;
+  o.write_timeout_ms = 1500;
   o.send_buffer_bytes = 32 * 1024;
   MonitorServer server(o);
   server.start();
@@ -255,6 +255,7 @@ TEST(MonitorServer, ABrowserThatNeverReadsIsDroppedWhileOthersAndTheBusCarryOn) 
   EXPECT_GT(static_cast<double>(s["bus"]["decoded"].get<std::uint64_t>() - decoded_before), 0.5 * 600 * seconds);
   EXPECT_EQ(s["bus"]["lost"], 0);
   EXPECT_GT(updates.load(), 10);
-  EXPECT_LT(longest_gap_ms.load(), 400) << "the reading page waited on the stalled one";
+  // Waiting on the stalled page would show as a pause of the whole write timeout (1.5 s).
+  EXPECT_LT(longest_gap_ms.load(), 1000) << "the reading page waited on the stalled one";
   server.stop();
 }

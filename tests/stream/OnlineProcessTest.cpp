@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <set>
 #include <thread>
 #include <zmq.hpp>
@@ -243,9 +244,11 @@ TEST(OnlinePipeline, PythonSubscriberGetsPhaseStatesAndEventsOfTheLiveStage) {
 TEST(OnlineDemo, TrainsCachesAndRunsTheLivePipelineInOneCommand) {
   const std::string cache = std::string(::testing::TempDir()) + "aspace_demo_cache_" + std::to_string(::getpid());
   for (int run = 0; run < 2; ++run) {
-    ChildProcess demo("demo", {kBinary, "demo", "--seconds", "4"}, {"XDG_CACHE_HOME=" + cache});
+    ChildProcess demo("demo", {kBinary, "demo", "--seconds", "4", "--http", "127.0.0.1:0"}, {"XDG_CACHE_HOME=" + cache});
     ASSERT_EQ(demo.wait(60000), 0) << demo.out() << demo.err();
     const std::string out = demo.out();
+    // The live monitor page is served too, and its URL printed.
+    EXPECT_TRUE(std::regex_search(out, std::regex("demo: live monitor at http://127\\.0\\.0\\.1:[0-9]+/"))) << out;
     EXPECT_NE(out.find(run == 0 ? "demo: training on 25 CMU walks" : "(cached)"), std::string::npos) << out;
     EXPECT_NE(out.find("demo summary"), std::string::npos) << out;
     for (const char* session : {"  02_01: ", "  02_02: "}) {
