@@ -34,6 +34,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const auto& s : snap->sessions) {
       mustParse(s.row);
       mustParse(s.detail);
+      mustParse(s.labels);
       if (s.events)
         for (const auto& e : *s.events) mustParse(e.json);
     }

@@ -34,7 +34,8 @@ struct SessionBoard::Session {
   // SessionInfo
   bool has_info = false;
   std::vector<std::string> labels;
-  std::string labels_json;  // written once per label set: every detail carries it
+  SharedText labels_json;   // written once per label set, sent to a page once per set
+  std::uint64_t labels_version = 0;
   std::string source, subject, marker_set, up_axis_text;
   double rate_hz = 0;
   bool looping = false;
@@ -181,11 +182,13 @@ void SessionBoard::onInfo(Session& s, const proto::SessionInfo& info) {
   if (same_labels) return;
   s.labels.assign(info.labels().begin(), info.labels().end());
   s.markers = static_cast<int>(s.labels.size());
-  s.labels_json.clear();
-  JsonWriter labels(s.labels_json);
+  std::string text;
+  JsonWriter labels(text);
   labels.beginArray();
   for (const auto& l : s.labels) labels.string(l);
   labels.endArray();
+  s.labels_json = std::make_shared<const std::string>(std::move(text));
+  ++s.labels_version;
   const auto n = static_cast<std::size_t>(s.markers);
   s.xyz.assign(3 * n, NAN);
   s.last_seen.assign(3 * n, NAN);
@@ -341,7 +344,6 @@ std::string SessionBoard::detailJson(Session& s, std::int64_t now_ns) {
   JsonWriter j(text);
   j.beginObject();
   j.key("session").string(s.name).member("gen", s.generation);
-  j.key("labels").raw(s.labels_json.empty() ? "[]" : s.labels_json);
   j.key("marker_set").string(s.binding_set).key("status").string(statusName(s.status)).member("frame", s.frame);
   if (s.has_phase) {
     j.key("phase").number(s.phase).member("stride", s.stride).key("confidence").number(s.confidence);
@@ -380,7 +382,8 @@ std::string SessionBoard::detailJson(Session& s, std::int64_t now_ns) {
       if (auto v = analysis::UpAxisRule::headAboveFeet(joints)) s.up = analysis::UpAxisRule::fromVector(*v);
     SideView view;
     if (s.up && view.fit(joints, *s.up)) {
-      auto point = [&j](const Eigen::Vector2d& q) { j.beginArray().number(q.x()).number(q.y()).endArray(); };
+      // Centimetres: a stick figure 170 pixels high shows 1.4 cm per pixel.
+      auto point = [&j](const Eigen::Vector2d& q) { j.beginArray().number(q.x(), 2).number(q.y(), 2).endArray(); };
       j.key("figure").beginObject().key("markers").beginArray();
       for (std::size_t k = 0; k < n; ++k) {
         const float* src = s.missing[k] ? &s.last_seen[3 * k] : &s.xyz[3 * k];
@@ -446,6 +449,8 @@ std::shared_ptr<const BoardSnapshot> SessionBoard::snapshot(std::int64_t now_ns,
         s.trail_cache = std::make_shared<const std::vector<TrailPoint>>(s.trail.begin(), s.trail.end());
         s.trail_built_at = s.trail_changes;
       }
+      slice.labels_version = s.labels_version;
+      slice.labels = s.labels_json;
       slice.detail_version = s.detail_version;
       slice.detail = s.detail;
       slice.events = s.events_cache;

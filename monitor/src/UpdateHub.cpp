@@ -139,7 +139,7 @@ bool UpdateHub::next(Client& client, int timeout_ms, std::string& out) {
   for (std::size_t i = 0; i < client.cursors_.size(); ++i) {
     auto& cursor = client.cursors_[i];
     const bool watching = watch.contains(*snapshot->sessions[i].name);
-    if (watching && !cursor.watching) cursor.detail = cursor.event = cursor.trail = 0;  // newly opened: send history
+    if (watching && !cursor.watching) cursor.detail = cursor.event = cursor.trail = cursor.labels = 0;  // newly opened: send history
     cursor.watching = watching;
   }
   compose(client, *snapshot, out);
@@ -187,8 +187,23 @@ void UpdateHub::compose(Client& client, const BoardSnapshot& snapshot, std::stri
       }
     }
   }
+  // Marker labels, once per label set per page (a detail's dropout is in label order).
+  out += "],\"labels\":{";
+  first = true;
+  for (std::size_t i = 0; i < snapshot.sessions.size(); ++i) {
+    const SessionSlice& slice = snapshot.sessions[i];
+    auto& cursor = client.cursors_[i];
+    if (!cursor.watching || !slice.watched || !slice.labels || slice.labels_version == cursor.labels) continue;
+    cursor.labels = slice.labels_version;
+    if (!first) out += ',';
+    first = false;
+    appendName(out, *slice.name);
+    out += ':';
+    out += *slice.labels;
+  }
+  out += '}';
   std::sort(events.begin(), events.end(), [](auto* a, auto* b) { return a->seq < b->seq; });
-  out += "],\"events\":[";
+  out += ",\"events\":[";
   for (std::size_t k = 0; k < events.size(); ++k) {
     if (k) out += ',';
     out += *events[k]->json;

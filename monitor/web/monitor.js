@@ -24,6 +24,7 @@
     rows: new Map(),        // session -> overview row
     order: [],              // sessions in display order (sorted, filtered)
     details: new Map(),     // session -> latest detail
+    labels: new Map(),      // session -> marker labels in frame order (sent once per label set)
     events: new Map(),      // session -> events, oldest first (the last EVENTS_SHOWN * 3)
     trails: new Map(),      // session -> {gen, points: [[seq, phase, a0, a1, a2, status], ...]}
     lastEventSeq: new Map(),
@@ -132,6 +133,7 @@
           old.problems.length !== row.problems.length) orderDirty = true;
     }
     if (u.rows.length) rowsDirty = true;
+    for (const [name, labels] of Object.entries(u.labels)) state.labels.set(name, labels);
     for (const d of u.details) {
       state.details.set(d.session, d);
       dirtyPanels.add(d.session);
@@ -584,7 +586,7 @@
       g.fillStyle = x > 0.5 ? '#c62828' : x > 0 ? '#c77c00' : '#1f8a4c';
       const bh = x > 0 ? Math.max(2, x * h) : 2;
       g.fillRect(k * bw, h - bh, Math.max(1, bw - 1), bh);
-      if (x > 0) worst.push([x, d.labels[k]]);
+      if (x > 0) worst.push([x, (state.labels.get(p.name) || [])[k] || `marker ${k}`]);
     });
     worst.sort((a, b) => b[0] - a[0]);
     const text = `marker dropout over the last ${d.dropout_window_s} s (${n} markers` +

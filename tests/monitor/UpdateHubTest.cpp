@@ -28,6 +28,8 @@ std::shared_ptr<const BoardSnapshot> snapshot(std::uint64_t tick, std::uint64_t 
   slice.watched = watched;
   slice.detail_version = version;
   slice.detail = text(R"({"session":"walk","d":)" + std::to_string(version) + "}");
+  slice.labels_version = 1;
+  slice.labels = text(R"(["LASI","RASI"])");
   auto events = std::make_shared<std::vector<EventEntry>>();
   for (auto n = first_event; n && n <= last_event; ++n)
     events->push_back({n, n, text(R"({"seq":)" + std::to_string(n) + "}")});
@@ -97,7 +99,11 @@ TEST(UpdateHub, UnwatchedSessionsSendRowsOnlyAndAWatchResendsHistory) {
   EXPECT_EQ(u["rows"].size(), 0u);  // unchanged row: not sent again
   EXPECT_EQ(u["details"].size(), 1u);
   EXPECT_EQ(u["events"].size(), 2u);  // the history
+  EXPECT_EQ(u["labels"]["walk"], json::array({"LASI", "RASI"}));
   EXPECT_EQ(u["client"]["watching"], json::array({"walk"}));
+  hub.publish(snapshot(3, 2, 1, 2));
+  ASSERT_TRUE(hub.next(*client, 100, body));
+  EXPECT_TRUE(update(body)["labels"].empty());  // once per label set
 }
 
 TEST(UpdateHub, BoundsConnectionsAndWatchListsAndWakesWaitersOnStop) {

@@ -33,6 +33,8 @@ struct SessionSlice {
   SharedText row;
   // Only for sessions some browser watches (a session panel is open):
   bool watched = false;
+  std::uint64_t labels_version = 0;  ///< of `labels`, the marker labels in frame order (a JSON array)
+  SharedText labels;
   std::uint64_t detail_version = 0;
   SharedText detail;
   std::shared_ptr<const std::vector<EventEntry>> events;  ///< the last events, oldest first

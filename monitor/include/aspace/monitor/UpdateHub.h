@@ -48,7 +48,7 @@ class UpdateHub {
    private:
     friend class UpdateHub;
     struct Cursor {
-      std::uint64_t generation = 0, row = 0, detail = 0, event = 0, trail = 0;
+      std::uint64_t generation = 0, row = 0, detail = 0, event = 0, trail = 0, labels = 0;
       bool watching = false;
     };
     std::uint64_t id_ = 0;
