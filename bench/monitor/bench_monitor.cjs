@@ -136,7 +136,10 @@ async function page() {
   // Baseline in the same run: the same page and traffic with no session view open.
   const fpsOverview = await tab.evaluate((ms) => window.aspaceMonitor.measureFps(ms), seconds * 500);
   await tab.evaluate((names) => names.forEach((n) => window.aspaceMonitor.open(n)), c.names);
-  await P.waitFor('every panel drawn', () => tab.evaluate((n) => window.aspaceMonitor.state.details.size >= n, sessions), 20000);
+  await P.waitFor('every view in sight drawn', () => tab.evaluate(() => {
+    const m = window.aspaceMonitor;
+    return [...m.panels.values()].filter((p) => p.visible).every((p) => m.state.details.has(p.name));
+  }), 20000);
   await P.sleep(2000);
   // A plain event-stream reader in this process, watching the same sessions: the lag without drawing.
   const reader = sseReader(c.url, c.names);

@@ -48,6 +48,7 @@
     for (const e of entries) {
       const p = panels.get(e.target.dataset.session);
       if (!p) continue;
+      if (p.visible !== e.isIntersecting) sendWatch();
       p.visible = e.isIntersecting;
       if (p.visible) { dirtyPanels.add(p.name); schedule(); }
     }
@@ -113,12 +114,20 @@
     schedule();
   }
 
+  // The server details only the session views in sight: a view scrolled into sight is watched
+  // again and gets its history (last events and trajectory) in the next update.
+  let watchTimer = null;
   function sendWatch() {
-    if (state.client === null) return;
-    const body = JSON.stringify({ client: state.client, sessions: [...state.watch] });
-    fetch('api/watch', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body })
-      .catch(() => { /* the stream's reconnect sends it again */ });
     try { localStorage.setItem('aspace.watch', JSON.stringify([...state.watch])); } catch (_) { /* private mode */ }
+    if (watchTimer !== null) return;
+    watchTimer = setTimeout(() => {  // at most five messages a second while scrolling
+      watchTimer = null;
+      if (state.client === null) return;
+      const inSight = [...state.watch].filter((name) => { const p = panels.get(name); return p && p.visible; });
+      const body = JSON.stringify({ client: state.client, sessions: inSight });
+      fetch('api/watch', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body })
+        .catch(() => { /* the stream's reconnect sends it again */ });
+    }, 200);
   }
 
   // ---------------------------------------------------------------- updates
