@@ -33,5 +33,6 @@ set_tests_properties(Install.RunsFromAFreshPrefix PROPERTIES TIMEOUT 120)
 add_test(NAME browser.MonitorPage
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.sh ${CMAKE_BINARY_DIR}
                  ${CMAKE_CURRENT_SOURCE_DIR}/browser/monitor.test.cjs ${CMAKE_BINARY_DIR}/tests/browser/work)
-set_tests_properties(browser.MonitorPage PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180
+# RUN_SERIAL: Chromium takes both cores for seconds; the timing tests must not run beside it.
+set_tests_properties(browser.MonitorPage PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180 RUN_SERIAL TRUE
   ENVIRONMENT "ASPACE_BINARY=$<TARGET_FILE:aspace>;ASPACE_DATA_DIR=${CMAKE_SOURCE_DIR}/data")
