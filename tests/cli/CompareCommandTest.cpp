@@ -1,5 +1,7 @@
 // `aspace compare` end to end through the executable: outputs and their fields, errors, and the
 // report rendered in headless Chromium (every chart drawn, no script error, a screenshot).
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -24,7 +26,10 @@ const std::string& modelPath() {
 
 const std::string& reportDir() {
   static const std::string dir = [] {
-    const std::string d = (std::filesystem::temp_directory_path() / "aspace_compare_7_35").string();
+    // One folder per test process: CTest runs this file's tests in parallel processes, and a shared
+    // folder was removed under a running Chromium.
+    const std::string d =
+        (std::filesystem::temp_directory_path() / ("aspace_compare_7_35_" + std::to_string(::getpid()))).string();
     std::filesystem::remove_all(d);
     const RunResult r = runAspace("compare --model " + modelPath() + " --a " + join(subject7()) + " --b " +
                                       join(subject35()) + " --label-a 'CMU 07' --label-b 'CMU 35' --out " + d,
