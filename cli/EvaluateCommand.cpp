@@ -1,8 +1,9 @@
 // `aspace evaluate --model MODEL TRIAL... [--json]`: runs the online stage's SessionTracker causally
 // over each recording in-process, from its first frame, exactly as it would run live (frames from
-// FileFrameSource at 30 Hz), and scores it with PhaseAccuracy against the file's right foot strikes
-// (annotated events, else detected ones: "truth" says which). `--train FILE...` trains the model
-// in-process instead (leave one walker out: train on the others, evaluate the one left out).
+// FileFrameSource at 30 Hz), and scores it (TrialEvaluation) against the file's annotated right foot
+// strikes, else the kinematic truth (VerticalContactDetector): "truth" says which. `--train FILE...`
+// trains the model in-process instead (leave one walker out: train on the others, evaluate the one
+// left out).
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -10,13 +11,11 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "AccuracySuite.h"
 #include "Command.h"
+#include "TrialEvaluation.h"
 #include "WalkerTraining.h"
-#include "aspace/acquisition/FileFrameSource.h"
-#include "aspace/acquisition/RecordingReader.h"
-#include "aspace/analysis/PhaseAccuracy.h"
 #include "aspace/model/ModelFile.h"
-#include "aspace/analysis/SessionTracker.h"
 
 namespace aspace::cli {
 namespace {
@@ -32,64 +31,29 @@ struct EvaluateOptions {
   bool json_lines = false;
   std::string trace;  ///< per-frame CSV (for plotting where the phase error comes from)
   TrackerCalibration calibration;
+  SuiteOptions suite;  ///< --suite: the accuracy benchmark (AccuracySuite)
 };
 
-/// Truth phase at t: linear between consecutive strikes; NaN outside annotated strides.
-double truthPhase(const std::vector<double>& strikes, double t) {
-  for (std::size_t s = 0; s + 1 < strikes.size(); ++s)
-    if (t >= strikes[s] && t < strikes[s + 1]) return (t - strikes[s]) / (strikes[s + 1] - strikes[s]);
-  return NAN;
-}
-
-json evaluateTrial(const std::shared_ptr<const analysis::OnlineModel>& model, const std::string& path,
-                   std::ostream* trace) {
-  const acquisition::Recording recording = acquisition::readRecording(path);
-  const acquisition::FileFrameSource source(recording, 30.0);
-  analysis::SessionTracker tracker(model, source.resampled().labels, recording.declared_up_axis, source.rate());
-  PhaseAccuracyInput in;
-  in.keyframe_count = static_cast<int>(model->reference.keyframe_phase.size());
-  proto::MarkerFrame frame;
-  std::vector<double> xyz(static_cast<std::size_t>(tracker.markerCount()) * 3);
-  std::vector<PhaseEstimate> estimates;
-  for (int k = 0; k < source.framesPerPass(); ++k) {
-    source.fill(k, 0, frame);
-    for (int i = 0; i < static_cast<int>(xyz.size()); ++i) {
-      const bool missing = frame.missing_size() > i / 3 && frame.missing(i / 3);
-      xyz[i] = missing || i >= frame.xyz_size() ? NAN : frame.xyz(i);
-    }
-    const PhaseEstimate& e = tracker.process(xyz.data(), frame.time_s());
-    if (k == 0) in.first_frame_s = frame.time_s();
-    in.frame_time_s.push_back(frame.time_s());
-    in.frame_phase.push_back(e.phase);
-    if (trace != nullptr) estimates.push_back(e);
-    for (const PhaseTrackerEvent& ev : tracker.events()) {
-      if (ev.kind == PhaseTrackerEvent::Kind::StrideCompleted) in.completion_times_s.push_back(ev.time_s);
-      if (ev.kind == PhaseTrackerEvent::Kind::KeyFrame) in.keyframe_sequence.push_back(ev.keyframe);
-      if (ev.kind == PhaseTrackerEvent::Kind::TrackingAcquired && in.acquired_s < 0) in.acquired_s = ev.time_s;
-    }
-  }
-  std::string truth;
-  in.annotated_strikes_s = rightFootStrikes(recording, truth);
-  const PhaseAccuracyResult r = PhaseAccuracy::compute(in);
-  for (const PhaseEstimate& e : estimates)
-    *trace << path << ',' << e.time_s << ',' << e.phase << ',' << truthPhase(in.annotated_strikes_s, e.time_s) << ','
-           << e.confidence << ',' << static_cast<int>(e.status) << ',' << e.stride_hz << ',' << e.distance << '\n';
-  return {{"trial", path},
-          {"truth", truth},
-          {"frames", source.framesPerPass()},
-          {"marker_set", tracker.markerSetName()},
-          {"phase_rmse_pct", r.phase_rmse_pct},
-          {"stride_start_error_ms", r.stride_start_error_ms},
-          {"missed_strides", r.missed_strides},
-          {"annotated_strikes", r.annotated_strikes},
-          {"stride_events", in.completion_times_s.size()},
-          {"frames_scored", r.frames_scored},
-          {"heel_observations", tracker.heelObservations()},
-          {"acquire_s", r.acquire_s},
-          {"keyframe_order_errors", r.keyframe_order_errors}};
+/// The command line of a suite run as docs/accuracy.md prints it (options that change figures).
+std::string suiteCommand(const EvaluateOptions& o, const CLI::App& sub) {
+  std::string c = "aspace evaluate --suite " + o.suite.splits;
+  for (const auto& r : o.suite.runs) c += " --run " + r;
+  if (o.suite.tuning) c += " --tuning";
+  for (const char* name : {"--likelihood-scale", "--min-stride-hz", "--max-stride-hz", "--heel-peak-sd", "--frequency-bins",
+                           "--phase-bins"})
+    if (sub.count(name) > 0) c += std::string(" ") + name + " " + sub.get_option(name)->as<std::string>();
+  return c;
 }
 
 int runEvaluate(const EvaluateOptions& o) {
+  if (!o.suite.splits.empty()) {
+    if (!o.trials.empty() || !o.model.empty() || !o.train.empty())
+      throw std::invalid_argument("--suite trains its own models: give no TRIAL, --model or --train with it");
+    SuiteOptions suite = o.suite;
+    suite.calibration = o.calibration;
+    return runAccuracySuite(suite, std::cout, std::cerr);
+  }
+  if (o.trials.empty()) throw std::invalid_argument("give TRIAL... to track, or --suite SPLITS");
   if (o.model.empty() == o.train.empty())
     throw std::invalid_argument("give exactly one of --model MODEL or --train FILE...");
   const ActionModel action = o.model.empty() ? trainOnRecordings(o.train, &std::cerr) : model::ModelFile::load(o.model);
@@ -99,12 +63,12 @@ int runEvaluate(const EvaluateOptions& o) {
   if (!o.trace.empty()) {
     trace_file.open(o.trace);
     if (!trace_file) throw std::runtime_error(o.trace + ": cannot open for writing");
-    trace_file << "trial,time_s,phase,truth_phase,confidence,status,stride_hz,distance\n";
+    trace_file << kTraceHeader << "\n";
   }
   int failures = 0;
   double sq = 0, frames = 0;
   std::vector<double> starts;
-  int missed = 0, strikes = 0, order_errors = 0;
+  int missed = 0, extra = 0, strikes = 0, order_errors = 0, unscored = 0;
   for (const std::string& trial : o.trials) {
     json j;
     try {
@@ -115,20 +79,26 @@ int runEvaluate(const EvaluateOptions& o) {
       ++failures;
       continue;
     }
+    if (!j["scored"].get<bool>()) ++unscored;
     if (j["phase_rmse_pct"].get<double>() >= 0) {
       sq += std::pow(j["phase_rmse_pct"].get<double>(), 2) * j["frames_scored"].get<int>();
       frames += j["frames_scored"].get<int>();
     }
     if (j["stride_start_error_ms"].get<double>() >= 0) starts.push_back(j["stride_start_error_ms"].get<double>());
     missed += j["missed_strides"].get<int>();
+    extra += j["extra_strides"].get<int>();
     strikes += j["annotated_strikes"].get<int>();
     order_errors += j["keyframe_order_errors"].get<int>();
     if (o.json_lines) {
       std::cout << j.dump() << "\n";
+    } else if (!j["scored"].get<bool>()) {
+      std::cout << trial << ": unscored (" << j["truth"].get<std::string>() << " truth: "
+                << j["unscored_reason"].get<std::string>() << ")\n";
     } else {
       std::cout << trial << ": phase RMSE " << j["phase_rmse_pct"].get<double>() << " %, stride start error "
                 << j["stride_start_error_ms"].get<double>() << " ms (median), missed strides "
-                << j["missed_strides"].get<int>() << "/" << j["annotated_strikes"].get<int>() << ", acquire "
+                << j["missed_strides"].get<int>() << "/" << j["annotated_strikes"].get<int>() << ", extra "
+                << j["extra_strides"].get<int>() << ", acquire "
                 << j["acquire_s"].get<double>() << " s, key-frame order errors "
                 << j["keyframe_order_errors"].get<int>() << " (truth: " << j["truth"].get<std::string>() << ")\n";
     }
@@ -141,6 +111,8 @@ int runEvaluate(const EvaluateOptions& o) {
                         {"phase_rmse_pct", frames > 0 ? std::sqrt(sq / frames) : -1.0},
                         {"stride_start_error_ms", starts.empty() ? -1.0 : starts[starts.size() / 2]},
                         {"missed_strides", missed},
+                        {"extra_strides", extra},
+                        {"unscored_trials", unscored},
                         {"annotated_strikes", strikes},
                         {"keyframe_order_errors", order_errors}};
   std::cerr << summary.dump() << "\n";
@@ -149,7 +121,7 @@ int runEvaluate(const EvaluateOptions& o) {
 
 std::function<int()> configureEvaluate(CLI::App& sub) {
   auto o = std::make_shared<EvaluateOptions>();
-  sub.add_option("trials", o->trials, "Recordings to track (any supported format)")->required();
+  sub.add_option("trials", o->trials, "Recordings to track (any supported format)");
   sub.add_option("--model", o->model, "Trained model file");
   sub.add_option("--train", o->train, "Train in-process on these recordings instead of --model")->expected(1, -1);
   sub.add_option("--save-model", o->save_model, "Write the model used to this file");
@@ -164,7 +136,16 @@ std::function<int()> configureEvaluate(CLI::App& sub) {
       ->check(CLI::NonNegativeNumber);
   sub.add_option("--frequency-bins", o->calibration.frequency_bins, "Tracker stride-frequency rows")->check(CLI::Range(1, 200));
   sub.add_option("--phase-bins", o->calibration.phase_bins, "Reference samples per cycle")->check(CLI::Range(8, 2000));
-  return [o] { return runEvaluate(*o); };
+  sub.add_option("--suite", o->suite.splits, "Accuracy benchmark over the held-out protocol (data/splits.json): Markdown on stdout");
+  sub.add_option("--run", o->suite.runs, "With --suite: only this run (repeatable)");
+  sub.add_flag("--tuning", o->suite.tuning, "With --suite: score the tuning walkers, each with a model of the other tuning walkers");
+  sub.add_option("--suite-json", o->suite.json_out, "With --suite: write the figures as JSON to this file");
+  sub.add_option("--against", o->suite.against,
+                 "With --suite: compare with committed figures (docs/accuracy.json); exit 1 when one is worse than its tolerance");
+  return [o, &sub] {
+    o->suite.command = suiteCommand(*o, sub);
+    return runEvaluate(*o);
+  };
 }
 
 }  // namespace

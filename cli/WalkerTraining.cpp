@@ -1,22 +1,19 @@
 #include "WalkerTraining.h"
 
 #include <ostream>
-#include <stdexcept>
 
-#include "aspace/acquisition/GaitEvents.h"
-#include "aspace/acquisition/RecordingReader.h"
 #include "TrainingJob.h"
 #include "aspace/analysis/ActionModelTrainer.h"
-#include "aspace/analysis/TrialAnalyser.h"
 
 namespace aspace::cli {
 
 using namespace aspace::analysis;
 
-ActionModel trainOnRecordings(const std::vector<std::string>& files, std::ostream* log) {
-  // The shared training job (`aspace train`), full-body: the online model's posture.
+ActionModel trainOnRecordings(const std::vector<std::string>& files, std::ostream* log, const std::string& variant) {
+  // The shared training job (`aspace train`); full body unless asked (the accuracy suite trains
+  // lower-body models, which every walker in data/ can give).
   TrainingOptions options;
-  options.variant = "full";
+  options.variant = variant;
   TrainingResult result = trainFromFiles(files, options);
   if (log) {
     for (const TrialReport& t : result.trials)
@@ -26,22 +23,6 @@ ActionModel trainOnRecordings(const std::vector<std::string>& files, std::ostrea
          << result.model.keyFrameCount() << " key-frames\n";
   }
   return std::move(result.model);
-}
-
-std::vector<double> rightFootStrikes(const acquisition::Recording& recording, std::string& source) {
-  std::vector<double> strikes = acquisition::footStrikeTimes(recording, true);
-  if (strikes.size() >= 2) {
-    source = "events";
-    return strikes;
-  }
-  source = "detected";
-  strikes.clear();
-  TrialAnalyser::Options options;
-  options.declared_up_axis = recording.declared_up_axis;
-  const TrialAnalysis a = TrialAnalyser(options).analyse(recording.markers, recording.timeOfRow(0), {});
-  for (const FootStrike& s : a.detected_strikes)
-    if (s.right) strikes.push_back(s.time_s);
-  return strikes;
 }
 
 }  // namespace aspace::cli

@@ -15,22 +15,29 @@ std::string lower(std::string s) {
   while (!out.empty() && out.back() == ' ') out.pop_back();
   return out;
 }
-}  // namespace
 
-std::vector<double> footStrikeTimes(const Recording& r, bool right) {
+// Events of one side and kind: the C3D label ("foot strike", "foot off") with context Left/Right, or
+// the Motion Analysis code (e.g. "rhs") as the label with no context or as the context with no label.
+std::vector<double> sideEvents(const Recording& r, const std::string& label_wanted, const std::string& code) {
   std::vector<double> t;
-  const std::string side = right ? "right" : "left";
-  const std::string header_label = right ? "rhs" : "lhs";
   for (const auto& e : r.events) {
     const std::string label = lower(e.label), context = lower(e.context);
-    // Motion Analysis files store "RHS" in the context with an empty label; header events in the label.
-    if ((label == "foot strike" && context == side) || (label == header_label && context.empty()) ||
-        (context == header_label && label.empty()))
+    if ((label == label_wanted && (context == "right" || context == "left") && context[0] == code[0]) ||
+        (label == code && context.empty()) || (context == code && label.empty()))
       t.push_back(e.time_s);
   }
   std::sort(t.begin(), t.end());
   t.erase(std::unique(t.begin(), t.end(), [](double a, double b) { return std::abs(a - b) < 1e-3; }), t.end());
   return t;
+}
+}  // namespace
+
+std::vector<double> footStrikeTimes(const Recording& r, bool right) {
+  return sideEvents(r, "foot strike", right ? "rhs" : "lhs");
+}
+
+std::vector<double> footOffTimes(const Recording& r, bool right) {
+  return sideEvents(r, "foot off", right ? "rto" : "lto");
 }
 
 }  // namespace aspace::acquisition

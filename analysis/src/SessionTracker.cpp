@@ -92,12 +92,15 @@ const PhaseEstimate& SessionTracker::process(const double* xyz, double time_s) {
   }
   // Heel peaks: each one seen (one frame late) is an observation of the phase at its own time.
   int observed = 0;
+  foot_event_count_ = 0;
   const HeelPeakPhase* peak_phase[2] = {&model_->right_heel_peak, &model_->left_heel_peak};
   for (int side = 0; side < 2; ++side) {
     const double forward = posture_valid_ ? StrikePhaseEstimator::forwardDistance(extractor_->lastJoints(), side == 0,
                                                                                   heel_landmark_[side])
                                           : NAN;
-    if (heel_peaks_[side].update(forward, time_s) && model_->heel_peak_sd > 0 && peak_phase[side]->known())
+    if (!heel_peaks_[side].update(forward, time_s)) continue;
+    foot_events_[foot_event_count_++] = {FootEvent::Kind::Strike, side == 0, heel_peaks_[side].peakTime()};
+    if (model_->heel_peak_sd > 0 && peak_phase[side]->known())
       observations_[observed++] = {peak_phase[side]->phase, heel_peaks_[side].peakTime(), model_->heel_peak_sd};
   }
   heel_observations_ += static_cast<std::uint64_t>(observed);

@@ -149,16 +149,18 @@ TEST(Evaluate, LeaveOneWalkerOutOnCmu35ReportsEveryMetric) {
     for (const char* key : {"phase_rmse_pct", "stride_start_error_ms", "missed_strides", "acquire_s",
                             "keyframe_order_errors", "truth"})
       EXPECT_TRUE(j.contains(key)) << key;
-    EXPECT_EQ(j["truth"], "detected");  // CMU files carry no foot-strike events
+    EXPECT_EQ(j["truth"], "kinematic");  // CMU files carry no foot-strike events
+    EXPECT_TRUE(j["scored"].get<bool>()) << line;
+    EXPECT_EQ(j["by_truth"]["kinematic"]["landmark"]["right"], "ankle");  // the CMU skeleton has no heel
     EXPECT_LT(j["phase_rmse_pct"].get<double>(), 5.0) << line;
     EXPECT_GE(j["acquire_s"].get<double>(), 0.0) << line;
     EXPECT_LT(j["acquire_s"].get<double>(), 1.0) << line;
     EXPECT_EQ(j["keyframe_order_errors"], 0) << line;
   }
   const auto first = nlohmann::json::parse(out[0]);
-  EXPECT_NEAR(first["phase_rmse_pct"].get<double>(), 1.9939233813456285, 1e-6);
+  EXPECT_NEAR(first["phase_rmse_pct"].get<double>(), 3.1397592126857039, 1e-6);
   // Event times come from a single-precision belief: golden to 1 µs (10 ns seen between builds).
-  EXPECT_NEAR(first["stride_start_error_ms"].get<double>(), 20.484178617480975, 1e-3);
+  EXPECT_NEAR(first["stride_start_error_ms"].get<double>(), 35.704418723864322, 1e-3);
   EXPECT_EQ(first["missed_strides"], 0);
   EXPECT_GE(first["heel_observations"].get<int>(), 4);  // both heels, 3+ strides in 3.4 s
 
@@ -167,9 +169,9 @@ TEST(Evaluate, LeaveOneWalkerOutOnCmu35ReportsEveryMetric) {
   test::ChildProcess posture_only("evaluate", argv);
   ASSERT_EQ(posture_only.wait(60000), 0) << posture_only.err();
   const auto alone = nlohmann::json::parse(test::lines(posture_only.out()).at(0));
-  EXPECT_NEAR(alone["phase_rmse_pct"].get<double>(), 2.2117519376046566, 1e-6);
+  EXPECT_NEAR(alone["phase_rmse_pct"].get<double>(), 3.3644707781917749, 1e-6);
   EXPECT_EQ(alone["heel_observations"], 0);
-  EXPECT_NEAR(alone["stride_start_error_ms"].get<double>(), 38.271405775021975, 1e-3);
+  EXPECT_NEAR(alone["stride_start_error_ms"].get<double>(), 58.313552013570245, 1e-3);
 
   test::ChildProcess bad("evaluate", {ASPACE_BINARY, "evaluate", test::kCmu + "35_02.amc", "--model", "/no/such.model"});
   EXPECT_EQ(bad.wait(10000), 1);
@@ -185,12 +187,15 @@ TEST(Evaluate, TraceWritesEveryFrameAndAnUnwritableTraceIsAClearError) {
   std::ifstream in(trace);
   std::string header, row;
   std::getline(in, header);
-  EXPECT_EQ(header, "trial,time_s,phase,truth_phase,confidence,status,stride_hz,distance");
+  EXPECT_EQ(header, "trial,time_s,phase,truth_phase,confidence,status,stride_hz,distance,scored");
   int rows = 0, scored = 0;
   while (std::getline(in, row)) {
     ++rows;
-    const auto last_comma = row.find(',', row.find(',', row.find(',') + 1) + 1);  // after phase
-    scored += row.compare(last_comma + 1, 3, "nan") != 0;
+    scored += row.ends_with(",1");
+    if (row.ends_with(",1")) {  // a scored row has a truth phase
+      const auto after_phase = row.find(',', row.find(',', row.find(',') + 1) + 1);
+      EXPECT_NE(row.compare(after_phase + 1, 3, "nan"), 0) << row;
+    }
   }
   EXPECT_EQ(rows, j["frames"].get<int>());
   EXPECT_EQ(scored, j["frames_scored"].get<int>());  // truth phase exactly where the score counts frames

@@ -26,6 +26,15 @@
 
 namespace aspace::analysis {
 
+/// A foot event the session detected causally: a strike or a foot off of one foot (docs/online.md,
+/// "Foot events"). Published on the wire as a FootEvent message.
+struct FootEvent {
+  enum class Kind : std::uint8_t { Strike, FootOff };
+  Kind kind = Kind::Strike;
+  bool right = true;
+  double time_s = 0;  ///< when it happened (up to a frame or two before the frame that reported it)
+};
+
 class SessionTracker {
  public:
   /// Binds the best marker-set preset to `labels`. The up axis is found by UpAxisRule from the
@@ -41,6 +50,8 @@ class SessionTracker {
   const PhaseEstimate& process(const double* xyz, double time_s);
   /// Events of the last process() call.
   std::span<const PhaseTrackerEvent> events() const { return tracker_.events(); }
+  /// Foot events detected by the last process() call.
+  std::span<const FootEvent> footEvents() const { return {foot_events_.data(), static_cast<std::size_t>(foot_event_count_)}; }
   const PhaseEstimate& estimate() const { return tracker_.estimate(); }
   /// aSpace coordinates of the last frame (valid when postureValid()).
   const Eigen::VectorXd& aspace() const { return y_; }
@@ -85,6 +96,8 @@ class SessionTracker {
   bool heel_landmark_[2] = {false, false};  // heel (true) or ankle for each side
   std::array<PhaseObservation, 2> observations_{};
   std::uint64_t heel_observations_ = 0;
+  std::array<FootEvent, 4> foot_events_{};
+  int foot_event_count_ = 0;
   StrideDeviation deviation_;
   JointFrame joints_{};
   Eigen::VectorXd posture_, centred_, y_, rms_, limb_deviation_;
