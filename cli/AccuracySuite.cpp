@@ -248,6 +248,7 @@ struct EventTally {
       j["p95_abs_ms"] = SampleStatistics::percentile(magnitude, 0.95);
       j["bias_ms"] = SampleStatistics::median(errors_ms);
       j["signed_ms"] = sampleJson(errors_ms);
+      j["errors_ms"] = errors_ms;
     }
     return j;
   }

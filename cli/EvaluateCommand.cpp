@@ -39,8 +39,8 @@ std::string suiteCommand(const EvaluateOptions& o, const CLI::App& sub) {
   std::string c = "aspace evaluate --suite " + o.suite.splits;
   for (const auto& r : o.suite.runs) c += " --run " + r;
   if (o.suite.tuning) c += " --tuning";
-  for (const char* name : {"--likelihood-scale", "--min-stride-hz", "--max-stride-hz", "--heel-peak-sd", "--frequency-bins",
-                           "--phase-bins"})
+  for (const char* name : {"--likelihood-scale", "--min-stride-hz", "--max-stride-hz", "--heel-peak-sd", "--heel-trough-sd",
+                           "--phase-offset", "--strike-delay-s", "--foot-off-delay-s", "--frequency-bins", "--phase-bins"})
     if (sub.count(name) > 0) c += std::string(" ") + name + " " + sub.get_option(name)->as<std::string>();
   return c;
 }
@@ -134,6 +134,12 @@ std::function<int()> configureEvaluate(CLI::App& sub) {
   sub.add_option("--heel-peak-sd", o->calibration.heel_peak_sd,
                  "SD (cycles) of heel-peak phase observations; 0 = posture only")
       ->check(CLI::NonNegativeNumber);
+  sub.add_option("--heel-trough-sd", o->calibration.heel_trough_sd,
+                 "SD (cycles) of heel-trough phase observations (near foot off); 0 = off")
+      ->check(CLI::NonNegativeNumber);
+  sub.add_option("--phase-offset", o->calibration.phase_offset, "Cycles added to the model's phase (calibrated default)");
+  sub.add_option("--strike-delay-s", o->calibration.strike_delay_s, "Foot strike event: heel peak + this (s)");
+  sub.add_option("--foot-off-delay-s", o->calibration.foot_off_delay_s, "Foot off event: heel trough + this (s)");
   sub.add_option("--frequency-bins", o->calibration.frequency_bins, "Tracker stride-frequency rows")->check(CLI::Range(1, 200));
   sub.add_option("--phase-bins", o->calibration.phase_bins, "Reference samples per cycle")->check(CLI::Range(8, 2000));
   sub.add_option("--suite", o->suite.splits, "Accuracy benchmark over the held-out protocol (data/splits.json): Markdown on stdout");

@@ -92,6 +92,12 @@ json toJson(const WireMessage& message, std::int64_t now_ns) {
         j["limbs"] = limbs;
         break;
       }
+      case proto::PhaseEvent::kFoot:
+        j["type"] = "foot";
+        j["foot"] = e->foot().foot() == proto::FOOT_LEFT ? "left" : e->foot().foot() == proto::FOOT_RIGHT ? "right" : "unknown";
+        j["kind"] = e->foot().kind() == proto::FOOT_OFF ? "off" : e->foot().kind() == proto::FOOT_STRIKE ? "strike" : "unknown";
+        j["time_s"] = e->foot().time_s();
+        break;
       default: j["type"] = "event"; break;
     }
   }
@@ -101,7 +107,8 @@ json toJson(const WireMessage& message, std::int64_t now_ns) {
 // One human-readable line.
 std::string toText(const json& j) {
   std::string line = j["type"].get<std::string>() + " " + j["session"].get<std::string>();
-  for (const char* key : {"sequence", "frame", "time_s", "phase", "stride", "keyframe", "status", "missing", "lag_us"}) {
+  for (const char* key : {"sequence", "frame", "time_s", "phase", "stride", "keyframe", "foot", "kind", "status", "missing",
+                          "lag_us"}) {
     if (!j.contains(key) || j[key].is_null()) continue;
     line += std::string(" ") + key + "=" + j[key].dump();
   }

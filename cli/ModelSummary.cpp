@@ -32,6 +32,7 @@ nlohmann::json modelSummaryJson(const analysis::ActionModel& model) {
     return h.known() ? json{{"phase_pct", 100 * h.phase}, {"sd_pct", 100 * h.sd}, {"strides", h.strides}} : json();
   };
   j["heel_peaks"] = {{"right", heel(model.rightHeelPeak)}, {"left", heel(model.leftHeelPeak)}};
+  j["heel_troughs"] = {{"right", heel(model.rightHeelTrough)}, {"left", heel(model.leftHeelTrough)}};
   j["files"] = model.files;
   j["marker_sets"] = model.markerSets;
   json skipped = json::array();
@@ -62,13 +63,14 @@ void printModelSummary(const analysis::ActionModel& model, std::ostream& out) {
                   kf.gaitCyclePercent, kf.gaitCycleSpreadPercent, kf.arc, kf.p);
     out << line;
   }
-  for (const auto* h : {&model.rightHeelPeak, &model.leftHeelPeak}) {
-    const char* side = h == &model.rightHeelPeak ? "right" : "left";
+  for (const auto* h : {&model.rightHeelPeak, &model.leftHeelPeak, &model.rightHeelTrough, &model.leftHeelTrough}) {
+    const char* side = h == &model.rightHeelPeak || h == &model.rightHeelTrough ? "right" : "left";
+    const char* what = h == &model.rightHeelPeak || h == &model.leftHeelPeak ? "peak" : "trough";
     if (h->known())
-      std::snprintf(line, sizeof line, "%s heel peak at %5.1f %% of gait cycle (SD %.1f, %d strides)\n", side,
+      std::snprintf(line, sizeof line, "%s heel %s at %5.1f %% of gait cycle (SD %.1f, %d strides)\n", side, what,
                     100 * h->phase, 100 * h->sd, h->strides);
     else
-      std::snprintf(line, sizeof line, "%s heel peak: unknown (no heel-peak observations online)\n", side);
+      std::snprintf(line, sizeof line, "%s heel %s: unknown (no heel-%s observations online)\n", side, what, what);
     out << line;
   }
   for (const auto& s : model.skipped)

@@ -167,6 +167,10 @@ TrialStrides collectStrides(const std::vector<std::string>& files, const TrialOp
         analysis::StrikePhaseEstimator::strideHeelPeaks(p, a.t0, a.analysis.strides, true);
     const std::vector<double> left_peaks =
         analysis::StrikePhaseEstimator::strideHeelPeaks(p, a.t0, a.analysis.strides, false);
+    const std::vector<double> right_troughs =
+        analysis::StrikePhaseEstimator::strideHeelPeaks(p, a.t0, a.analysis.strides, true, {}, true);
+    const std::vector<double> left_troughs =
+        analysis::StrikePhaseEstimator::strideHeelPeaks(p, a.t0, a.analysis.strides, false, {}, true);
     for (std::size_t k = 0; k < a.analysis.strides.size(); ++k) {
       const auto& span = a.analysis.strides[k];
       const int F = span.last_frame - span.first_frame + 1;
@@ -180,6 +184,8 @@ TrialStrides collectStrides(const std::vector<std::string>& files, const TrialOp
       }
       s.right_heel_peak = right_peaks[k];
       s.left_heel_peak = left_peaks[k];
+      s.right_heel_trough = right_troughs[k];
+      s.left_heel_trough = left_troughs[k];
       out.strides.push_back(std::move(s));
     }
     out.trials.push_back(r);

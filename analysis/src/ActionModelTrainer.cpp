@@ -57,13 +57,17 @@ ActionModelTrainer& ActionModelTrainer::compute(const std::vector<Stride>& strid
   }
   model_.stridesUsed = static_cast<int>(used.size());
   {
-    std::vector<double> right, left;
+    std::vector<double> right, left, right_trough, left_trough;
     for (int i : used) {
       right.push_back(strides[i].right_heel_peak);
       left.push_back(strides[i].left_heel_peak);
+      right_trough.push_back(strides[i].right_heel_trough);
+      left_trough.push_back(strides[i].left_heel_trough);
     }
     model_.rightHeelPeak = StrikePhaseEstimator::aggregate(right);
     model_.leftHeelPeak = StrikePhaseEstimator::aggregate(left);
+    model_.rightHeelTrough = StrikePhaseEstimator::aggregate(right_trough);
+    model_.leftHeelTrough = StrikePhaseEstimator::aggregate(left_trough);
   }
   if (used.empty()) {
     fail(Status::NoUsableStride, "no usable stride among " + std::to_string(strides.size()) +

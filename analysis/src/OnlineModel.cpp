@@ -1,5 +1,6 @@
 #include "aspace/analysis/OnlineModel.h"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace aspace::analysis {
@@ -33,12 +34,22 @@ std::shared_ptr<const OnlineModel> OnlineModel::fromActionModel(const ActionMode
                                 " x >= m = " + std::to_string(model.m));
   out->mean = model.mean;
   out->projection = model.eigenvectors.leftCols(model.m).transpose();
-  out->reference = PhaseReferenceBuilder::build(model, calibration.phase_bins);
+  out->reference = PhaseReferenceBuilder::build(model, calibration.phase_bins, calibration.phase_offset);
   out->tracker = calibration.trackerConfig(frame_rate_hz);
   out->tracker_tables = std::make_shared<const PhaseTrackerTables>(out->reference, out->tracker);
-  out->right_heel_peak = model.rightHeelPeak;
-  out->left_heel_peak = model.leftHeelPeak;
+  // Phases learned on the model's clock, moved onto the tracked one like the reference.
+  auto moved = [&](HeelPeakPhase h) {
+    if (h.known()) h.phase = h.phase + calibration.phase_offset - std::floor(h.phase + calibration.phase_offset);
+    return h;
+  };
+  out->right_heel_peak = moved(model.rightHeelPeak);
+  out->left_heel_peak = moved(model.leftHeelPeak);
   out->heel_peak_sd = calibration.heel_peak_sd;
+  out->right_heel_trough = moved(model.rightHeelTrough);
+  out->left_heel_trough = moved(model.leftHeelTrough);
+  out->heel_trough_sd = calibration.heel_trough_sd;
+  out->strike_delay_s = calibration.strike_delay_s;
+  out->foot_off_delay_s = calibration.foot_off_delay_s;
   out->reference_postures = PhaseReferenceBuilder::referencePostures(model, out->reference);
   out->reference_posture_rows = std::make_shared<const StrideDeviation::Reference>(out->reference_postures);
   // Group posture entries "<limb>.<angle>" by limb ("u" belongs to none).

@@ -17,7 +17,7 @@ PhaseTrackerConfig TrackerCalibration::trackerConfig(double frame_rate_hz) const
   return c;
 }
 
-PhaseReference PhaseReferenceBuilder::build(const ActionModel& model, int bins) {
+PhaseReference PhaseReferenceBuilder::build(const ActionModel& model, int bins, double phase_offset) {
   const int S = static_cast<int>(model.meanManifold.rows());
   const int m = model.m;
   if (S < 2 || model.meanManifold.cols() != m || m < 1)
@@ -31,20 +31,29 @@ PhaseReference PhaseReferenceBuilder::build(const ActionModel& model, int bins) 
   if (bins < 8) throw std::invalid_argument("phase reference: " + std::to_string(bins) + " bins, expected >= 8");
   PhaseReference ref;
   ref.samples.resize(bins, m);
+  if (!std::isfinite(phase_offset)) throw std::invalid_argument("phase reference: phase offset is not finite");
+  const double offset = phase_offset - std::floor(phase_offset);
   for (int i = 0; i < bins; ++i) {
-    // Row r of the manifold sits at p = r / S (cyclic: row S would be row 0).
-    const double pos = static_cast<double>(i) * S / bins;
+    // Bin i is the tracked phase i / bins, the model's phase i / bins − offset; row r of the
+    // manifold sits at p = r / S (cyclic: row S would be row 0).
+    double p = static_cast<double>(i) / bins - offset;
+    p -= std::floor(p);
+    const double pos = p * S;
     const int r0 = static_cast<int>(std::floor(pos)) % S;
     const int r1 = (r0 + 1) % S;
     const double a = pos - std::floor(pos);
     ref.samples.row(i) = (1 - a) * model.meanManifold.row(r0) + a * model.meanManifold.row(r1);
   }
   ref.weights = model.eigenvalues.head(m).cwiseMax(1e-12).cwiseInverse();
+  auto tracked = [&](int k) {
+    const double p = model.keyFrames[k].p + offset;
+    return p - std::floor(p);
+  };
   std::vector<int> order(model.keyFrames.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return model.keyFrames[a].p < model.keyFrames[b].p; });
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return tracked(a) < tracked(b); });
   for (int k : order) {
-    ref.keyframe_phase.push_back(model.keyFrames[k].p - std::floor(model.keyFrames[k].p));
+    ref.keyframe_phase.push_back(tracked(k));
     ref.keyframe_arc.push_back(model.keyFrames[k].arc - std::floor(model.keyFrames[k].arc));
   }
   // Arc lengths follow the key-frames' own order along f; sorting by p keeps them cyclically

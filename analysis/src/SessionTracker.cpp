@@ -52,10 +52,21 @@ SessionTracker::SessionTracker(std::shared_ptr<const OnlineModel> model, const s
 void SessionTracker::reset() {
   tracker_.reset();
   for (auto& d : heel_peaks_) d.reset();
+  for (auto& d : heel_troughs_) d.reset();
+  has_pending_.fill(false);
+  foot_event_count_ = 0;
   deviation_.finish(rms_);
   if (extractor_) extractor_->reset();
   posture_valid_ = false;
   summary_ready_ = false;
+}
+
+void SessionTracker::queueFootEvent(FootEvent::Kind kind, bool right, double time_s) {
+  const int k = (kind == FootEvent::Kind::Strike ? 0 : 2) + (right ? 0 : 1);
+  // A newer event of the same foot and kind replaces one still waiting (never the case with delays
+  // shorter than a stride).
+  pending_[k] = {kind, right, time_s};
+  has_pending_[k] = true;
 }
 
 void SessionTracker::useUpAxis(const UpAxis& up, UpAxisSource source) {
@@ -90,19 +101,40 @@ const PhaseEstimate& SessionTracker::process(const double* xyz, double time_s) {
     centred_ = posture_ - model_->mean;
     y_.noalias() = model_->projection * centred_;
   }
-  // Heel peaks: each one seen (one frame late) is an observation of the phase at its own time.
+  // Per foot, the heel's peak (farthest in front of the pelvis, just before its strike) and trough
+  // (farthest behind it, near its foot off), each seen one frame late: an observation of the phase
+  // at its own time, and a foot event a calibrated delay after it.
   int observed = 0;
   foot_event_count_ = 0;
+  for (int k = 0; k < 4; ++k)
+    if (has_pending_[k] && pending_[k].time_s <= time_s) {
+      foot_events_[foot_event_count_++] = pending_[k];
+      has_pending_[k] = false;
+    }
   const HeelPeakPhase* peak_phase[2] = {&model_->right_heel_peak, &model_->left_heel_peak};
+  const HeelPeakPhase* trough_phase[2] = {&model_->right_heel_trough, &model_->left_heel_trough};
   for (int side = 0; side < 2; ++side) {
     const double forward = posture_valid_ ? StrikePhaseEstimator::forwardDistance(extractor_->lastJoints(), side == 0,
                                                                                   heel_landmark_[side])
                                           : NAN;
-    if (!heel_peaks_[side].update(forward, time_s)) continue;
-    foot_events_[foot_event_count_++] = {FootEvent::Kind::Strike, side == 0, heel_peaks_[side].peakTime()};
-    if (model_->heel_peak_sd > 0 && peak_phase[side]->known())
-      observations_[observed++] = {peak_phase[side]->phase, heel_peaks_[side].peakTime(), model_->heel_peak_sd};
+    if (heel_peaks_[side].update(forward, time_s)) {
+      const double t = heel_peaks_[side].peakTime();
+      queueFootEvent(FootEvent::Kind::Strike, side == 0, t + model_->strike_delay_s);
+      if (model_->heel_peak_sd > 0 && peak_phase[side]->known())
+        observations_[observed++] = {peak_phase[side]->phase, t, model_->heel_peak_sd};
+    }
+    if (heel_troughs_[side].update(-forward, time_s)) {
+      const double t = heel_troughs_[side].peakTime();
+      queueFootEvent(FootEvent::Kind::FootOff, side == 0, t + model_->foot_off_delay_s);
+      if (model_->heel_trough_sd > 0 && trough_phase[side]->known())
+        observations_[observed++] = {trough_phase[side]->phase, t, model_->heel_trough_sd};
+    }
   }
+  for (int k = 0; k < 4; ++k)  // found this frame, due by now
+    if (has_pending_[k] && pending_[k].time_s <= time_s) {
+      foot_events_[foot_event_count_++] = pending_[k];
+      has_pending_[k] = false;
+    }
   heel_observations_ += static_cast<std::uint64_t>(observed);
   const PhaseEstimate& e = tracker_.update(posture_valid_ ? y_.data() : nullptr, time_s,
                                            std::span<const PhaseObservation>(observations_.data(), observed));

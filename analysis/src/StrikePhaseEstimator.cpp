@@ -19,13 +19,14 @@ double StrikePhaseEstimator::forwardDistance(const JointFrame& j, bool right, bo
 
 std::vector<double> StrikePhaseEstimator::strideHeelPeaks(const PostureSequence& s, double t0,
                                                           const std::vector<StrideSpan>& strides, bool right,
-                                                          OnlineStrikeDetector::Options options) {
+                                                          OnlineStrikeDetector::Options options, bool trough) {
   std::vector<double> peaks;
   if (s.rate_hz > 0) {
     OnlineStrikeDetector detector(options);
     const bool heel = FootStrikeDetector::prefersHeel(s, right);  // one landmark rule for both paths
+    const double sign = trough ? -1.0 : 1.0;
     for (std::size_t f = 0; f < s.joints.size(); ++f)
-      if (detector.update(forwardDistance(s.joints[f], right, heel), t0 + static_cast<double>(f) / s.rate_hz))
+      if (detector.update(sign * forwardDistance(s.joints[f], right, heel), t0 + static_cast<double>(f) / s.rate_hz))
         peaks.push_back(detector.peakTime());
   }
   std::vector<double> out;

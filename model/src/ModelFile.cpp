@@ -102,6 +102,8 @@ std::string ModelFile::encode(const analysis::ActionModel& model) {
   file.set_strides_used(static_cast<std::uint32_t>(model.stridesUsed));
   putHeelPeak(model.rightHeelPeak, file.mutable_right_heel_peak());
   putHeelPeak(model.leftHeelPeak, file.mutable_left_heel_peak());
+  putHeelPeak(model.rightHeelTrough, file.mutable_right_heel_trough());
+  putHeelPeak(model.leftHeelTrough, file.mutable_left_heel_trough());
   for (const auto& s : model.skipped) {
     auto* out = file.add_skipped();
     out->set_index(static_cast<std::uint32_t>(s.index));
@@ -192,6 +194,8 @@ analysis::ActionModel ModelFile::decode(const std::string& bytes, const std::str
   model.markerSets.assign(file.marker_sets().begin(), file.marker_sets().end());
   model.rightHeelPeak = toHeelPeak(file.right_heel_peak(), "right_heel_peak", name);
   model.leftHeelPeak = toHeelPeak(file.left_heel_peak(), "left_heel_peak", name);
+  model.rightHeelTrough = toHeelPeak(file.right_heel_trough(), "right_heel_trough", name);
+  model.leftHeelTrough = toHeelPeak(file.left_heel_trough(), "left_heel_trough", name);
   return model;
 }
 

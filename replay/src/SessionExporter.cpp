@@ -75,7 +75,7 @@ acquisition::Recording SessionExporter::recording(const std::string& session) co
       if (!have_info || frames.empty()) info = *i;
       have_info = true;
     } else if (const auto* e = std::get_if<proto::PhaseEvent>(&m.message)) {
-      if (e->has_keyframe() || e->has_stride()) events.push_back(*e);
+      if (e->has_keyframe() || e->has_stride() || e->has_foot()) events.push_back(*e);
     }
   });
   if (!have_info) throw std::invalid_argument(file_.path() + ": session '" + session + "' has frames but no SessionInfo (labels unknown)");
@@ -113,6 +113,10 @@ acquisition::Recording SessionExporter::recording(const std::string& session) co
   }
   // Event times: the row whose frame matches the event's frame, searched forward (loops repeat
   // frame numbers), then the event's offset from that frame on the recording clock.
+  // Sessions recorded from wire 1.1 carry the stage's detected foot events: those become the C3D's
+  // "Foot Strike" / "Foot Off" (Left/Right) and stride starts "Stride Start"; before 1.1 the stride
+  // starts were the only foot strikes there were.
+  const bool foot_events = std::any_of(events.begin(), events.end(), [](const proto::PhaseEvent& e) { return e.has_foot(); });
   std::size_t cursor = 0;
   for (const auto& e : events) {
     auto find = [&](std::size_t from, std::size_t to) {
@@ -127,9 +131,13 @@ acquisition::Recording SessionExporter::recording(const std::string& session) co
     const double row_time = (rec.first_frame - 1 + static_cast<double>(frames[at].sequence() - seq0)) / rate;
     acquisition::RecordingEvent out;
     if (e.has_stride()) {
-      out.label = "Foot Strike";
+      out.label = foot_events ? "Stride Start" : "Foot Strike";
       out.context = "Right";
       out.time_s = row_time + (e.stride().start_time_s() - frames[at].time_s());
+    } else if (e.has_foot()) {
+      out.label = e.foot().kind() == proto::FOOT_OFF ? "Foot Off" : "Foot Strike";
+      out.context = e.foot().foot() == proto::FOOT_LEFT ? "Left" : "Right";
+      out.time_s = row_time + (e.foot().time_s() - frames[at].time_s());
     } else {
       out.label = "Keyframe";
       out.context = "General";
@@ -203,6 +211,10 @@ void SessionExporter::writeCsv(const std::string& dir, const std::vector<std::st
       } else if (e->has_summary()) {
         type = "summary";
         stride = std::to_string(e->summary().stride());
+      } else if (e->has_foot()) {
+        type = "foot";
+        detail = std::string(e->foot().foot() == proto::FOOT_LEFT ? "left" : "right") +
+                 (e->foot().kind() == proto::FOOT_OFF ? " off" : " strike");
       }
       for (char& c : detail)
         if (c == ',' || c == '\n') c = ' ';

@@ -298,6 +298,13 @@ void OnlineStage::publishEvents(Session& s, const proto::MarkerFrame& frame, std
       }
     }
   }
+  for (const analysis::FootEvent& f : s.tracker->footEvents()) {
+    auto* k = ev.mutable_foot();
+    k->set_foot(f.right ? proto::FOOT_RIGHT : proto::FOOT_LEFT);
+    k->set_kind(f.kind == analysis::FootEvent::Kind::Strike ? proto::FOOT_STRIKE : proto::FOOT_OFF);
+    k->set_time_s(f.time_s - offset);
+    send(f.time_s - offset);
+  }
   if (s.tracker->strideSummaryReady()) {
     auto* k = ev.mutable_summary();
     k->set_stride(static_cast<std::uint32_t>(s.stride_base + s.tracker->summaryStride()));

@@ -49,6 +49,8 @@ struct ActionModel {
   // Where each heel's causal Zeni peak sits in the training strides (for the online tracker's
   // heel-peak observations); unknown in models trained before model file 1.2.
   HeelPeakPhase rightHeelPeak, leftHeelPeak;
+  // Where each heel's trough (farthest behind the pelvis) sits; unknown before model file 1.3.
+  HeelPeakPhase rightHeelTrough, leftHeelTrough;
 
   // provenance
   std::vector<std::string> files;       ///< distinct sources of the strides used, in input order

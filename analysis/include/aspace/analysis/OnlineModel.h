@@ -29,9 +29,15 @@ struct OnlineModel {
   std::shared_ptr<const StrideDeviation::Reference> reference_posture_rows;
   std::vector<std::string> limb_names;  ///< limbs of the variant, posture order
   std::vector<std::vector<int>> limb_entries;  ///< posture entries of each limb
-  /// Phases of the right / left heel peaks in the training strides (unknown: no heel observations).
+  /// Phases of the right / left heel peaks in the training strides, moved by the calibration's phase
+  /// offset like the reference (unknown: no heel observations).
   HeelPeakPhase right_heel_peak, left_heel_peak;
   double heel_peak_sd = 0;  ///< SD (cycles) of a heel-peak observation; 0 = off
+  /// Phases of the heel troughs (near each foot off) and the SD of their observations (0 = off).
+  HeelPeakPhase right_heel_trough, left_heel_trough;
+  double heel_trough_sd = 0;
+  /// Foot events: strike = heel peak + strike_delay_s, foot off = heel trough + foot_off_delay_s.
+  double strike_delay_s = 0, foot_off_delay_s = 0;
 
   int dimension() const { return static_cast<int>(mean.size()); }
   int m() const { return static_cast<int>(projection.rows()); }

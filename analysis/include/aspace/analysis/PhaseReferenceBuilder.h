@@ -22,6 +22,16 @@ struct TrackerCalibration {
   /// Heel-peak observations (StrikePhaseEstimator): SD in cycles of the phase a detected heel peak
   /// stands for; 0 turns them off (aSpace posture alone).
   double heel_peak_sd = 0.015;
+  /// Heel-trough observations (farthest behind the pelvis, near each foot off), SD in cycles; 0 = off.
+  double heel_trough_sd = 0.010;
+  /// Added to the model's phase (cycles): moves the model's p = 0 (its training strides' strikes,
+  /// annotated or detected) onto the annotated strike. Calibrated on the tuning walkers of
+  /// data/splits.json (docs/accuracy.md).
+  double phase_offset = 0.012;
+  /// Foot events (SessionTracker::footEvents): a strike at the heel peak + strike_delay_s, a foot off
+  /// at the heel trough + foot_off_delay_s; calibrated on the tuning walkers' annotated events.
+  double strike_delay_s = 0.027;
+  double foot_off_delay_s = 0.040;
   /// The tracker configuration these values give at `frame_rate_hz`.
   PhaseTrackerConfig trackerConfig(double frame_rate_hz = 30.0) const;
 };
@@ -29,9 +39,11 @@ struct TrackerCalibration {
 class PhaseReferenceBuilder {
  public:
   /// `bins` samples of the model's mean manifold at phase i / bins (cyclic linear interpolation of
-  /// its S rows), weights 1/λ_k, key-frames sorted by phase p. Throws std::invalid_argument when the
+  /// its S rows), weights 1/λ_k, key-frames sorted by phase p. `phase_offset` (cycles) moves the
+  /// tracked phase against the model's: bin i holds the model's phase i / bins − offset, key-frames
+  /// sit at p + offset (TrackerCalibration::phase_offset). Throws std::invalid_argument when the
   /// model has no mean manifold or no key-frames.
-  static PhaseReference build(const ActionModel& model, int bins);
+  static PhaseReference build(const ActionModel& model, int bins, double phase_offset = 0.0);
   /// bins x n reference postures: x̄ + E_m r(i / bins).
   static Eigen::MatrixXd referencePostures(const ActionModel& model, const PhaseReference& reference);
 };

@@ -63,7 +63,7 @@ class SessionTracker {
   const Eigen::VectorXd& limbDeviation() const { return limb_deviation_; }
   std::int64_t summaryStride() const { return summary_stride_; }
 
-  /// Heel peaks fused into the tracker since construction (0 when the model has no heel peaks).
+  /// Heel peaks and troughs fused into the tracker since construction (0 when the model has none).
   std::uint64_t heelObservations() const { return heel_observations_; }
   const OnlineModel& model() const { return *model_; }
   const std::string& markerSetName() const { return marker_set_; }
@@ -91,13 +91,19 @@ class SessionTracker {
   std::optional<UpAxis> up_axis_;
   std::optional<PostureExtractor> extractor_;
   PhaseTracker tracker_;
-  // Heel peaks (right, left) observed causally and turned into phase observations.
-  std::array<OnlineStrikeDetector, 2> heel_peaks_{};
+  void queueFootEvent(FootEvent::Kind kind, bool right, double time_s);
+
+  // Heel peaks and troughs (right, left) observed causally: phase observations and foot events.
+  std::array<OnlineStrikeDetector, 2> heel_peaks_{}, heel_troughs_{};
   bool heel_landmark_[2] = {false, false};  // heel (true) or ankle for each side
-  std::array<PhaseObservation, 2> observations_{};
+  std::array<PhaseObservation, 4> observations_{};
   std::uint64_t heel_observations_ = 0;
-  std::array<FootEvent, 4> foot_events_{};
+  // Foot events of the last frame, and those found before their time (a delay puts them after the
+  // frame that found them): one pending per foot and kind.
+  std::array<FootEvent, 8> foot_events_{};
   int foot_event_count_ = 0;
+  std::array<FootEvent, 4> pending_{};
+  std::array<bool, 4> has_pending_{};
   StrideDeviation deviation_;
   JointFrame joints_{};
   Eigen::VectorXd posture_, centred_, y_, rms_, limb_deviation_;

@@ -16,6 +16,9 @@ struct Stride {
   /// when not measured (no heel/ankle, or no peak).
   double right_heel_peak = std::numeric_limits<double>::quiet_NaN();
   double left_heel_peak = std::numeric_limits<double>::quiet_NaN();
+  /// The same for each heel's trough (farthest behind the pelvis, near its foot off).
+  double right_heel_trough = std::numeric_limits<double>::quiet_NaN();
+  double left_heel_trough = std::numeric_limits<double>::quiet_NaN();
 
   int frameCount() const { return static_cast<int>(postures.rows()); }
   bool isValid(int frame) const { return valid.size() == 0 || valid(frame); }

@@ -1,6 +1,7 @@
 #pragma once
 // aspace::analysis — where in the gait cycle each foot's heel is farthest forward (the Zeni peak
-// that OnlineStrikeDetector finds causally), learned from training strides. The online tracker
+// that OnlineStrikeDetector finds causally) and farthest back (the trough, near its foot off),
+// learned from training strides. The online tracker
 // uses these phases to turn a detected heel peak into a direct observation of the phase
 // (PhaseObservation), which anchors the aSpace tracker to the right foot strike of a walker the
 // model has not seen (docs/online.md, "Heel-peak observations").
@@ -35,10 +36,11 @@ class StrikePhaseEstimator {
   static double forwardDistance(const JointFrame& joints, bool right, bool use_heel);
 
   /// Phase in [0, 1) of the first causal heel peak of the foot inside each stride (NaN if none),
-  /// running OnlineStrikeDetector over the whole trial from row 0 (at t0).
+  /// running OnlineStrikeDetector over the whole trial from row 0 (at t0). `trough`: the heel's
+  /// trough instead (the detector on the negated distance: farthest behind the pelvis).
   static std::vector<double> strideHeelPeaks(const PostureSequence& postures, double t0,
                                              const std::vector<StrideSpan>& strides, bool right,
-                                             OnlineStrikeDetector::Options options = {});
+                                             OnlineStrikeDetector::Options options = {}, bool trough = false);
   /// Circular mean and SD of the finite phases.
   static HeelPeakPhase aggregate(const std::vector<double>& phases);
 };
