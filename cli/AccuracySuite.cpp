@@ -31,7 +31,8 @@ struct Tolerance {
 };
 constexpr Tolerance kTolerances[] = {{"phase_rmse_pct", 0.25},      {"stride_start_median_ms", 5.0},
                                      {"stride_start_p95_ms", 10.0}, {"missed", 0.0},
-                                     {"extra", 0.0},                {"acquire_median_s", 0.1}};
+                                     {"extra", 0.0},                {"acquire_median_s", 0.1},
+                                     {"keyframe_order_errors", 0.0}};
 
 const char* const kTruths[] = {"events", "kinematic"};
 const char* truthTitle(const std::string& t) {
@@ -274,14 +275,15 @@ void printTable(std::ostream& out, const json& run, const std::string& truth) {
   out << "\n**" << run["name"].get<std::string>() << ", against " << truthTitle(truth) << "**\n\n";
   out << "| walker | trials | strides | phase RMSE % | per stride: mean ± SD [95 % CI] % | stride start "
          "\\|error\\| median / p95 ms | signed: median; mean ± SD [95 % CI] ms | missed / strikes | extra | acquire s "
-         "median / max |\n|---|---|---|---|---|---|---|---|---|---|\n";
+         "median / max | key-frame order errors |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::vector<std::pair<std::string, std::string>> unscored;
   auto row = [&](const std::string& name, const json& f) {
     out << "| " << name << " | " << f["trials"] << " | " << f["strides"] << " | " << fixed(f["phase_rmse_pct"], 2)
         << " | " << sampleCell(f["stride_phase_rmse_pct"], 2) << " | " << fixed(f["stride_start_median_ms"], 1) << " / "
         << fixed(f["stride_start_p95_ms"], 1) << " | " << fixed(f["stride_start_bias_ms"], 1) << "; "
         << sampleCell(f["stride_start_signed_ms"], 1) << " | " << f["missed"] << " / " << f["strikes"] << " | "
-        << f["extra"] << " | " << fixed(f["acquire_median_s"], 2) << " / " << fixed(f["acquire_max_s"], 2) << " |\n";
+        << f["extra"] << " | " << fixed(f["acquire_median_s"], 2) << " / " << fixed(f["acquire_max_s"], 2) << " | "
+        << f["keyframe_order_errors"] << " |\n";
   };
   for (const auto& w : run["walkers"]) {
     const json& f = w["truths"][truth];
@@ -507,7 +509,7 @@ int runAccuracySuite(const SuiteOptions& o, std::ostream& out, std::ostream& log
   report["detectors"] = dj;
 
   // ---- Markdown ----
-  out << "Command: `" << o.command << "`\n\nProtocol: `" << relative(o.splits, splits)
+  out << "Command: `" << o.command << "`\n\nProtocol: `" << o.splits
       << "` (walkers, tuning walkers, at least " << splits.min_strides
       << " strides per walker and truth). Every frame from the first lock is scored; acquire is reported apart.\n";
   for (const auto& r : report["runs"]) {
