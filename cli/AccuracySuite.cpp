@@ -306,7 +306,8 @@ int compare(const json& now, const json& committed, std::ostream& out) {
   int checked = 0;
   std::vector<std::string> worse;
   std::map<std::string, const json*> old_runs;
-  for (const auto& r : committed.value("runs", json::array())) old_runs[r["name"].get<std::string>()] = &r;
+  // Pointers into `committed` itself (json::value() would return a copy that dies at the loop's end).
+  for (const auto& r : committed["runs"]) old_runs[r["name"].get<std::string>()] = &r;
   for (const auto& r : now["runs"]) {
     const auto it = old_runs.find(r["name"].get<std::string>());
     if (it == old_runs.end()) continue;
@@ -317,12 +318,13 @@ int compare(const json& now, const json& committed, std::ostream& out) {
         if (!b.contains(truth) || !b[truth].value("scored", false)) continue;
         const std::string where = r["name"].get<std::string>() + " / " + who + " / " + truth;
         if (!a.contains(truth) || !a[truth].value("scored", false)) {
-          worse.push_back(where + ": scored before, unscored now (" + a[truth].value("reason", std::string()) + ")");
+          worse.push_back(where + ": scored before, unscored now (" +
+                          (a.contains(truth) ? a[truth].value("reason", std::string()) : std::string("not run")) + ")");
           continue;
         }
         for (const Tolerance& tol : kTolerances) {
-          const json& x = a[truth][tol.field];
-          const json& y = b[truth][tol.field];
+          const json x = a[truth].value(tol.field, json());
+          const json y = b[truth].value(tol.field, json());
           if (!y.is_number()) continue;
           ++checked;
           if (!x.is_number() || x.get<double>() > y.get<double>() + tol.allowed + 1e-9) {
@@ -571,6 +573,8 @@ int runAccuracySuite(const SuiteOptions& o, std::ostream& out, std::ostream& log
   } catch (const std::exception& e) {
     throw std::runtime_error(o.against + ": not JSON (" + std::string(e.what()) + ")");
   }
+  if (!committed.is_object() || !committed.contains("runs") || !committed["runs"].is_array())
+    throw std::runtime_error(o.against + ": expected the JSON of --suite-json (an object with \"runs\")");
   return compare(report, committed, out);
 }
 

@@ -59,6 +59,13 @@ TEST(TrainJob, CmuSubjects7And35GoldenFigures) {
   EXPECT_EQ(m.leftHeelPeak.strides, GOLDEN_STRIDES);
   EXPECT_NEAR(m.rightHeelPeak.phase, GOLDEN_RIGHT_HEEL_PEAK, 1e-9);
   EXPECT_NEAR(m.leftHeelPeak.phase, GOLDEN_LEFT_HEEL_PEAK, 1e-9);
+  // Heel troughs (model file 1.3): each heel farthest behind the pelvis just before its foot off
+  // (right ~60 %, left ~10 % of the cycle), on every stride.
+  EXPECT_EQ(m.rightHeelTrough.strides, GOLDEN_STRIDES);
+  EXPECT_EQ(m.leftHeelTrough.strides, GOLDEN_STRIDES);
+  EXPECT_NEAR(m.rightHeelTrough.phase, 0.5670771530550571, 1e-9);
+  EXPECT_NEAR(m.leftHeelTrough.phase, 0.07113213640261691, 1e-9);
+  EXPECT_LT(m.rightHeelTrough.sd, 0.01);
 }
 
 TEST(TrainJob, ASpaceAlgebraOnRealPostures) {

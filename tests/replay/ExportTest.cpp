@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -40,8 +41,10 @@ class Export : public ::testing::Test {
                                   "--max", "--wait-subscriber", "10", "--quiet"},
                                  dir_->file("cap.log")),
               0);
-    // Stand-in for the online stage: stride starts at the file's own right foot strikes and a
-    // key-frame at each left foot strike, each on the first 30 Hz frame at or after it.
+    // Stand-in for the online stage: stride starts at the file's own right foot strikes, a
+    // key-frame at each left foot strike, and (wire 1.1) foot events: a left strike 1 ms after each
+    // left foot strike and a foot off at each annotated foot off; each on the first 30 Hz frame at
+    // or after it. With foot events in the session, stride starts export as "Stride Start".
     zmq::context_t context(1);
     stream::Publisher events(context, events_ep);
     for (int i = 0; i < 200 && events.counters().subscriptions == 0; ++i) events.pollSubscriptions(20);
@@ -49,23 +52,42 @@ class Export : public ::testing::Test {
     const double start = original_->timeOfRow(0);
     std::uint64_t sequence = 0;
     std::uint32_t stride = 0, keyframe = 0;
-    for (const auto& e : original_->events) {
-      if (e.label != "Foot Strike" || (e.context != "Right" && e.context != "Left")) continue;
+    auto event = [&](double t) {
       proto::PhaseEvent pe;
       pe.set_session("pig");
       pe.set_sequence(sequence++);
-      pe.set_frame(static_cast<std::uint32_t>(std::ceil((e.time_s - start) * 30.0 - 1e-9)));
-      pe.set_time_s(e.time_s);
+      pe.set_frame(static_cast<std::uint32_t>(std::ceil((t - start) * 30.0 - 1e-9)));
+      pe.set_time_s(t);
+      return pe;
+    };
+    auto foot = [&](double t, bool right, proto::FootEventKind kind) {
+      proto::PhaseEvent pe = event(t);
+      pe.mutable_foot()->set_foot(right ? proto::FOOT_RIGHT : proto::FOOT_LEFT);
+      pe.mutable_foot()->set_kind(kind);
+      pe.mutable_foot()->set_time_s(t);
+      events.publish(pe);
+      expected_.push_back({kind == proto::FOOT_OFF ? "Foot Off" : "Foot Strike", right ? "Right" : "Left", t - start});
+    };
+    for (const auto& e : original_->events) {
+      if (e.context != "Right" && e.context != "Left") continue;
+      if (e.label == "Foot Off") {
+        foot(e.time_s, e.context == "Right", proto::FOOT_OFF);
+        continue;
+      }
+      if (e.label != "Foot Strike") continue;
+      proto::PhaseEvent pe = event(e.time_s);
       if (e.context == "Right") {
         pe.mutable_stride()->set_stride(stride++);
         pe.mutable_stride()->set_start_time_s(e.time_s);
-        expected_.push_back({"Foot Strike", "Right", e.time_s - start});
+        expected_.push_back({"Stride Start", "Right", e.time_s - start});
+        events.publish(pe);
       } else {
         pe.mutable_keyframe()->set_index(keyframe++);
         pe.mutable_keyframe()->set_time_s(e.time_s);
         expected_.push_back({"Keyframe", "General", e.time_s - start});
+        events.publish(pe);
+        foot(e.time_s + 0.001, false, proto::FOOT_STRIKE);
       }
-      events.publish(pe);
     }
     std::stable_sort(expected_.begin(), expected_.end(), [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -131,7 +153,9 @@ TEST_F(Export, C3dReadsBackIdenticallyWithTheProjectsReader) {
   }
   EXPECT_GT(valid, 95u * 100u);
   ASSERT_EQ(back.events.size(), expected_.size());
-  ASSERT_EQ(expected_.size(), 7u);  // the file's 4 right and 3 left foot strikes
+  // The file's 4 right and 3 left foot strikes and 5 foot offs: 4 stride starts, 3 key-frames,
+  // 3 left strikes, 5 foot offs.
+  ASSERT_EQ(expected_.size(), 15u);
   for (std::size_t i = 0; i < expected_.size(); ++i) {
     EXPECT_EQ(back.events[i].label, expected_[i].label);
     EXPECT_EQ(back.events[i].context, expected_[i].context);
@@ -193,7 +217,9 @@ TEST_F(Export, TidyCsvHoldsEveryFrameSampleAndEvent) {
   ASSERT_EQ(frames.size(), 1u + 95u * markers);
   EXPECT_EQ(frames[0], "session,epoch,sequence,frame,pass,time_s,receive_s,marker,x,y,z,missing,residual");
   EXPECT_EQ(phase.size(), 1u);  // no online stage ran: header only
-  ASSERT_EQ(events.size(), 1u + 7u);
+  ASSERT_EQ(events.size(), 1u + 15u);
+  EXPECT_EQ(std::count_if(events.begin(), events.end(), [](const std::string& l) { return l.starts_with("foot,"); }), 8);
+  EXPECT_EQ(std::count_if(events.begin(), events.end(), [](const std::string& l) { return l.ends_with(" off"); }), 5);
   EXPECT_TRUE(events[0].starts_with("type,session,sequence,frame,keyframe,stride,time_s"));
   // The first right foot strike: stride 0, its time exactly as published.
   const auto first_stride = std::find_if(events.begin(), events.end(), [](const std::string& l) { return l.starts_with("stride,"); });
@@ -242,7 +268,7 @@ TEST_F(Export, ReplayWithOutputsRepublishesTheRecordedEvents) {
     return out;
   };
   const auto before = eventsOf(file_), after = eventsOf(again);
-  ASSERT_EQ(before.size(), 7u);
+  ASSERT_EQ(before.size(), 15u);
   ASSERT_EQ(after.size(), before.size());
   for (std::size_t i = 0; i < before.size(); ++i) {
     proto::PhaseEvent a = before[i], b = after[i];
