@@ -97,6 +97,16 @@ TEST(ModelFile, HeelPeaksRoundTripAndOlderFilesHaveNone) {
   EXPECT_EQ(back.rightHeelPeak.strides, 43);
   EXPECT_TRUE(bitEqual(back.leftHeelPeak.phase, model.leftHeelPeak.phase));
   EXPECT_EQ(back.leftHeelPeak.strides, 42);
+  // Heel troughs (1.3): a file with peaks but no troughs (as 1.2 wrote them) reads as "unknown".
+  EXPECT_FALSE(back.rightHeelTrough.known());
+  EXPECT_FALSE(back.leftHeelTrough.known());
+  model.rightHeelTrough = {0.5670771530550571, 0.0089, 43};
+  model.leftHeelTrough = {0.07113213640261691, 0.0105, 41};
+  const ActionModel with_troughs = ModelFile::decode(ModelFile::encode(model), "m.aspm");
+  EXPECT_TRUE(bitEqual(with_troughs.rightHeelTrough.phase, model.rightHeelTrough.phase));
+  EXPECT_TRUE(bitEqual(with_troughs.leftHeelTrough.sd, model.leftHeelTrough.sd));
+  EXPECT_EQ(with_troughs.leftHeelTrough.strides, 41);
+  EXPECT_TRUE(bitEqual(with_troughs.rightHeelPeak.phase, model.rightHeelPeak.phase));
 }
 
 TEST(ModelFile, ClearErrors) {

@@ -158,20 +158,21 @@ TEST(Evaluate, LeaveOneWalkerOutOnCmu35ReportsEveryMetric) {
     EXPECT_EQ(j["keyframe_order_errors"], 0) << line;
   }
   const auto first = nlohmann::json::parse(out[0]);
-  EXPECT_NEAR(first["phase_rmse_pct"].get<double>(), 3.1397592126857039, 1e-6);
+  EXPECT_NEAR(first["phase_rmse_pct"].get<double>(), 1.4772220858157989, 1e-6);
   // Event times come from a single-precision belief: golden to 1 µs (10 ns seen between builds).
-  EXPECT_NEAR(first["stride_start_error_ms"].get<double>(), 35.704418723864322, 1e-3);
+  EXPECT_NEAR(first["stride_start_error_ms"].get<double>(), 20.007903196024746, 1e-3);
   EXPECT_EQ(first["missed_strides"], 0);
-  EXPECT_GE(first["heel_observations"].get<int>(), 4);  // both heels, 3+ strides in 3.4 s
+  EXPECT_GE(first["heel_observations"].get<int>(), 8);  // both heels' peaks and troughs, 3+ strides in 3.4 s
 
-  // The same walk on the aSpace posture alone (heel-peak observations off): worse on both counts.
-  argv.insert(argv.begin() + 3, {"--heel-peak-sd", "0"});
+  // The same walk on the aSpace posture alone (heel peak and trough observations off): worse on
+  // both counts.
+  argv.insert(argv.begin() + 3, {"--heel-peak-sd", "0", "--heel-trough-sd", "0"});
   test::ChildProcess posture_only("evaluate", argv);
   ASSERT_EQ(posture_only.wait(60000), 0) << posture_only.err();
   const auto alone = nlohmann::json::parse(test::lines(posture_only.out()).at(0));
-  EXPECT_NEAR(alone["phase_rmse_pct"].get<double>(), 3.3644707781917749, 1e-6);
+  EXPECT_NEAR(alone["phase_rmse_pct"].get<double>(), 2.3687106069649846, 1e-6);
   EXPECT_EQ(alone["heel_observations"], 0);
-  EXPECT_NEAR(alone["stride_start_error_ms"].get<double>(), 58.313552013570245, 1e-3);
+  EXPECT_NEAR(alone["stride_start_error_ms"].get<double>(), 44.7673678412811, 1e-3);
 
   test::ChildProcess bad("evaluate", {ASPACE_BINARY, "evaluate", test::kCmu + "35_02.amc", "--model", "/no/such.model"});
   EXPECT_EQ(bad.wait(10000), 1);

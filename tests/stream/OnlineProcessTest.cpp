@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <map>
 #include <set>
 #include <thread>
 #include <zmq.hpp>
@@ -50,10 +51,10 @@ TEST(OnlinePipeline, EventsComeInOrderOncePerStrideAndLateJoinersGetStateAtOnce)
                                    "--speed", "4", "--quiet"});
   ChildProcess online("online", {kBinary, "online", "--model", model, "--frames", ep(cap), "--publish", ep(onl)});
   ASSERT_TRUE(online.waitForErr("publishing on", 10000)) << online.err();
-  ChildProcess listen("listen", {kBinary, "listen", ep(onl), "--json", "--events-only", "--count", "80", "--timeout", "30"});
+  ChildProcess listen("listen", {kBinary, "listen", ep(onl), "--json", "--events-only", "--count", "120", "--timeout", "30"});
   ASSERT_EQ(listen.wait(40000), 0) << listen.err();
   const auto events = jsonLines(listen.out());
-  ASSERT_EQ(events.size(), 80u);
+  ASSERT_EQ(events.size(), 120u);
   // Between two stride completions with no tracking change, the 5 key-frames in order, once each;
   // each completion is followed by one summary of the same stride.
   int clean = 0, summaries = 0;
@@ -90,6 +91,56 @@ TEST(OnlinePipeline, EventsComeInOrderOncePerStrideAndLateJoinersGetStateAtOnce)
   }
   EXPECT_GE(clean, 3);
   EXPECT_GE(summaries, 5);
+
+  // Foot events (wire 1.1): every foot strikes and lifts off in turn (strike, off, strike, ...),
+  // and between two strikes of one foot the other foot strikes once. Their times are on the file's
+  // clock, so the loop seam (which restarts the detectors) shows as a jump back by most of the
+  // file's 3 s; it, or a tracking change, starts the check afresh.
+  std::map<std::string, int> foot_events;
+  std::map<std::string, std::string> last_kind;  // per foot
+  std::map<std::string, double> last_time;       // per foot and kind
+  int strikes_since[2] = {-1, -1};               // of the other foot, since this foot's strike
+  int alternations = 0;
+  double last_foot_time = -1e9;
+  auto afresh = [&] {
+    last_kind.clear();
+    last_time.clear();
+    strikes_since[0] = strikes_since[1] = -1;
+  };
+  for (const json& e : events) {
+    if (e["type"] == "tracking") {
+      afresh();
+      continue;
+    }
+    if (e["type"] != "foot") continue;
+    const std::string foot = e["foot"], kind = e["kind"];
+    ASSERT_TRUE(foot == "right" || foot == "left") << e.dump();
+    ASSERT_TRUE(kind == "strike" || kind == "off") << e.dump();
+    ASSERT_TRUE(e["time_s"].is_number()) << e.dump();
+    if (e["time_s"].get<double>() < last_foot_time - 1.0) afresh();  // the loop seam
+    last_foot_time = e["time_s"].get<double>();
+    ++foot_events[foot + " " + kind];
+    if (last_kind.count(foot)) {
+      EXPECT_NE(last_kind[foot], kind) << "two " << kind << "s of the " << foot << " foot in a row";
+    }
+    last_kind[foot] = kind;
+    const std::string key = foot + " " + kind;
+    if (last_time.count(key)) {
+      EXPECT_GT(e["time_s"].get<double>(), last_time[key]) << e.dump();
+    }
+    last_time[key] = e["time_s"].get<double>();
+    if (kind == "strike") {
+      const int self = foot == "right" ? 0 : 1;
+      if (strikes_since[self] >= 0) {
+        EXPECT_EQ(strikes_since[self], 1) << foot << " strike at " << e["time_s"];
+        ++alternations;
+      }
+      strikes_since[self] = 0;
+      if (strikes_since[1 - self] >= 0) ++strikes_since[1 - self];
+    }
+  }
+  for (const char* key : {"right strike", "right off", "left strike", "left off"}) EXPECT_GE(foot_events[key], 3) << key;
+  EXPECT_GE(alternations, 4);
 
   // Late joiner: the snapshot holds SessionInfo and the latest PhaseState of the session.
   ChildProcess late("late", {kBinary, "listen", ep(onl), "--json", "--count", "2", "--timeout", "5"});
