@@ -1,6 +1,6 @@
-// `aspace capture FILE... --publish ENDPOINT` (or `--usb VID:PID`): frame sources onto the bus.
-// Each FILE becomes one session, resampled to --rate and released on an absolute schedule; a USB
-// device is one live session. The sources and the loop that publishes them (SessionInfo at start,
+// `aspace capture FILE... --publish ENDPOINT` (or `--usb VID:PID`, or `--natnet HOST`): frame
+// sources onto the bus. Each FILE becomes one session, resampled to --rate and released on an
+// absolute schedule; a USB device or a NatNet server is one live session. The sources and the loop that publishes them (SessionInfo at start,
 // every --info-interval seconds and on every device change, kept with the latest frame on the
 // state endpoint for late joiners) live in acquisition/ and stream/CaptureLoop; this file wires them.
 #include <chrono>
@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "Command.h"
+#include "NatNetCaptureOptions.h"
 #include "UsbCaptureOptions.h"
 #include "aspace/acquisition/FileFrameSource.h"
 #include "aspace/acquisition/ReadError.h"
@@ -138,6 +139,32 @@ int runUsbCapture(const CaptureOptions& o, const UsbCaptureOptions& usb) {
   return runCaptureLoop(o, loop, bus);
 }
 
+int runNatNetCapture(const CaptureOptions& o, const NatNetCaptureOptions& natnet) {
+  ShutdownSignal::install();
+  if (!o.files.empty())
+    throw std::invalid_argument("capture: give either FILEs or --natnet, not both (got " + std::to_string(o.files.size()) +
+                                " file(s) and --natnet " + natnet.server + ")");
+  if (o.sessions.size() > 1)
+    throw std::invalid_argument("capture --natnet: one server is one session; --session given " +
+                                std::to_string(o.sessions.size()) + " times");
+  auto source = std::make_unique<acquisition::natnet::NatNetFrameSource>(natnet.sourceOptions());
+  const std::string name = source->name();
+  std::string session = o.sessions.empty() ? "" : o.sessions[0];
+  if (session.empty()) {
+    session = "natnet-" + natnet.server;
+    for (char& c : session)
+      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-')) c = '-';
+  }
+  zmq::context_t context(1);
+  StatefulPublisher bus(context, o.publish, stateEndpoint(o), PublisherOptions{o.hwm, 1000});
+  CaptureLoopOptions lo;
+  lo.info_interval_s = o.info_interval_s, lo.wait_subscriber_s = o.wait_subscriber_s;
+  CaptureLoop loop(bus, lo, o.quiet ? nullptr : &std::cerr);
+  loop.add(std::move(source), session, newEpoch());
+  if (!o.quiet) std::cerr << "capture: " << name << " as session " << session << "\n";
+  return runCaptureLoop(o, loop, bus);
+}
+
 std::function<int()> configureCapture(CLI::App& sub) {
   auto o = std::make_shared<CaptureOptions>();
   sub.add_option("files", o->files, "Recordings to replay (C3D, TRC, AMC, BVH); one session per file (or --usb)");
@@ -155,15 +182,23 @@ std::function<int()> configureCapture(CLI::App& sub) {
   sub.add_flag("--quiet", o->quiet, "No progress lines on stderr");
   auto usb = std::make_shared<UsbCaptureOptions>();
   addUsbCaptureOptions(sub, *usb);
-  return [o, usb] {
+  auto natnet = std::make_shared<NatNetCaptureOptions>();
+  addNatNetCaptureOptions(sub, *natnet);
+  return [o, usb, natnet] {
+    if (!usb->device.empty() && !natnet->server.empty())
+      throw std::invalid_argument("capture: give --usb or --natnet, not both");
     if (!usb->device.empty()) return runUsbCapture(*o, *usb);
-    if (o->files.empty()) throw std::invalid_argument("capture: give recordings to replay (FILE...) or --usb VID:PID");
+    if (!natnet->server.empty()) return runNatNetCapture(*o, *natnet);
+    if (o->files.empty())
+      throw std::invalid_argument("capture: give recordings to replay (FILE...), --usb VID:PID or --natnet HOST[:PORT]");
     return runCapture(*o);
   };
 }
 
 }  // namespace
 
-ASPACE_REGISTER_COMMAND(capture, "capture", "Replay recordings as 30 Hz marker frames over ZeroMQ", configureCapture);
+ASPACE_REGISTER_COMMAND(capture, "capture",
+                        "Marker frames onto the bus over ZeroMQ: recordings at 30 Hz, a USB device or a NatNet server live",
+                        configureCapture);
 
 }  // namespace aspace::cli

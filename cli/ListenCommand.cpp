@@ -36,7 +36,8 @@ struct ListenOptions {
 
 json latencyJson(const proto::LatencyRecord& l) {
   return {{"capture_ns", l.capture_ns()}, {"received_ns", l.received_ns()},
-          {"computed_ns", l.computed_ns()}, {"published_ns", l.published_ns()}};
+          {"computed_ns", l.computed_ns()}, {"published_ns", l.published_ns()},
+          {"arrived_ns", l.arrived_ns()}};
 }
 
 json toJson(const WireMessage& message, std::int64_t now_ns) {

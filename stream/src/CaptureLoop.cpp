@@ -100,6 +100,10 @@ void CaptureLoop::runRecorded(CaptureCounters& counters) {
 }
 
 void CaptureLoop::runLive(CaptureCounters& counters) {
+  // A live source is not started before a subscriber is there (or the wait is over), so the first
+  // frames it delivers have somewhere to go.
+  if (options_.wait_subscriber_s > 0)
+    bus_.waitForSubscriber(options_.wait_subscriber_s, [] { return ShutdownSignal::requested(); });
   // Each source gets a short slice in turn, so the state endpoint and the heartbeat are never more
   // than ~20 ms behind whatever a device does.
   const int slice_ms = std::max(1, 20 / static_cast<int>(sessions_.size()));

@@ -204,6 +204,7 @@ void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received
   st.set_gaps(s.sequence->gaps);
   auto* lat = st.mutable_latency();
   lat->set_capture_ns(frame.capture_ns() ? frame.capture_ns() : frame.latency().capture_ns());
+  lat->set_arrived_ns(frame.latency().arrived_ns());
   lat->set_received_ns(received_ns);
   lat->set_computed_ns(computed_ns);
   queuePhase(s);
@@ -253,6 +254,7 @@ void OnlineStage::publishEvents(Session& s, const proto::MarkerFrame& frame, std
     ev.set_time_s(time_s);
     auto* lat = ev.mutable_latency();
     lat->set_capture_ns(frame.capture_ns());
+    lat->set_arrived_ns(frame.latency().arrived_ns());
     lat->set_received_ns(received_ns);
     lat->set_computed_ns(s.state.latency().computed_ns());
     queueEvent(ev);
