@@ -166,23 +166,25 @@ int main(int argc, char** argv) {
   NatNetFrameSource source(so);
   std::vector<std::uint8_t> buf(70000);
   Ipv4Endpoint client_address;
-  for (int i = 0; i < 200 && !source.client().hasDescriptor(); ++i) {
-    source.pump(socket_path.sink, 5);
+  // Answers the source's commands as Motive would (also later: a stall of the shared machine longer
+  // than the client's 0.5 s silence makes it reconnect, and it must find its server again).
+  auto serveCommands = [&] {
     bool truncated = false;
     std::ptrdiff_t got;
-    while ((got = server.receive({buf.data(), buf.size()}, &client_address, &truncated)) >= 0) {
+    while ((got = server.receive({buf.data(), buf.size()}, &client_address, &truncated)) >= 4) {
       const std::uint16_t id = static_cast<std::uint16_t>(buf[0] | buf[1] << 8);
-      if (id == static_cast<std::uint16_t>(MessageId::Connect)) {
-        const auto p = primer(0, {});
-        server.sendTo({p.data(), p.size()}, client_address);
-      } else if (id == static_cast<std::uint16_t>(MessageId::RequestModelDef)) {
-        const auto p = primer(1, file.resampled().labels);
-        server.sendTo({p.data(), p.size()}, client_address);
-      } else if (id == static_cast<std::uint16_t>(MessageId::Request)) {
-        const auto p = primer(2, {});
-        server.sendTo({p.data(), p.size()}, client_address);
-      }
+      int which = -1;
+      if (id == static_cast<std::uint16_t>(MessageId::Connect)) which = 0;
+      else if (id == static_cast<std::uint16_t>(MessageId::RequestModelDef)) which = 1;
+      else if (id == static_cast<std::uint16_t>(MessageId::Request)) which = 2;
+      if (which < 0) continue;
+      const auto p = primer(which, file.resampled().labels);
+      server.sendTo({p.data(), p.size()}, client_address);
     }
+  };
+  for (int i = 0; i < 200 && !source.client().hasDescriptor(); ++i) {
+    source.pump(socket_path.sink, 5);
+    serveCommands();
   }
   if (!source.client().hasDescriptor()) {
     std::fprintf(stderr, "NatNet source over UDP did not describe the session\n");
@@ -234,7 +236,16 @@ int main(int argc, char** argv) {
     const std::int64_t sent = stream::MonotonicClock::nowNs();
     server.sendTo({p.data(), p.size()}, client_address);
     const std::uint64_t before = source.client().counters().frames;
-    while (source.client().counters().frames == before) source.pump(socket_path.sink, 10);
+    for (int tries = 0; source.client().counters().frames == before; ++tries) {
+      if (tries == 200) {
+        std::fprintf(stderr, "udp frame %d not decoded in 2 s (reconnects %llu, last error '%s')\n", i,
+                     (unsigned long long)source.client().counters().reconnects, source.client().lastError().c_str());
+        return 1;
+      }
+      source.pump(socket_path.sink, 10);
+      serveCommands();
+      if (source.client().counters().frames == before && tries % 10 == 9) server.sendTo({p.data(), p.size()}, client_address);
+    }
     if (!socket_path.receive(m, received)) return std::fprintf(stderr, "udp frame %d not received\n", i), 1;
     if (i >= 100) {
       udp_pub.push_back(m.latency().published_ns() - m.latency().arrived_ns());
@@ -254,9 +265,10 @@ int main(int argc, char** argv) {
   report("NatNet UDP: arrival -> SUB received (tcp)", udp_recv);
   std::printf("ratio p99 NatNet/USB, to published: in-proc %.2f, UDP arrival %.2f\n",
               percentile(nn_pub, 0.99) / percentile(usb_pub, 0.99), percentile(udp_pub, 0.99) / percentile(usb_pub, 0.99));
-  std::printf("frames: usb %llu, natnet %llu, natnet udp %llu (gaps %llu, errors %llu)\n",
+  std::printf("frames: usb %llu, natnet %llu, natnet udp %llu (gaps %llu, errors %llu, reconnects %llu)\n",
               (unsigned long long)usb.counters().frames, (unsigned long long)client.counters().frames,
               (unsigned long long)source.client().counters().frames, (unsigned long long)source.counters().gaps,
-              (unsigned long long)source.counters().errors);
+              (unsigned long long)source.counters().errors,
+              (unsigned long long)source.client().counters().reconnects);
   return 0;
 }

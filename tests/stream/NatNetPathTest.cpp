@@ -127,8 +127,9 @@ void expectWholeWalk(const Received& r, const acquisition::FileFrameSource& file
     EXPECT_EQ(f.source_frame(), k + 1);
     EXPECT_EQ(f.time_s(), expected.time_s());
     ASSERT_EQ(f.xyz_size(), expected.xyz_size());
-    for (int j = 0; j < f.xyz_size(); ++j)
+    for (int j = 0; j < f.xyz_size(); ++j) {
       if (!expected.missing(j / 3)) ASSERT_EQ(f.xyz(j), expected.xyz(j)) << "frame " << k << " value " << j;
+    }
     for (int m = 0; m < f.missing_size(); ++m) EXPECT_EQ(f.missing(m), expected.missing(m));
     EXPECT_GT(f.latency().arrived_ns(), 0);
     EXPECT_LE(f.capture_ns(), f.latency().arrived_ns());
