@@ -128,12 +128,19 @@ int main(int argc, char** argv) {
               (unsigned long long)(source.counters().errors - c.malformed), source.receiveBufferBytes());
   std::printf("subscriber: received %llu, bus gaps %llu (%llu lost)\n", (unsigned long long)received.load(),
               (unsigned long long)(seq ? seq->gaps : 0), (unsigned long long)(seq ? seq->lost : 0));
-  const std::uint64_t lost = served.frames_sent - c.frames_seen;
+  // Frames the server sent that the source never saw (a duplicate is seen but not published).
+  const std::uint64_t distinct = c.frames_seen - c.duplicates;
+  const std::uint64_t lost = served.frames_sent > distinct ? served.frames_sent - distinct : 0;
+  std::printf("duplicates dropped %llu, timeline restarts %llu\n", (unsigned long long)c.duplicates,
+              (unsigned long long)c.timeline_restarts);
   std::printf("lost between server and source: %llu of %llu (%.4f %%)\n", (unsigned long long)lost,
               (unsigned long long)served.frames_sent, served.frames_sent ? 100.0 * double(lost) / double(served.frames_sent) : 0.0);
   std::printf("arrival -> published: median %.1f us, p99 %.1f us, max %.1f us; arrival -> SUB received: median %.1f us, "
               "p99 %.1f us\n",
               percentile(to_published, 0.5), percentile(to_published, 0.99), percentile(to_published, 1.0),
               percentile(to_received, 0.5), percentile(to_received, 0.99));
-  return lost == 0 && c.gaps == 0 && (seq ? seq->gaps : 0) == 0 ? 0 : 2;
+  return lost == 0 && c.gaps == 0 && c.duplicates == 0 && received.load() == served.frames_sent &&
+                 (seq ? seq->gaps : 0) == 0
+             ? 0
+             : 2;
 }

@@ -171,6 +171,24 @@ TEST(NatNetClientRealTraffic, LostFramesAreCountedAsGaps) {
   EXPECT_EQ(h.sink.frames.size(), 509u);
 }
 
+TEST(NatNetClientRealTraffic, AFrameDeliveredTwiceIsPublishedOnce) {
+  // Every real frame arriving twice (a unicast server sending to two of the client's addresses):
+  // the bus carries each once, and neither a gap nor a restart is counted.
+  Harness h;
+  for (const auto& [t, p] : serverPackets()) {
+    h.feed(p, t);
+    if (NatNetDecoder::messageId({p.data(), p.size()}) == id(MessageId::FrameOfData)) h.feed(p, t + 1000);
+  }
+  EXPECT_EQ(h.sink.frames.size(), 513u);
+  EXPECT_EQ(h.client.counters().duplicates, 518u);
+  EXPECT_EQ(h.client.counters().gaps, 0u);
+  EXPECT_EQ(h.client.counters().timeline_restarts, 0u);
+  for (std::size_t k = 1; k < h.sink.frames.size(); ++k) {
+    ASSERT_EQ(h.sink.frames[k].source_frame(), h.sink.frames[k - 1].source_frame() + 1) << "frame " << k;
+    ASSERT_EQ(h.sink.frames[k].pass(), 0u);
+  }
+}
+
 TEST(NatNetClientRealTraffic, ModelsChangedFlagRereadsTheDefinitionsAndANewLayoutIsANewDescriptor) {
   Harness h;
   const auto packets = serverPackets();

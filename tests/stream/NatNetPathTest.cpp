@@ -128,7 +128,9 @@ void expectWholeWalk(const Received& r, const acquisition::FileFrameSource& file
     EXPECT_EQ(f.time_s(), expected.time_s());
     ASSERT_EQ(f.xyz_size(), expected.xyz_size());
     for (int j = 0; j < f.xyz_size(); ++j) {
-      if (!expected.missing(j / 3)) ASSERT_EQ(f.xyz(j), expected.xyz(j)) << "frame " << k << " value " << j;
+      if (!expected.missing(j / 3)) {
+        ASSERT_EQ(f.xyz(j), expected.xyz(j)) << "frame " << k << " value " << j;
+      }
     }
     for (int m = 0; m < f.missing_size(); ++m) EXPECT_EQ(f.missing(m), expected.missing(m));
     EXPECT_GT(f.latency().arrived_ns(), 0);
@@ -167,12 +169,18 @@ TEST(NatNetPath, AWalkServedUnicastArrivesWholeAndInOrder) {
   so.command_port = cmd, so.data_port = data, so.rate_hz = 30, so.speed = 8, so.wait_client_s = 5, so.multicast = false;
   ServerThread server(rec, so);
   Bus net;
-  NatNetFrameSource source(clientOptions(cmd));
+  // Keep-alives (sent from both sockets) many times during the walk, not once a second: a server
+  // that took the data socket's keep-alives for a second client would send every frame twice.
+  NatNetSourceOptions o = clientOptions(cmd);
+  o.client.keepalive_interval_s = 0.02;
+  NatNetFrameSource source(o);
   const Received r = pumpUntil(source, net, 10, [&](const Received& got) {
     return static_cast<int>(got.frames.size()) >= file.framesPerPass();
   });
   expectWholeWalk(r, file, "35_01");
   EXPECT_THAT(source.dataPath(), HasSubstr("unicast"));
+  EXPECT_EQ(source.client().counters().duplicates, 0u);
+  EXPECT_EQ(source.client().counters().timeline_restarts, 0u);
   EXPECT_EQ(source.counters().gaps, 0u);
 }
 

@@ -281,6 +281,12 @@ void NatNetClient::onFrame(std::span<const std::uint8_t> datagram, std::int64_t 
   }
   ++counters_.frames_seen;
   const std::int32_t number = frame_.frame_number;
+  if (has_frame_number_ && number == last_frame_number_) {
+    // The same frame twice (a server sending to two of our addresses, a duplicating network): the
+    // bus must carry it once, and it is not a restart of the timeline.
+    ++counters_.duplicates;
+    return;
+  }
   if (has_frame_number_) {
     const std::uint32_t ahead = static_cast<std::uint32_t>(number) - (static_cast<std::uint32_t>(last_frame_number_) + 1u);
     if (ahead != 0) {

@@ -161,7 +161,12 @@ void NatNetServer::answer(std::span<const std::uint8_t> packet, const Ipv4Endpoi
                      out_);
       reply();
       return;
-    case MessageId::KeepAlive: client(from, now_ns); return;
+    case MessageId::KeepAlive:
+      // Refreshes a client that connected from this address; a keep-alive from elsewhere (a
+      // client's second socket) is not a new client, or frames would go to it twice.
+      for (Client& c : clients_)
+        if (c.address == from) c.last_seen_ns = now_ns;
+      return;
     case MessageId::Disconnect:
       std::erase_if(clients_, [&](const Client& c) { return c.address == from; });
       return;

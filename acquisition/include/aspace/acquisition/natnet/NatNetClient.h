@@ -6,7 +6,8 @@
 // "FrameRate", echoes for the round-trip time, keep-alives when unicast. Frames become MarkerFrames
 // for the sink in the layout of the model definitions (NatNetMarkerLayout), stamped with the
 // camera exposure time on this host's clock. Frame-number jumps are counted as gaps, a number going
-// back as a restart of the server's timeline (a new pass); the tracked-models-changed flag, a
+// back as a restart of the server's timeline (a new pass), the same number again as a duplicate
+// (dropped, counted); the tracked-models-changed flag, a
 // restart or a reconnection makes it read the definitions again, and a changed layout is a new
 // descriptor. Silence from the server is a disconnection: it reports it and reconnects. A packet
 // that breaks the layout is counted and skipped, never thrown.
@@ -46,6 +47,7 @@ struct NatNetCounters {
   std::uint64_t frames_early = 0;     ///< dropped before the server's info or model definitions were known
   std::uint64_t gaps = 0;             ///< forward jumps of the server's frame number
   std::uint64_t frames_lost = 0;      ///< numbers skipped by those jumps
+  std::uint64_t duplicates = 0;       ///< a frame number again (the same frame delivered twice): dropped
   std::uint64_t timeline_restarts = 0;  ///< frame number went back (server restart, looped take)
   std::uint64_t descriptors = 0;      ///< descriptors handed to the sink
   std::uint64_t definitions = 0;      ///< ModelDef packets accepted
