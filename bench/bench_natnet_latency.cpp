@@ -265,6 +265,8 @@ int main(int argc, char** argv) {
   report("NatNet UDP: arrival -> SUB received (tcp)", udp_recv);
   std::printf("ratio p99 NatNet/USB, to published: in-proc %.2f, UDP arrival %.2f\n",
               percentile(nn_pub, 0.99) / percentile(usb_pub, 0.99), percentile(udp_pub, 0.99) / percentile(usb_pub, 0.99));
+  std::printf("ratio p99 NatNet/USB, to SUB received: in-proc %.2f, UDP arrival %.2f\n",
+              percentile(nn_recv, 0.99) / percentile(usb_recv, 0.99), percentile(udp_recv, 0.99) / percentile(usb_recv, 0.99));
   std::printf("frames: usb %llu, natnet %llu, natnet udp %llu (gaps %llu, errors %llu, reconnects %llu)\n",
               (unsigned long long)usb.counters().frames, (unsigned long long)client.counters().frames,
               (unsigned long long)source.client().counters().frames, (unsigned long long)source.counters().gaps,

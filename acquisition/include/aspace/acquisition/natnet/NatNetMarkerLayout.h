@@ -3,10 +3,11 @@
 // fixed per-session layout. Every marker of every marker set (Motive's aggregate set "all"
 // excepted) gets one slot, labelled `Asset:Label` ("Marker1" of set "RaceQuad" is
 // "RaceQuad:Marker1"; a name already carrying Motive's "Asset_" prefix loses it, so "Bob_LKNE" of
-// set "Bob" is "Bob:LKNE"); the label normaliser downstream reads the prefix as the subject. A frame's labelled markers find their slot by model id (the
-// rigid body or skeleton of the set's name) and marker id (1-based position in the set); an
-// occluded one, or one the frame does not carry, is missing (NaN, flag, residual -1). Sets that
-// name no rigid body or skeleton take their positions from the frame's marker-set data.
+// set "Bob" is "Bob:LKNE"); marker-set resolution downstream ignores the prefix. A frame's
+// labelled markers find their slot by model id (the rigid body or skeleton of the set's name) and
+// marker id (1-based position in the set); an occluded one, or one the frame does not carry, is
+// missing (NaN, flag, residual -1). Sets that name no rigid body or skeleton take their positions
+// from the frame's marker-set data.
 //
 // Inputs: ModelDefinitions, FrameOfData. Outputs: labels, and MarkerFrame xyz/missing/residual.
 #include <cstdint>
