@@ -1,8 +1,9 @@
 // `aspace capture FILE... --publish ENDPOINT` (or `--usb VID:PID`, or `--natnet HOST`): frame
 // sources onto the bus. Each FILE becomes one session, resampled to --rate and released on an
-// absolute schedule; a USB device or a NatNet server is one live session. The sources and the loop that publishes them (SessionInfo at start,
-// every --info-interval seconds and on every device change, kept with the latest frame on the
-// state endpoint for late joiners) live in acquisition/ and stream/CaptureLoop; this file wires them.
+// absolute schedule; a USB device or a NatNet server is one live session. The sources and the
+// loop that publishes them (SessionInfo at start, every --info-interval seconds and on every
+// device change, kept with the latest frame on the state endpoint for late joiners) live in
+// acquisition/ and stream/CaptureLoop; this file wires them.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -109,14 +110,32 @@ int runCapture(const CaptureOptions& o) {
   return runCaptureLoop(o, loop, bus);
 }
 
+// A live source (USB device, NatNet server) is one session of its own; FILEs and several
+// --session names are refused with what was given.
+void checkOneLiveSession(const CaptureOptions& o, const std::string& option, const std::string& value, const char* what) {
+  if (!o.files.empty())
+    throw std::invalid_argument("capture: give either FILEs or " + option + ", not both (got " + std::to_string(o.files.size()) +
+                                " file(s) and " + option + " " + value + ")");
+  if (o.sessions.size() > 1)
+    throw std::invalid_argument("capture " + option + ": one " + what + " is one session; --session given " +
+                                std::to_string(o.sessions.size()) + " times");
+}
+
+int runLiveCapture(const CaptureOptions& o, std::unique_ptr<acquisition::FrameSource> source, const std::string& session,
+                   const std::string& description) {
+  zmq::context_t context(1);
+  StatefulPublisher bus(context, o.publish, stateEndpoint(o), PublisherOptions{o.hwm, 1000});
+  CaptureLoopOptions lo;
+  lo.info_interval_s = o.info_interval_s, lo.wait_subscriber_s = o.wait_subscriber_s;
+  CaptureLoop loop(bus, lo, o.quiet ? nullptr : &std::cerr);
+  loop.add(std::move(source), session, newEpoch());
+  if (!o.quiet) std::cerr << "capture: " << description << " as session " << session << "\n";
+  return runCaptureLoop(o, loop, bus);
+}
+
 int runUsbCapture(const CaptureOptions& o, const UsbCaptureOptions& usb) {
   ShutdownSignal::install();
-  if (!o.files.empty())
-    throw std::invalid_argument("capture: give either FILEs or --usb, not both (got " + std::to_string(o.files.size()) +
-                                " file(s) and --usb " + usb.device + ")");
-  if (o.sessions.size() > 1)
-    throw std::invalid_argument("capture --usb: one device is one session; --session given " +
-                                std::to_string(o.sessions.size()) + " times");
+  checkOneLiveSession(o, "--usb", usb.device, "device");
   const auto selector = acquisition::usb::UsbDeviceSelector::parse(usb.device);
   // Opens the device now unless --wait: an absent device fails before anything is bound.
   auto source = std::make_unique<acquisition::usb::UsbFrameSource>(selector, usb.source);
@@ -126,27 +145,14 @@ int runUsbCapture(const CaptureOptions& o, const UsbCaptureOptions& usb) {
     std::snprintf(buf, sizeof buf, "usb-%04x-%04x", selector.vendor_id, selector.product_id);
     session = buf;
   }
-  zmq::context_t context(1);
-  StatefulPublisher bus(context, o.publish, stateEndpoint(o), PublisherOptions{o.hwm, 1000});
-  CaptureLoopOptions lo;
-  lo.info_interval_s = o.info_interval_s;
-  CaptureLoop loop(bus, lo, o.quiet ? nullptr : &std::cerr);
-  loop.add(std::move(source), session, newEpoch());
-  if (!o.quiet)
-    std::cerr << "capture: usb " << selector.str() << " as session " << session << " (libusb "
-              << acquisition::usb::UsbContext::libusbVersion() << ", hot-plug "
-              << (acquisition::usb::UsbContext::hasHotplug() ? "yes" : "polling") << ")\n";
-  return runCaptureLoop(o, loop, bus);
+  return runLiveCapture(o, std::move(source), session,
+                        "usb " + selector.str() + " (libusb " + acquisition::usb::UsbContext::libusbVersion() +
+                            ", hot-plug " + (acquisition::usb::UsbContext::hasHotplug() ? "yes" : "polling") + ")");
 }
 
 int runNatNetCapture(const CaptureOptions& o, const NatNetCaptureOptions& natnet) {
   ShutdownSignal::install();
-  if (!o.files.empty())
-    throw std::invalid_argument("capture: give either FILEs or --natnet, not both (got " + std::to_string(o.files.size()) +
-                                " file(s) and --natnet " + natnet.server + ")");
-  if (o.sessions.size() > 1)
-    throw std::invalid_argument("capture --natnet: one server is one session; --session given " +
-                                std::to_string(o.sessions.size()) + " times");
+  checkOneLiveSession(o, "--natnet", natnet.server, "server");
   auto source = std::make_unique<acquisition::natnet::NatNetFrameSource>(natnet.sourceOptions());
   const std::string name = source->name();
   std::string session = o.sessions.empty() ? "" : o.sessions[0];
@@ -155,14 +161,7 @@ int runNatNetCapture(const CaptureOptions& o, const NatNetCaptureOptions& natnet
     for (char& c : session)
       if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-')) c = '-';
   }
-  zmq::context_t context(1);
-  StatefulPublisher bus(context, o.publish, stateEndpoint(o), PublisherOptions{o.hwm, 1000});
-  CaptureLoopOptions lo;
-  lo.info_interval_s = o.info_interval_s, lo.wait_subscriber_s = o.wait_subscriber_s;
-  CaptureLoop loop(bus, lo, o.quiet ? nullptr : &std::cerr);
-  loop.add(std::move(source), session, newEpoch());
-  if (!o.quiet) std::cerr << "capture: " << name << " as session " << session << "\n";
-  return runCaptureLoop(o, loop, bus);
+  return runLiveCapture(o, std::move(source), session, name);
 }
 
 std::function<int()> configureCapture(CLI::App& sub) {
@@ -190,7 +189,7 @@ std::function<int()> configureCapture(CLI::App& sub) {
     if (!usb->device.empty()) return runUsbCapture(*o, *usb);
     if (!natnet->server.empty()) return runNatNetCapture(*o, *natnet);
     if (o->files.empty())
-      throw std::invalid_argument("capture: give recordings to replay (FILE...), --usb VID:PID or --natnet HOST[:PORT]");
+      throw std::invalid_argument("capture: give recordings to replay (FILE...), --usb VID:PID or --natnet HOST[:CMDPORT]");
     return runCapture(*o);
   };
 }

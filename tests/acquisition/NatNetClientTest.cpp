@@ -306,6 +306,29 @@ TEST(NatNetClientRealTraffic, MalformedPacketsAreCountedAndSkipped) {
   EXPECT_EQ(h.client.counters().gaps, 10u) << "each refused frame leaves a hole in the numbering";
 }
 
+TEST(NatNetClientRealTraffic, EchoesWithStampsItNeverSentAreNoRoundTrips) {
+  // The real session, then echo responses whose returned stamp is in the future, far in the past,
+  // or beyond any int64 (the fuzzer's find: the subtraction overflowed): none is a round trip.
+  Harness h;
+  std::int64_t last = 0;
+  for (const auto& [t, p] : serverPackets()) h.feed(p, last = t);
+  ASSERT_EQ(h.client.transitNs(), 0) << "the capture's echoes answer another client's stamps";
+  const NatNetEncoder encoder(Version(3, 0));
+  for (const std::uint64_t stamp : {std::uint64_t(last) + 5'000'000, std::uint64_t(last) - 5'000'000'000,
+                                    std::uint64_t(1) << 63 | 12345, ~std::uint64_t(0)}) {
+    std::vector<std::uint8_t> echo;
+    encoder.encode({id(MessageId::EchoResponse), EchoResponse{stamp, 77}}, echo);
+    h.feed(echo, last + 1'000'000);
+  }
+  EXPECT_EQ(h.client.transitNs(), 0);
+  EXPECT_EQ(h.client.counters().malformed, 0u);
+  // One it did send, answered 2 ms later, is.
+  std::vector<std::uint8_t> echo;
+  encoder.encode({id(MessageId::EchoResponse), EchoResponse{std::uint64_t(last), 77}}, echo);
+  h.feed(echo, last + 2'000'000);
+  EXPECT_EQ(h.client.transitNs(), 1'000'000);
+}
+
 TEST(NatNetClientRealTraffic, AnOccludedMarkerAndOneNotInTheFrameAreMissing) {
   // The occluded-marker packet's session: rigid body FakeTree (id 7) of 5 markers.
   Harness h;

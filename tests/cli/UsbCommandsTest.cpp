@@ -65,7 +65,7 @@ TEST(CaptureUsb, BadSelectorAndMixedSourcesAreRefused) {
   EXPECT_THAT(ep.err(), HasSubstr("expected an IN endpoint address 0x81-0x8f"));
   ChildProcess none("none", {kBinary, "capture", "--publish", std::to_string(port)});
   ASSERT_EQ(none.wait(10000), 1);
-  EXPECT_THAT(none.err(), HasSubstr("give recordings to replay (FILE...) or --usb VID:PID"));
+  EXPECT_THAT(none.err(), HasSubstr("give recordings to replay (FILE...), --usb VID:PID or --natnet HOST[:CMDPORT]"));
 }
 
 TEST(CaptureUsb, WaitPublishesDisconnectedStateAndStopsCleanlyOnSignal) {

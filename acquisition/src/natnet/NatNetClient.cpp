@@ -211,15 +211,19 @@ void NatNetClient::onEcho(std::span<const std::uint8_t> datagram, std::int64_t a
   } catch (const NatNetError& err) {
     return refuse(err.what());
   }
-  const std::int64_t rtt = arrival_ns - static_cast<std::int64_t>(e.client_stamp);
-  if (rtt < 0 || rtt > seconds(1.0)) return;  // not one of ours, or from before a restart
+  // The stamp is whatever the packet says: compared unsigned, so a hostile one cannot overflow.
+  const std::uint64_t arrival = static_cast<std::uint64_t>(arrival_ns);
+  if (arrival_ns < 0 || e.client_stamp > arrival || arrival - e.client_stamp > static_cast<std::uint64_t>(seconds(1.0)))
+    return;  // not one of ours, or from before a restart
+  const std::int64_t rtt = static_cast<std::int64_t>(arrival - e.client_stamp);
   rtt_ns_[rtt_next_] = rtt;
   rtt_next_ = (rtt_next_ + 1) % 8;
   rtt_count_ = std::min(rtt_count_ + 1, 8);
 }
 
 void NatNetClient::noteRate(double timestamp_s, std::int32_t frame_number) {
-  if (has_timestamp_ && frame_number == last_timestamp_frame_ + 1 && timestamp_s > last_timestamp_s_) {
+  const bool next = static_cast<std::uint32_t>(frame_number) == static_cast<std::uint32_t>(last_timestamp_frame_) + 1u;
+  if (has_timestamp_ && next && timestamp_s > last_timestamp_s_) {
     const double hz = 1.0 / (timestamp_s - last_timestamp_s_);
     if (std::isfinite(hz) && hz <= 100000) rate_from_frames_hz_ = std::round(hz * 1000.0) / 1000.0;
   }
