@@ -310,11 +310,16 @@ TEST(NatNetMalformed, HugeOrNegativeCountsAreRefusedBeforeAnythingIsSized) {
       decoder.decodeFrame(span(q), f);
       FAIL() << huge;
     } catch (const NatNetError& e) {
-      if (huge == 0x7fffffffu)
+      if (huge == 0x7fffffffu) {
         EXPECT_THAT(e.what(), HasSubstr("FrameOfData (NatNet 3.0), byte 122: labelled marker count 2147483647 needs at "
                                         "least 55834574822 bytes, 210 left"));
-      if (huge == 0x80000000u) EXPECT_THAT(e.what(), HasSubstr("expected a count >= 0, found -2147483648"));
-      if (huge == 7u) EXPECT_THAT(e.what(), ::testing::AnyOf(HasSubstr("expected"), HasSubstr("needs at least")));
+      }
+      if (huge == 0x80000000u) {
+        EXPECT_THAT(e.what(), HasSubstr("expected a count >= 0, found -2147483648"));
+      }
+      if (huge == 7u) {
+        EXPECT_THAT(e.what(), ::testing::AnyOf(HasSubstr("expected"), HasSubstr("needs at least")));
+      }
     }
   }
 }
