@@ -2,7 +2,8 @@ cmake_minimum_required(VERSION 3.25)
 project(aspace VERSION 0.1.0 LANGUAGES CXX)
 
 # aspace: real-time gait analysis with aSpaces (González et al. 2005).
-# Dependency direction: analysis (Eigen) <- acquisition <- stream <- replay, monitor <- cli.
+# Dependency direction: analysis (Eigen) <- acquisition <- stream <- replay, monitor <- cli; base
+# (files, checksums, UTF-8; standard library only) under all of them.
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -58,6 +59,7 @@ function(aspace_module name)
   endif()
 endfunction()
 
+add_subdirectory(base)
 add_subdirectory(proto)
 add_subdirectory(analysis)
 add_subdirectory(model)

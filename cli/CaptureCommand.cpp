@@ -89,7 +89,7 @@ int runCaptureLoop(const CaptureOptions& o, CaptureLoop& loop, StatefulPublisher
 int runCapture(const CaptureOptions& o) {
   ShutdownSignal::install();
   if (!o.sessions.empty() && o.sessions.size() != o.files.size())
-    throw std::invalid_argument("--session given " + std::to_string(o.sessions.size()) + " times for " +
+    throw UsageError("--session given " + std::to_string(o.sessions.size()) + " times for " +
                                 std::to_string(o.files.size()) + " files; give one per FILE or none");
   const std::uint64_t epoch = newEpoch();
   std::vector<std::unique_ptr<acquisition::FileFrameSource>> sources;
@@ -103,18 +103,23 @@ int runCapture(const CaptureOptions& o) {
   lo.rate_hz = o.rate, lo.speed = o.speed, lo.max = o.max;
   lo.info_interval_s = o.info_interval_s, lo.wait_subscriber_s = o.wait_subscriber_s;
   CaptureLoop loop(bus, lo, o.quiet ? nullptr : &std::cerr);
-  for (std::size_t i = 0; i < sources.size(); ++i)
-    loop.add(std::move(sources[i]), o.sessions.empty() ? sessionFromStem(o.files[i]) : o.sessions[i], epoch);
+  for (std::size_t i = 0; i < sources.size(); ++i) {
+    try {
+      loop.add(std::move(sources[i]), o.sessions.empty() ? sessionFromStem(o.files[i]) : o.sessions[i], epoch);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());  // a session named twice: the command line says so
+    }
+  }
   return runCaptureLoop(o, loop, bus);
 }
 
 int runUsbCapture(const CaptureOptions& o, const UsbCaptureOptions& usb) {
   ShutdownSignal::install();
   if (!o.files.empty())
-    throw std::invalid_argument("capture: give either FILEs or --usb, not both (got " + std::to_string(o.files.size()) +
+    throw UsageError("capture: give either FILEs or --usb, not both (got " + std::to_string(o.files.size()) +
                                 " file(s) and --usb " + usb.device + ")");
   if (o.sessions.size() > 1)
-    throw std::invalid_argument("capture --usb: one device is one session; --session given " +
+    throw UsageError("capture --usb: one device is one session; --session given " +
                                 std::to_string(o.sessions.size()) + " times");
   const auto selector = acquisition::usb::UsbDeviceSelector::parse(usb.device);
   // Opens the device now unless --wait: an absent device fails before anything is bound.
@@ -141,13 +146,15 @@ int runUsbCapture(const CaptureOptions& o, const UsbCaptureOptions& usb) {
 std::function<int()> configureCapture(CLI::App& sub) {
   auto o = std::make_shared<CaptureOptions>();
   sub.add_option("files", o->files, "Recordings to replay (C3D, TRC, AMC, BVH); one session per file (or --usb)");
-  sub.add_option("--publish", o->publish, "Endpoint to bind: PORT (loopback), tcp://ADDR:PORT, ipc://PATH")->required();
+  sub.add_option("--publish", o->publish, "Endpoint to bind: PORT (loopback), tcp://ADDR:PORT, ipc://PATH")
+      ->required()
+      ->check(endpointCheck());
   sub.add_option("--state", o->state, "State (snapshot) endpoint to bind; default: publish port + 1");
   sub.add_flag("--no-state", o->no_state, "Do not bind a state endpoint");
   sub.add_option("--rate", o->rate, "Output frame rate in Hz")->default_val(30.0)->check(CLI::PositiveNumber);
   sub.add_option("--speed", o->speed, "Replay speed factor (2 = twice real time)")->default_val(1.0)->check(CLI::PositiveNumber);
   sub.add_flag("--loop", o->loop, "Start each file again at its end");
-  sub.add_option("--session", o->sessions, "Session id per FILE (default: file stem)");
+  sub.add_option("--session", o->sessions, "Session id per FILE (default: file stem)")->check(sessionCheck());
   sub.add_flag("--max", o->max, "No pacing: publish as fast as possible");
   sub.add_option("--wait-subscriber", o->wait_subscriber_s, "Wait up to S seconds for a first subscriber")->default_val(0.0);
   sub.add_option("--info-interval", o->info_interval_s, "Seconds between SessionInfo messages")->default_val(1.0)->check(CLI::PositiveNumber);
@@ -157,7 +164,7 @@ std::function<int()> configureCapture(CLI::App& sub) {
   addUsbCaptureOptions(sub, *usb);
   return [o, usb] {
     if (!usb->device.empty()) return runUsbCapture(*o, *usb);
-    if (o->files.empty()) throw std::invalid_argument("capture: give recordings to replay (FILE...) or --usb VID:PID");
+    if (o->files.empty()) throw UsageError("capture: give recordings to replay (FILE...) or --usb VID:PID");
     return runCapture(*o);
   };
 }

@@ -3,17 +3,20 @@
 // starts `aspace capture` (replaying CMU subject 02, a walker not in the model) and `aspace online`
 // as child processes of this binary on loopback TCP, serves the live monitor page (aspace monitor,
 // in this process) and prints its URL, listens to their phase states and events here, prints them
-// live and ends with a per-session summary.
+// live and ends with a per-session summary. The children die with it, whatever kills it
+// (PR_SET_PDEATHSIG).
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -76,15 +79,22 @@ int freePortPair() {
   throw std::runtime_error("demo: no free pair of loopback ports");
 }
 
+/// Starts `aspace ARGS` as a child that dies with the demo: PR_SET_PDEATHSIG sends it SIGTERM
+/// (a clean stop) when this process ends, however it ends, SIGKILL included.
 pid_t spawnSelf(std::vector<std::string> args) {
   std::vector<char*> argv;
   static std::string self = fs::read_symlink("/proc/self/exe").string();
   argv.push_back(self.data());
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
-  pid_t pid = -1;
-  if (posix_spawn(&pid, self.c_str(), nullptr, nullptr, argv.data(), environ) != 0)
-    throw std::runtime_error("demo: cannot start " + self + " " + args[0]);
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("demo: cannot start " + self + " " + args[0] + ": " + std::strerror(errno));
+  if (pid == 0) {  // the child: async-signal-safe calls only until exec
+    if (::prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || ::getppid() != parent) ::_exit(127);  // the parent already gone
+    ::execve(self.c_str(), argv.data(), environ);
+    ::_exit(127);
+  }
   return pid;
 }
 
@@ -283,7 +293,9 @@ std::function<int()> configureDemo(CLI::App& sub) {
   sub.add_flag("--retrain", o->retrain, "Train the demo model again even when cached");
   sub.add_flag("--no-report", o->no_report, "Skip the 07 vs 35 comparison report");
   sub.add_flag("--no-monitor", o->no_monitor, "Do not serve the live monitor page");
-  sub.add_option("--http", o->http, "Where the live monitor listens (port 0: any free port)")->default_val("127.0.0.1:8090");
+  sub.add_option("--http", o->http, "Where the live monitor listens (port 0: any free port)")
+      ->default_val("127.0.0.1:8090")
+      ->check(httpAddressCheck());
   return [o] { return runDemo(*o); };
 }
 

@@ -35,7 +35,7 @@ int runDevices(bool json) {
       }
       out["devices"].push_back(std::move(j));
     }
-    std::cout << out.dump() << "\n";
+    std::cout << out.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";  // device strings
     return 0;
   }
   if (devices.empty()) {

@@ -19,11 +19,16 @@ struct ExportOptions {
 
 int runExport(const ExportOptions& o) {
   replay::SessionFile file(o.file);
+  if (file.closedCleanly()) file.verify();  // every record checked first: nothing is skipped unsaid
   for (const auto& w : file.issues()) std::cerr << "warning: " << o.file << ": byte " << w.offset << ": " << w.what << "\n";
+  if (file.corruptRecords() > 0)
+    std::cerr << "warning: " << o.file << ": " << file.corruptRecords() << " corrupt record(s) skipped: not exported\n";
   for (const replay::Exporter* exporter : replay::ExporterRegistry::all()) {
     const auto out = o.outputs.find(exporter->name());
     if (out == o.outputs.end() || out->second.empty()) continue;
-    std::cerr << "export: " << exporter->write(file, o.request, out->second) << "\n";
+    // Written first: should it throw, "export: " must not already be on the error line.
+    const std::string summary = exporter->write(file, o.request, out->second);
+    std::cerr << "export: " << summary << "\n";
   }
   return 0;
 }

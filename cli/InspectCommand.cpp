@@ -147,7 +147,8 @@ int run(const InspectOptions& o) {
       status = 1;
     }
   }
-  if (o.json) std::cout << (o.files.size() == 1 && all.size() == 1 ? all[0] : all).dump(2) << "\n";
+  if (o.json)  // readers give UTF-8 (RecordingText); "replace" keeps a stray byte from ever throwing here
+    std::cout << (o.files.size() == 1 && all.size() == 1 ? all[0] : all).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   return status;
 }
 

@@ -121,7 +121,7 @@ std::string toText(const json& j) {
 int runListen(const ListenOptions& o) {
   ShutdownSignal::install();
   if (!o.session.empty() && !Topic::isValidSession(o.session))
-    throw std::invalid_argument("--session '" + o.session + "': expected 1-64 characters of A-Z a-z 0-9 . _ -");
+    throw UsageError("--session '" + o.session + "': expected 1-64 characters of A-Z a-z 0-9 . _ -");
   zmq::context_t context(1);
   Subscriber subscriber(context);
   if (o.events_only) {
@@ -153,7 +153,13 @@ int runListen(const ListenOptions& o) {
     std::uint64_t lost = 0;
     if (sequenceOf(envelope.message, epoch, seq)) {
       auto seen = sequences.observe(envelope.topic.str(), epoch, seq);
-      if (seen.verdict == SequenceVerdict::Stale) return;
+      if (seen.conflict)
+        std::cerr << "listen: " << envelope.topic.str() << " has two publishers (runs " << epoch << " and "
+                  << sequences.stats(envelope.topic.str())->rival_epoch << "): showing the first, counting the other\n";
+      // Stale, an implausible number (suspect) or the second publisher's (rival): counted, not shown.
+      if (seen.verdict == SequenceVerdict::Stale || seen.verdict == SequenceVerdict::Suspect ||
+          seen.verdict == SequenceVerdict::Rival)
+        return;
       lost = seen.lost;
     }
     json j = toJson(envelope.message, MonotonicClock::nowNs());
@@ -213,6 +219,7 @@ int runListen(const ListenOptions& o) {
   json stats = {{"type", "stats"}, {"printed", printed}, {"decoded", subscriber.counters().decoded},
                 {"garbage", subscriber.counters().garbage}, {"wrong_schema", subscriber.counters().wrong_schema},
                 {"gaps", total.gaps}, {"lost", total.lost}, {"stale", total.stale}, {"restarts", total.restarts},
+                {"suspect", total.suspect}, {"rival", total.rival},
                 {"snapshot", snapshot_status}, {"snapshot_entries", snapshot_entries},
                 {"timed_out", timed_out}, {"interrupted", ShutdownSignal::requested()}};
   if (!subscriber.lastError().empty()) stats["last_error"] = subscriber.lastError();
@@ -223,7 +230,9 @@ int runListen(const ListenOptions& o) {
 
 std::function<int()> configureListen(CLI::App& sub) {
   auto o = std::make_shared<ListenOptions>();
-  sub.add_option("endpoint", o->endpoint, "Publisher to connect to: PORT (loopback), tcp://HOST:PORT, ipc://PATH")->required();
+  sub.add_option("endpoint", o->endpoint, "Publisher to connect to: PORT (loopback), tcp://HOST:PORT, ipc://PATH")
+      ->required()
+      ->check(endpointCheck());
   sub.add_option("--session", o->session, "Only this session");
   sub.add_flag("--events-only", o->events_only, "Only phase events (key-frames, strides, tracking)");
   sub.add_flag("--json", o->json_lines, "One JSON object per line");

@@ -19,7 +19,7 @@ int runShow(const ShowArgs& args) {
     nlohmann::json j = modelSummaryJson(model);
     j["model"] = args.path;
     j["dimension_names"] = model.dimensionNames;
-    std::cout << j.dump(2) << "\n";
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     std::cout << args.path << "\n";
     printModelSummary(model, std::cout);

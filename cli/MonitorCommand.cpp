@@ -13,6 +13,7 @@
 #include "aspace/stream/ShutdownSignal.h"
 
 namespace aspace::cli {
+
 namespace {
 
 using namespace aspace::monitor;
@@ -26,7 +27,7 @@ struct MonitorCommandOptions {
 int runMonitor(MonitorCommandOptions& o) {
   stream::ShutdownSignal::install();
   ::signal(SIGPIPE, SIG_IGN);  // a browser that goes away mid-write is an error return, not a signal
-  if (o.monitor.update_hz <= 0 || o.monitor.update_hz > 240) throw std::invalid_argument("--update-hz: expected 0 < Hz <= 240");
+  if (o.monitor.update_hz <= 0 || o.monitor.update_hz > 240) throw UsageError("--update-hz: expected 0 < Hz <= 240");
   MonitorServer server(o.monitor);
   server.start();
   std::cout << "monitor: " << server.url() << "\n" << std::flush;
@@ -47,12 +48,12 @@ std::function<int()> configureMonitor(CLI::App& sub) {
   auto o = std::make_shared<MonitorCommandOptions>();
   auto& m = o->monitor;
   sub.add_option("--from", m.bus.endpoints, "Publishers to subscribe to (online stage, capture): PORT, tcp://HOST:PORT, ipc://PATH")
-      ->required()->expected(1, -1);
+      ->required()->expected(1, -1)->check(endpointCheck());
   sub.add_option("--from-state", m.bus.state_endpoints, "Their state endpoints, one per --from (default: port + 1; '-': none)")
       ->expected(1, -1);
   sub.add_option("--model", m.model, "Model file: key-frames, mean manifold and limbs for the session view");
   sub.add_option("--http", m.http, "Address to serve the page on: PORT (loopback), HOST:PORT; port 0 = any free port")
-      ->default_val("127.0.0.1:8090");
+      ->default_val("127.0.0.1:8090")->check(httpAddressCheck());
   sub.add_option("--update-hz", m.update_hz, "Updates per second to each page, at most")->default_val(30.0);
   sub.add_option("--max-clients", m.max_clients, "Pages open at once (more get 503)")->default_val(16)->check(CLI::Range(1, 256));
   sub.add_option("--write-timeout-ms", m.write_timeout_ms, "Drop a page that reads nothing for this long")

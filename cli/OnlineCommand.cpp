@@ -34,6 +34,7 @@ int runOnline(OnlineCommandOptions& o) {
   const auto model = analysis::OnlineModel::fromActionModel(model::ModelFile::load(o.model), o.calibration);
   if (o.realtime > 0) RealtimePriority::apply(o.realtime);  // before the context: its I/O thread inherits it
   zmq::context_t context(1);
+  if (!o.quiet) o.stage.log = &std::cerr;  // two publishers of a session, refused and expired sessions
   OnlineStage stage(context, model, o.stage);
   if (!o.quiet)
     std::cerr << "online: model " << o.model << " (m = " << model->m() << ", "
@@ -69,11 +70,18 @@ int runOnline(OnlineCommandOptions& o) {
   nlohmann::json stats = {{"type", "online-stats"},
                           {"stopped_by_signal", ShutdownSignal::requested()},
                           {"sessions", c.sessions},
+                          {"sessions_active", stage.activeSessions()},
+                          {"sessions_refused", c.sessions_refused},
+                          {"sessions_expired", c.sessions_expired},
                           {"frames_received", c.frames_received},
                           {"frames_processed", c.frames_processed},
                           {"frames_without_info", c.frames_without_info},
                           {"frames_unusable", c.frames_unusable},
                           {"frames_stale", c.frames_stale},
+                          {"frames_suspect", c.frames_suspect},
+                          {"frames_rival", c.frames_rival},
+                          {"infos_rival", c.infos_rival},
+                          {"publisher_conflicts", c.publisher_conflicts},
                           {"frames_lost", c.frames_lost},
                           {"gaps", c.gaps},
                           {"capture_restarts", c.capture_restarts},
@@ -81,7 +89,10 @@ int runOnline(OnlineCommandOptions& o) {
                           {"phase_published", c.phase_published},
                           {"events_published", c.events_published},
                           {"send_failures", stage.publisherCounters().send_failures},
+                          {"subscriptions", stage.publisherCounters().distinct_subscriptions},
+                          {"peer_drops", stage.publisherCounters().peer_drops},
                           {"garbage", w.garbage},
+                          {"input_disconnects", stage.inputDisconnects()},
                           {"wrong_schema", w.wrong_schema}};
   if (!o.quiet) {
     for (const auto& line : stage.sessionSummaries()) std::cerr << "online: " << line << "\n";
@@ -93,10 +104,13 @@ int runOnline(OnlineCommandOptions& o) {
 std::function<int()> configureOnline(CLI::App& sub) {
   auto o = std::make_shared<OnlineCommandOptions>();
   sub.add_option("--model", o->model, "Trained model file")->required();
-  sub.add_option("--frames", o->stage.frame_endpoints, "Capture endpoints to connect to")->required()->expected(1, -1);
+  sub.add_option("--frames", o->stage.frame_endpoints, "Capture endpoints to connect to")
+      ->required()
+      ->expected(1, -1)
+      ->check(endpointCheck());
   sub.add_option("--frames-state", o->stage.frame_state_endpoints,
                  "State endpoints of the captures (default: each --frames port + 1; '-' for none)");
-  sub.add_option("--publish", o->stage.publish, "Endpoint to bind for phase and events")->required();
+  sub.add_option("--publish", o->stage.publish, "Endpoint to bind for phase and events")->required()->check(endpointCheck());
   sub.add_option("--state", o->stage.state, "State endpoint to bind (default: publish port + 1; '-' for none)");
   sub.add_option("--hwm", o->stage.hwm, "High-water mark, messages per peer")->default_val(10000)->check(CLI::Range(1, 10000000));
   sub.add_option("--publish-batch", o->stage.publish_batch, "Outputs sent together at most (1: each at once)")
@@ -114,6 +128,13 @@ std::function<int()> configureOnline(CLI::App& sub) {
   sub.add_option("--max-stride-hz", o->calibration.max_stride_hz, "Speed prior: fastest stride frequency")->check(CLI::PositiveNumber);
   sub.add_option("--heel-peak-sd", o->calibration.heel_peak_sd,
                  "SD (cycles) of heel-peak phase observations; 0 = posture only")
+      ->check(CLI::NonNegativeNumber);
+  sub.add_option("--max-sessions", o->stage.max_sessions, "Sessions tracked at most; more are refused (counted, logged)")
+      ->default_val(o->stage.max_sessions)
+      ->check(CLI::Range(1, 1000000));
+  sub.add_option("--session-idle", o->stage.session_idle_s,
+                 "Drop a session after S seconds without a frame or SessionInfo (0: never)")
+      ->default_val(o->stage.session_idle_s)
       ->check(CLI::NonNegativeNumber);
   sub.add_option("--seconds", o->seconds, "Stop after S seconds (default: run until SIGINT/SIGTERM)");
   sub.add_option("--report", o->report_s, "Print per-session status every S seconds");

@@ -39,9 +39,9 @@ int runRecord(RecordOptions& o) {
 
 std::function<int()> configureRecord(CLI::App& sub) {
   auto o = std::make_shared<RecordOptions>();
-  sub.add_option("--from", o->recorder.endpoints, "Publisher endpoint(s) to record")->required();
+  sub.add_option("--from", o->recorder.endpoints, "Publisher endpoint(s) to record")->required()->check(endpointCheck());
   sub.add_option("--out", o->out, "Session file to create")->required();
-  sub.add_option("--sessions", o->recorder.sessions, "Record only these sessions (default: all)");
+  sub.add_option("--sessions", o->recorder.sessions, "Record only these sessions (default: all)")->check(sessionCheck());
   sub.add_option("--flush-interval", o->recorder.flush_interval_s, "Seconds: the most a crash can lose")
       ->default_val(1.0)->check(CLI::Range(0.001, 3600.0));
   sub.add_option("--model", o->recorder.model_path, "Model file in use, embedded so the recording is self-contained");

@@ -12,12 +12,14 @@
 namespace aspace::cli {
 namespace {
 
+constexpr double kDefaultMaxWaitS = 10.0;  // --max without --wait-subscriber
+
 struct ReplayCliOptions {
   std::string file;
   std::string publish;
   replay::ReplayOptions replay;
   std::string state;  // "" = publish port + 1 for TCP, none otherwise; "-" = none
-  double wait_subscriber_s = 0.0;
+  double wait_subscriber_s = -1.0;  // < 0: kDefaultMaxWaitS with --max, else none
   int hwm = 100000;
   bool quiet = false;
 };
@@ -25,7 +27,11 @@ struct ReplayCliOptions {
 int runReplay(ReplayCliOptions& o) {
   stream::ShutdownSignal::install();
   replay::SessionFile file(o.file);
+  if (file.closedCleanly()) file.verify();  // every record checked first: nothing is skipped unsaid
   for (const auto& w : file.issues()) std::cerr << "warning: " << o.file << ": byte " << w.offset << ": " << w.what << "\n";
+  if (file.corruptRecords() > 0)
+    std::cerr << "warning: " << o.file << ": " << file.corruptRecords()
+              << " corrupt record(s) skipped; their frames show downstream as sequence gaps\n";
   replay::SessionReplayer replayer(file, o.replay);
   zmq::context_t context(1);
   std::string state = o.state == "-" ? "" : o.state;
@@ -33,7 +39,14 @@ int runReplay(ReplayCliOptions& o) {
     state = stream::Endpoint::withPortOffset(o.publish, 1);  // as `aspace capture`
   stream::StatefulPublisher bus(context, o.publish, state, stream::PublisherOptions{o.hwm, 1000});
   stream::Publisher& publisher = bus.publisher();
-  if (o.wait_subscriber_s > 0) bus.waitForSubscriber(o.wait_subscriber_s, [] { return stream::ShutdownSignal::requested(); });
+  // Unpaced, everything would be gone before a subscriber could join: wait for one by default.
+  const double wait_s = o.wait_subscriber_s >= 0 ? o.wait_subscriber_s : o.replay.max ? kDefaultMaxWaitS : 0.0;
+  if (wait_s > 0) {
+    if (!o.quiet) std::cerr << "replay: waiting up to " << wait_s << " s for a subscriber on " << bus.describe() << "\n";
+    if (!bus.waitForSubscriber(wait_s, [] { return stream::ShutdownSignal::requested(); }) &&
+        !stream::ShutdownSignal::requested())
+      std::cerr << "warning: replay: no subscriber within " << wait_s << " s; publishing anyway (nobody may receive it)\n";
+  }
   if (!o.quiet)
     std::cerr << "replay: " << o.file << " -> " << bus.describe() << ", " << replayer.sessions().size() << " session(s)"
               << (o.replay.max ? ", --max" : "") << (o.replay.paused ? ", paused (SIGUSR1 resumes)" : "") << "\n";
@@ -52,7 +65,7 @@ int runReplay(ReplayCliOptions& o) {
 std::function<int()> configureReplay(CLI::App& sub) {
   auto o = std::make_shared<ReplayCliOptions>();
   sub.add_option("file", o->file, "Session file")->required();
-  sub.add_option("--publish", o->publish, "Endpoint to bind")->required();
+  sub.add_option("--publish", o->publish, "Endpoint to bind")->required()->check(endpointCheck());
   auto* speed = sub.add_option("--speed", o->replay.speed, "Speed factor (2 = twice real time)")
                     ->default_val(1.0)->check(CLI::PositiveNumber);
   sub.add_flag("--max", o->replay.max, "No pacing: as fast as possible")->excludes(speed);
@@ -65,7 +78,9 @@ std::function<int()> configureReplay(CLI::App& sub) {
   sub.add_flag("--outputs", o->replay.outputs, "Also publish the recorded phase states and events");
   sub.add_flag("--paused", o->replay.paused, "Start paused; SIGUSR1 resumes (and pauses again)");
   sub.add_option("--state", o->state, "State (snapshot) endpoint to bind; default: publish port + 1 for TCP; '-' for none");
-  sub.add_option("--wait-subscriber", o->wait_subscriber_s, "Wait up to S seconds for a first subscriber")->default_val(0.0);
+  sub.add_option("--wait-subscriber", o->wait_subscriber_s,
+                 "Wait up to S seconds for a first subscriber (default: 10 with --max, else 0; 0 = do not wait)")
+      ->check(CLI::NonNegativeNumber);
   sub.add_option("--hwm", o->hwm, "Send high-water mark (messages per subscriber)")->default_val(100000);
   sub.add_flag("--quiet", o->quiet, "No progress lines on stderr");
   return [o] { return runReplay(*o); };

@@ -1,5 +1,6 @@
 // Fuzzes SessionFile: any bytes opened as a session file must give a SessionError or a readable
-// file whose records can all be visited — never a crash, a hang or an allocation sized by a count.
+// file whose records can all be visited — never a crash, a hang or an allocation sized by a count —
+// and a file that repair() accepts must open clean afterwards.
 #include <sys/mman.h>
 #include <unistd.h>
 
@@ -26,6 +27,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       return true;
     });
     (void)file.attachment(1);
+  } catch (const aspace::replay::SessionError&) {
+  }
+  // Repair whatever opened, then the repaired file must open clean (corrupt records may remain).
+  try {
+    aspace::replay::SessionFile::repair(path);
+    aspace::replay::SessionFile again(path);
+    if (!again.closedCleanly()) __builtin_trap();
   } catch (const aspace::replay::SessionError&) {
   }
   ::close(fd);

@@ -1,2 +1,2 @@
 # The versioned action-model file (protobuf): save/load of analysis::ActionModel.
-aspace_module(model DEPS aspace_analysis aspace_proto)
+aspace_module(model DEPS aspace_base aspace_analysis aspace_proto)

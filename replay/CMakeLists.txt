@@ -1,2 +1,2 @@
 # Session recording, replay and export.
-aspace_module(replay DEPS aspace_stream aspace_acquisition aspace_proto)
+aspace_module(replay DEPS aspace_base aspace_stream aspace_acquisition aspace_proto)

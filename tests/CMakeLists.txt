@@ -1,7 +1,8 @@
-# One GoogleTest executable per module folder: tests/<module>/*.cpp.
+# One GoogleTest executable per module folder: tests/<module>/*.cpp; tests/hardening is the
+# adversarial campaign (docs/hardening.md: short in CI, in full with scripts/harden).
 find_package(GTest REQUIRED)
 include(GoogleTest)
-foreach(mod acquisition analysis stream replay monitor cli)
+foreach(mod base acquisition analysis stream replay monitor cli hardening)
   file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/*.cpp)
   if(test_srcs)
     file(GLOB common_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)

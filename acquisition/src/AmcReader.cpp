@@ -6,6 +6,7 @@
 
 #include "aspace/acquisition/ForwardKinematics.h"
 #include "aspace/acquisition/ReadError.h"
+#include "aspace/acquisition/RecordingText.h"
 #include "aspace/acquisition/TextParsing.h"
 
 namespace aspace::acquisition {
@@ -182,6 +183,7 @@ Recording AmcReader::parse(std::string_view amc_text, const std::string& name, c
     }
   }
   finishFrame();
+  replaceInvalidUtf8(rec);
   return rec;
 }
 

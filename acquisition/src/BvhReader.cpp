@@ -5,6 +5,7 @@
 
 #include "aspace/acquisition/BvhHierarchy.h"
 #include "aspace/acquisition/ReadError.h"
+#include "aspace/acquisition/RecordingText.h"
 #include "aspace/acquisition/TextParsing.h"
 
 namespace aspace::acquisition {
@@ -97,6 +98,7 @@ Recording BvhReader::parse(std::string_view text, const std::string& name) {
       rec.warnings.push_back(buffer);
     }
   }
+  replaceInvalidUtf8(rec);
   return rec;
 }
 

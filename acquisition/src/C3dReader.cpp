@@ -12,6 +12,8 @@
 #include "aspace/acquisition/C3dNumberDecoder.h"
 #include "aspace/acquisition/C3dParameters.h"
 #include "aspace/acquisition/ReadError.h"
+#include "aspace/acquisition/RecordingText.h"
+#include "aspace/acquisition/TextParsing.h"
 
 namespace aspace::acquisition {
 
@@ -145,20 +147,8 @@ std::int64_t twoWordField(const C3dParameter* p) {
 }  // namespace
 
 Recording C3dReader::read(const std::string& path) {
-  std::error_code ec;
-  // A directory opens as a stream on Linux and reports a nonsense size: refuse it before allocating.
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw ReadError(path, std::filesystem::exists(path, ec) ? "not a regular file" : "cannot open file: no such file");
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw ReadError(path, "cannot open file");
-  const std::streamoff size = in.tellg();
-  if (size < 0 || static_cast<std::uintmax_t>(size) != std::filesystem::file_size(path, ec))
-    throw ReadError(path, "cannot determine file size");
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
-  in.seekg(0);
-  if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), size))
-    throw ReadError(path, "read failed after " + std::to_string(in.gcount()) + " of " + std::to_string(size) + " bytes");
-  return read(std::span<const std::uint8_t>(bytes), path);
+  const std::string bytes = readTextFile(path);  // regular files only, bounded (TextParsing.h)
+  return read(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()), path);
 }
 
 Recording C3dReader::read(std::span<const std::uint8_t> bytes, const std::string& name) {
@@ -400,6 +390,7 @@ Recording C3dReader::read(std::span<const std::uint8_t> bytes, const std::string
   const std::string y_screen = lower(firstString("POINT", "Y_SCREEN"));
   if (!y_screen.empty() && (y_screen.back() == 'x' || y_screen.back() == 'y' || y_screen.back() == 'z'))
     rec.declared_up_axis = y_screen.back();
+  replaceInvalidUtf8(rec);
   return rec;
 }
 

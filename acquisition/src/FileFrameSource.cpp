@@ -1,6 +1,7 @@
 #include "aspace/acquisition/FileFrameSource.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -23,9 +24,26 @@ FileFrameSource::FileFrameSource(const Recording& recording, double rate_hz)
       src.positions.cols() != 3 * src.markerCount())
     throw std::invalid_argument(file_ + ": marker storage does not match its labels");
 
+  // The resampler gives nothing outside [1 Hz, 100 kHz] (rates no motion capture has: a corrupt
+  // header field); say so rather than replay an empty recording.
+  auto rateText = [](double hz) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", hz);
+    return std::string(buf);
+  };
+  if (!(src.rate_hz >= 1.0 && src.rate_hz <= 1e5))
+    throw std::invalid_argument(file_ + ": recording rate " + rateText(src.rate_hz) +
+                                " Hz is outside 1 Hz - 100 kHz, so it cannot be resampled (a corrupt rate field?)");
+  if (!(rate_hz >= 1.0 && rate_hz <= 1e5))
+    throw std::invalid_argument(file_ + ": output rate " + rateText(rate_hz) + " Hz is outside 1 Hz - 100 kHz");
+  const analysis::Resampler resampler(rate_hz);
+  const double samples = double(resampler.outputFrames(src.frameCount(), src.rate_hz)) * src.markerCount();
+  if (resampler.outputFrames(src.frameCount(), src.rate_hz) < 1 || samples > double(kMaxOutputSamples))
+    throw std::invalid_argument(file_ + ": " + std::to_string(src.frameCount()) + " frames at " + rateText(src.rate_hz) +
+                                " Hz resample to more than " + std::to_string(kMaxOutputSamples) +
+                                " samples at " + rateText(rate_hz) + " Hz; refusing to allocate");
   // Cubic Hermite resampling (analysis::Resampler): valid samples on the output grid are copied
   // exactly, gaps up to 0.1 s are bridged, longer ones stay missing.
-  const analysis::Resampler resampler(rate_hz);
   resampled_ = resampler.resample(src);
   const int frames = resampled_.frameCount();
   const int markers = resampled_.markerCount();

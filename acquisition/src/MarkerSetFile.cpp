@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "aspace/acquisition/ReadError.h"
+#include "aspace/acquisition/TextParsing.h"
 
 namespace aspace::acquisition {
 
@@ -73,11 +74,7 @@ analysis::MarkerSet MarkerSetFile::parse(std::string_view text, const std::strin
 }
 
 analysis::MarkerSet MarkerSetFile::read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ReadError(path, "cannot open the marker-set file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse(s.str(), path);
+  return parse(readTextFile(path, 16u << 20, "marker-set file"), path);  // regular files only, at most 16 MiB
 }
 
 }  // namespace aspace::acquisition

@@ -4,10 +4,9 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "aspace/acquisition/ReadError.h"
+#include "aspace/base/RegularFile.h"
 
 namespace aspace::acquisition {
 
@@ -61,13 +60,12 @@ long long TextLines::toInteger(std::size_t i, std::string_view token, std::strin
   return value;
 }
 
-std::string readTextFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ReadError(path, "cannot open file (missing or unreadable)");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw ReadError(path, "read failed");
-  return std::move(buffer).str();
+std::string readTextFile(const std::string& path, std::uint64_t max_bytes, std::string_view what) {
+  try {
+    return base::RegularFile::read(path, max_bytes, what);
+  } catch (const base::FileError& e) {
+    throw ReadError(e.file(), e.reason());
+  }
 }
 
 std::vector<std::string_view> splitWhitespace(std::string_view s) {

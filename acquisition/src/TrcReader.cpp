@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "aspace/acquisition/ReadError.h"
+#include "aspace/acquisition/RecordingText.h"
 #include "aspace/acquisition/TextParsing.h"
 
 namespace aspace::acquisition {
@@ -148,6 +149,7 @@ Recording TrcReader::parse(std::string_view text, const std::string& name) {
   if (rowsWithExtraCells > 0)
     rec.warnings.push_back(std::to_string(rowsWithExtraCells) + " rows hold values beyond the " +
                            std::to_string(markerCount) + " labelled markers; those cells are ignored");
+  replaceInvalidUtf8(rec);
   return rec;
 }
 

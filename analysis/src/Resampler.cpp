@@ -12,7 +12,8 @@ int Resampler::outputFrames(int frames, double source_hz) const {
   if (frames <= 0 || !(source_hz >= 1.0 && source_hz <= 1e5) || !(target_hz_ >= 1.0 && target_hz_ <= 1e5)) return 0;
   const double span = (frames - 1) / source_hz;
   // The small epsilon keeps an output sample that falls exactly on the last input sample.
-  return static_cast<int>(std::floor(span * target_hz_ + 1e-9)) + 1;
+  const double rows = std::floor(span * target_hz_ + 1e-9) + 1;
+  return rows < 2147483647.0 ? static_cast<int>(rows) : 0;  // more rows than an int counts: refuse
 }
 
 MarkerSequence Resampler::resample(const MarkerSequence& in) const {

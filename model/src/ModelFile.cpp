@@ -7,13 +7,82 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
-#include <sstream>
 
+#include "aspace/base/Crc32c.h"
+#include "aspace/base/RegularFile.h"
+#include "aspace/base/Utf8.h"
 #include "aspace/model.pb.h"
 
 namespace aspace::model {
 namespace {
 constexpr std::size_t kHeaderBytes = 16;  // magic + uint64 length
+// The checksum trailer: field 22 (payload_crc32c), wire type 5 (fixed32) -> tag bytes 0xB5 0x01,
+// then the CRC-32C of the payload before it, little endian.
+constexpr unsigned char kCrcTag[2] = {0xB5, 0x01};
+constexpr std::size_t kCrcTrailerBytes = 6;
+constexpr std::uint32_t kFirstMinorWithChecksum = 4;
+
+std::string hex32(std::uint32_t v) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "0x%08X", v);
+  return buf;
+}
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+/// Strings the model carries come from file names and readers: protobuf needs them UTF-8.
+std::string utf8(std::string s) {
+  base::Utf8::replaceInvalid(s);
+  return s;
+}
+
+void requireFinite(const Eigen::MatrixXd& m, const std::string& field, const std::string& name) {
+  for (Eigen::Index i = 0; i < m.size(); ++i)
+    if (!std::isfinite(m.data()[i]))
+      throw ModelFileError(name, field + ": expected finite values, found " + number(m.data()[i]) + " at value " +
+                                     std::to_string(i));
+}
+
+// The contents must be a model the tracker can use: a NaN mean or a negative eigenvalue parses
+// fine and gives a wrong phase, so they are refused here, naming the field.
+void validate(const analysis::ActionModel& model, const std::string& name) {
+  requireFinite(model.mean, "mean", name);
+  requireFinite(model.eigenvectors, "eigenvectors", name);
+  requireFinite(model.eigenvalues, "eigenvalues", name);
+  const Eigen::VectorXd& ev = model.eigenvalues;
+  for (Eigen::Index k = 0; k < ev.size(); ++k) {
+    if (ev(k) < 0)
+      throw ModelFileError(name, "eigenvalues[" + std::to_string(k) + "]: expected >= 0 (a variance), found " + number(ev(k)));
+    if (k < model.m && !(ev(k) > 0))
+      throw ModelFileError(name, "eigenvalues[" + std::to_string(k) + "]: expected > 0 for the " + std::to_string(model.m) +
+                                     " retained dimensions, found " + number(ev(k)));
+    if (k > 0 && ev(k) > ev(k - 1) * (1 + 1e-9) + 1e-300)
+      throw ModelFileError(name, "eigenvalues: expected descending order, found " + number(ev(k - 1)) + " then " +
+                                     number(ev(k)) + " at " + std::to_string(k));
+  }
+  // Columns of E must be orthonormal: the projection and its inverse assume it.
+  const Eigen::MatrixXd gram = model.eigenvectors.transpose() * model.eigenvectors;
+  const double off = (gram - Eigen::MatrixXd::Identity(gram.rows(), gram.cols())).cwiseAbs().maxCoeff();
+  if (!(off <= 1e-6))
+    throw ModelFileError(name, "eigenvectors: expected an orthonormal basis, found |E^T E - I| up to " + number(off));
+  if (!std::isfinite(model.varianceThreshold) || !(model.varianceThreshold > 0) || model.varianceThreshold > 1)
+    throw ModelFileError(name, "variance_threshold: expected a value in (0, 1], found " + number(model.varianceThreshold));
+  for (std::size_t k = 0; k < model.keyFrames.size(); ++k) {
+    const auto& kf = model.keyFrames[k];
+    const std::string field = "key_frames[" + std::to_string(k) + "]";
+    if (!(kf.p >= 0 && kf.p < 1) || !(kf.arc >= 0 && kf.arc < 1))
+      throw ModelFileError(name, field + ": expected p and arc in [0, 1), found p " + number(kf.p) + ", arc " + number(kf.arc));
+    requireFinite(kf.coords, field + ".coords", name);
+    if (!std::isfinite(kf.gaitCyclePercent) || !std::isfinite(kf.gaitCycleSpreadPercent))
+      throw ModelFileError(name, field + ": expected finite gait-cycle percentages");
+  }
+  requireFinite(model.meanManifold, "mean_manifold", name);
+  requireFinite(model.mahalanobisProfile, "mahalanobis_profile", name);
+}
 
 void putMatrix(const Eigen::MatrixXd& m, proto::ModelMatrix* out) {
   out->set_rows(static_cast<std::uint32_t>(m.rows()));
@@ -77,8 +146,8 @@ std::string ModelFile::encode(const analysis::ActionModel& model) {
   proto::ActionModelFile file;
   file.mutable_version()->set_major(kMajorVersion);
   file.mutable_version()->set_minor(kMinorVersion);
-  file.set_variant(model.variant);
-  for (const auto& n : model.dimensionNames) file.add_dimension_names(n);
+  file.set_variant(utf8(model.variant));
+  for (const auto& n : model.dimensionNames) file.add_dimension_names(utf8(n));
   putVector(model.mean, file.mutable_mean());
   putMatrix(model.eigenvectors, file.mutable_eigenvectors());
   putVector(model.eigenvalues, file.mutable_eigenvalues());
@@ -98,7 +167,7 @@ std::string ModelFile::encode(const analysis::ActionModel& model) {
   file.mutable_key_frame_rule()->set_min_key_frames(static_cast<std::uint32_t>(model.keyFrameRule.minKeyFrames));
   putMatrix(model.meanManifold, file.mutable_mean_manifold());
   putVector(model.mahalanobisProfile, file.mutable_mahalanobis_profile());
-  for (const auto& f : model.files) file.add_files(f);
+  for (const auto& f : model.files) file.add_files(utf8(f));
   file.set_strides_used(static_cast<std::uint32_t>(model.stridesUsed));
   putHeelPeak(model.rightHeelPeak, file.mutable_right_heel_peak());
   putHeelPeak(model.leftHeelPeak, file.mutable_left_heel_peak());
@@ -107,12 +176,15 @@ std::string ModelFile::encode(const analysis::ActionModel& model) {
   for (const auto& s : model.skipped) {
     auto* out = file.add_skipped();
     out->set_index(static_cast<std::uint32_t>(s.index));
-    out->set_source(s.source);
-    out->set_reason(s.reason);
+    out->set_source(utf8(s.source));
+    out->set_reason(utf8(s.reason));
   }
-  for (const auto& s : model.markerSets) file.add_marker_sets(s);
+  for (const auto& s : model.markerSets) file.add_marker_sets(utf8(s));
   std::string payload;
   if (!file.SerializeToString(&payload)) throw ModelFileError("(model)", "protobuf serialisation failed");
+  const std::uint32_t crc = base::Crc32c::of(payload);
+  payload.append(reinterpret_cast<const char*>(kCrcTag), sizeof kCrcTag);
+  for (int b = 0; b < 4; ++b) payload.push_back(static_cast<char>((crc >> (8 * b)) & 0xff));
   std::string bytes(kMagic, 8);
   std::uint64_t length = payload.size();
   for (int b = 0; b < 8; ++b) bytes.push_back(static_cast<char>((length >> (8 * b)) & 0xff));
@@ -135,9 +207,30 @@ analysis::ActionModel ModelFile::decode(const std::string& bytes, const std::str
                                    " payload bytes, file has " + std::to_string(present));
   if (length > static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
     throw ModelFileError(name, "payload of " + std::to_string(length) + " bytes exceeds the 2 GiB protobuf limit");
+  // Checksum first (1.4 and later): a damaged file is called damaged, whatever it would parse as.
+  const auto* payload = reinterpret_cast<const unsigned char*>(bytes.data() + kHeaderBytes);
+  bool trailer = false, crc_ok = false;
+  std::uint32_t stored = 0, computed = 0;
+  if (length >= kCrcTrailerBytes && std::memcmp(payload + length - kCrcTrailerBytes, kCrcTag, 2) == 0) {
+    trailer = true;
+    for (int b = 0; b < 4; ++b) stored |= std::uint32_t(payload[length - 4 + b]) << (8 * b);
+    computed = base::Crc32c::of(payload, length - kCrcTrailerBytes);
+    crc_ok = stored == computed;
+  }
+  const std::string damaged = "checksum mismatch: stored " + hex32(stored) + ", computed " + hex32(computed) +
+                              " (the file is damaged)";
   proto::ActionModelFile file;
-  if (!file.ParseFromArray(bytes.data() + kHeaderBytes, static_cast<int>(length)))
-    throw ModelFileError(name, "payload is not a valid aspace.proto.ActionModelFile message");
+  if (!file.ParseFromArray(payload, static_cast<int>(length)))
+    throw ModelFileError(name, trailer && !crc_ok ? damaged : "payload is not a valid aspace.proto.ActionModelFile message");
+  if (!crc_ok) {
+    // An older file has no checksum (its last bytes can look like the tag by chance: then it parses
+    // without field 20). A newer one must carry it.
+    const bool newer = file.version().major() == kMajorVersion && file.version().minor() >= kFirstMinorWithChecksum;
+    if (file.payload_crc32c() != 0 || (trailer && newer)) throw ModelFileError(name, damaged);
+    if (newer)
+      throw ModelFileError(name, "checksum missing: a model file of version 1." + std::to_string(file.version().minor()) +
+                                     " ends with its CRC-32C (the file is damaged)");
+  }
   if (!file.has_version())
     throw ModelFileError(name, "schema version missing (expected major " + std::to_string(kMajorVersion) + ")");
   if (file.version().major() != kMajorVersion)
@@ -196,6 +289,7 @@ analysis::ActionModel ModelFile::decode(const std::string& bytes, const std::str
   model.leftHeelPeak = toHeelPeak(file.left_heel_peak(), "left_heel_peak", name);
   model.rightHeelTrough = toHeelPeak(file.right_heel_trough(), "right_heel_trough", name);
   model.leftHeelTrough = toHeelPeak(file.left_heel_trough(), "left_heel_trough", name);
+  validate(model, name);
   return model;
 }
 
@@ -216,12 +310,13 @@ void ModelFile::save(const analysis::ActionModel& model, const std::string& path
 }
 
 analysis::ActionModel ModelFile::load(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ModelFileError(path, "cannot open for reading");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw ModelFileError(path, "read error");
-  return decode(buffer.str(), path);
+  std::string bytes;
+  try {
+    bytes = base::RegularFile::read(path, kMaxFileBytes, "model file");  // never a FIFO, device or directory
+  } catch (const base::FileError& e) {
+    throw ModelFileError(e.file(), e.reason());
+  }
+  return decode(bytes, path);
 }
 
 }  // namespace aspace::model

@@ -117,7 +117,8 @@ struct MonitorServer::Impl {
     json j = {
         {"bus", {{"decoded", b.decoded}, {"garbage", b.garbage}, {"wrong_schema", b.wrong_schema}, {"snapshots", b.snapshots},
                  {"snapshot_failures", b.snapshot_failures}, {"snapshot_entries", b.snapshot_entries}, {"gaps", c.gaps},
-                 {"lost", c.lost}, {"stale", c.stale}, {"restarts", c.restarts}, {"events", c.events},
+                 {"lost", c.lost}, {"stale", c.stale}, {"suspect", c.suspect}, {"rival", c.rival},
+                 {"sessions_refused", c.sessions_refused}, {"restarts", c.restarts}, {"events", c.events},
                  {"last_error", b.last_error}}},
         {"sessions", sessions},
         {"clients", {{"connected", h.connected}, {"accepted", h.accepted}, {"rejected", h.rejected}, {"closed", h.closed},

@@ -100,8 +100,9 @@ std::vector<std::string> SessionBoard::names() const {
   return out;
 }
 
-SessionBoard::Session& SessionBoard::session(std::string_view name) {
-  if (auto it = index_.find(name); it != index_.end()) return *it->second;
+SessionBoard::Session* SessionBoard::session(std::string_view name) {
+  if (auto it = index_.find(name); it != index_.end()) return it->second;
+  if (sessions_.size() >= limits_.max_sessions) return nullptr;
   auto s = std::make_unique<Session>();
   s->name = std::string(name);
   s->name_text = std::make_shared<const std::string>(s->name);
@@ -114,16 +115,23 @@ SessionBoard::Session& SessionBoard::session(std::string_view name) {
   sessions_.push_back(std::move(s));
   index_.emplace(raw->name, raw);
   ++counters_.sessions;
-  return *raw;
+  return raw;
 }
 
 void SessionBoard::apply(const stream::Envelope& envelope, std::int64_t received_ns) {
   ++counters_.messages;
-  Session& s = session(stream::sessionOf(envelope.message));
+  Session* found = session(stream::sessionOf(envelope.message));
+  if (!found) {
+    ++counters_.sessions_refused;
+    return;
+  }
+  Session& s = *found;
   auto accept = [&](stream::SequenceStats& stats, std::uint64_t epoch, std::uint64_t sequence, bool restarts_session) {
     const auto seen = stream::SequenceTracker::observe(stats, epoch, sequence);
     switch (seen.verdict) {
       case SequenceVerdict::Stale: ++counters_.stale; return false;
+      case SequenceVerdict::Suspect: ++counters_.suspect; return false;
+      case SequenceVerdict::Rival: ++counters_.rival; return false;
       case SequenceVerdict::Restart:
         ++counters_.restarts;
         ++s.restarts;

@@ -22,8 +22,10 @@ class C3dExporter : public Exporter {
     const std::string session = request.session.empty() ? exporter.defaultSession() : request.session;
     const auto rec = exporter.recording(session);
     acquisition::C3dWriter::write(rec, out);
-    return session + " -> " + out + ": " + std::to_string(rec.frameCount()) + " frames, " +
-           std::to_string(rec.markers.markerCount()) + " markers, " + std::to_string(rec.events.size()) + " events";
+    std::string line = session + " -> " + out + ": " + std::to_string(rec.frameCount()) + " frames, " +
+                       std::to_string(rec.markers.markerCount()) + " markers, " + std::to_string(rec.events.size()) + " events";
+    for (const auto& w : rec.warnings) line += "; " + w;
+    return line;
   }
 };
 

@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "aspace/stream/SequenceTracker.h"
 #include "aspace/stream/WireCodec.h"
 
 namespace aspace::replay {
@@ -63,13 +64,25 @@ acquisition::Recording SessionExporter::recording(const std::string& session) co
   bool have_info = false;
   std::vector<proto::MarkerFrame> frames;
   std::vector<proto::PhaseEvent> events;
-  std::uint64_t epoch = 0;
+  // The first publisher run, judged as a live receiver judges it (stream::SequenceTracker): a later
+  // run is another trial; stale, suspect (an implausible jump) and rival frames are not rows.
+  stream::SequenceStats sequence;
+  std::uint64_t first_epoch = 0, skipped = 0;
   forEachMessage(file_, [&](const RecordView&, const stream::Envelope& m) {
     if (m.topic.session != session) return;
     if (const auto* f = std::get_if<proto::MarkerFrame>(&m.message)) {
-      if (frames.empty()) epoch = f->epoch();
-      if (f->epoch() != epoch) return;  // a later publisher run is another trial
-      if (!frames.empty() && f->sequence() <= frames.back().sequence()) return;  // stale
+      const auto seen = stream::SequenceTracker::observe(sequence, f->epoch(), f->sequence());
+      if (seen.verdict == stream::SequenceVerdict::First) first_epoch = f->epoch();
+      if (seen.verdict == stream::SequenceVerdict::Restart && f->epoch() == first_epoch) {
+        skipped += frames.size();  // re-based within the run: what came before was a wrong number
+        frames.clear();
+        frames.push_back(*f);
+        return;
+      }
+      if (seen.verdict == stream::SequenceVerdict::Suspect) ++skipped;
+      const bool accepted = seen.verdict == stream::SequenceVerdict::First ||
+                            seen.verdict == stream::SequenceVerdict::InOrder || seen.verdict == stream::SequenceVerdict::Gap;
+      if (!accepted || f->epoch() != first_epoch) return;
       frames.push_back(*f);
     } else if (const auto* i = std::get_if<proto::SessionInfo>(&m.message)) {
       if (!have_info || frames.empty()) info = *i;
@@ -78,15 +91,19 @@ acquisition::Recording SessionExporter::recording(const std::string& session) co
       if (e->has_keyframe() || e->has_stride() || e->has_foot()) events.push_back(*e);
     }
   });
+  if (frames.empty()) throw std::invalid_argument(file_.path() + ": no readable frames of session '" + session + "'");
   if (!have_info) throw std::invalid_argument(file_.path() + ": session '" + session + "' has frames but no SessionInfo (labels unknown)");
   const double rate = info.rate_hz();
   if (!(rate > 0)) throw std::invalid_argument(file_.path() + ": session '" + session + "' SessionInfo rate " + num(rate));
   const int markers = info.labels_size();
-  const std::int64_t rows64 = static_cast<std::int64_t>(frames.back().sequence() - frames.front().sequence()) + 1;
-  if (rows64 > kMaxRows)
-    throw std::invalid_argument(file_.path() + ": session '" + session + "' spans " + std::to_string(rows64) +
-                                " frames by sequence number, more than the " + std::to_string(kMaxRows) + " exportable");
-  const int rows = static_cast<int>(rows64);
+  // In unsigned arithmetic: a span of 2^63 or more must not wrap to a negative count that passes.
+  const std::uint64_t span = frames.back().sequence() - frames.front().sequence();
+  if (span >= static_cast<std::uint64_t>(kMaxRows))
+    throw std::invalid_argument(file_.path() + ": session '" + session + "' spans " + std::to_string(span) +
+                                " + 1 frames by sequence number (" + std::to_string(frames.front().sequence()) + " to " +
+                                std::to_string(frames.back().sequence()) + "), more than the " + std::to_string(kMaxRows) +
+                                " exportable");
+  const int rows = static_cast<int>(span + 1);
 
   acquisition::Recording rec;
   rec.file = file_.path() + "#" + session;
@@ -97,6 +114,12 @@ acquisition::Recording SessionExporter::recording(const std::string& session) co
   rec.markers.labels.assign(info.labels().begin(), info.labels().end());
   rec.markers.rate_hz = rate;
   rec.markers.resize(rows, markers);
+  if (skipped > 0)
+    rec.warnings.push_back(std::to_string(skipped) + " frames with an implausible sequence number skipped");
+  if (static_cast<std::size_t>(rows) > frames.size())
+    rec.warnings.push_back(std::to_string(rows - frames.size()) + " of " + std::to_string(rows) +
+                           " rows have no recorded frame (sequence numbers lost live or in unreadable records): "
+                           "written as all-missing");
   const std::uint64_t seq0 = frames.front().sequence();
   for (const auto& f : frames) {
     if (f.xyz_size() != 3 * markers)

@@ -8,10 +8,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "aspace/replay/Crc32c.h"
+#include "aspace/base/Crc32c.h"
+#include "aspace/base/RegularFile.h"
 #include "aspace/replay/SessionError.h"
 
 namespace aspace::replay {
+
+using base::Crc32c;
 
 namespace {
 using F = SessionFormat;
@@ -37,24 +40,21 @@ bool parseIndex(std::string_view body, std::vector<IndexEntry>& out) {
 }  // namespace
 
 SessionFile::SessionFile(const std::string& path) : path_(path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw SessionError(path, std::string("cannot open: ") + std::strerror(errno));
-  struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd);
-    throw SessionError(path, "not a regular file");
-  }
-  size_ = static_cast<std::uint64_t>(st.st_size);
-  if (size_ > 0) {
-    void* m = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
-    if (m == MAP_FAILED) {
-      const int err = errno;
-      ::close(fd);
-      throw SessionError(path, std::string("cannot map: ") + std::strerror(err));
+  {
+    // Regular files only, opened without blocking: a FIFO or device is refused, never waited on.
+    std::optional<base::RegularFile> file;
+    try {
+      file.emplace(path);
+    } catch (const base::FileError& e) {
+      throw SessionError(path, e.reason());
     }
-    data_ = static_cast<const std::uint8_t*>(m);
+    size_ = file->size();
+    if (size_ > 0) {
+      void* m = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, file->fd(), 0);
+      if (m == MAP_FAILED) throw SessionError(path, std::string("cannot map: ") + std::strerror(errno));
+      data_ = static_cast<const std::uint8_t*>(m);
+    }
   }
-  ::close(fd);
   try {
     if (size_ < F::kHeaderSize)
       throw SessionError(path, "expected a " + std::to_string(F::kHeaderSize) + "-byte session header, found " +
@@ -187,6 +187,7 @@ void SessionFile::recover() {
         break;
       }
       ++corrupt_records_;
+      statistics_.countCorrupt(next - pos);
       issues_.push_back({pos, next - pos, "corrupt record skipped (" + why + ")"});
       pos = next;
       continue;
@@ -283,18 +284,31 @@ bool SessionFile::splitMessage(std::string_view body, std::string_view& topic, s
   return true;
 }
 
-std::uint64_t SessionFile::repair(const std::string& path) {
+SessionFile::RepairReport SessionFile::repair(const std::string& path) {
+  RepairReport report;
   std::uint64_t data_end = 0;
   std::vector<IndexEntry> index;
   std::string summary;
   {
     SessionFile file(path);
-    if (file.closedCleanly()) return file.size();
+    if (file.closedCleanly()) {
+      if (file.verify() == 0) {
+        report.size = file.size();
+        report.was_clean = true;
+        return report;
+      }
+      file.issues_.clear();  // the scan below finds them again, with the rest
+      file.corrupt_records_ = 0;
+      file.recover();
+    }
+    for (const auto& i : file.issues())
+      if (i.offset < file.dataEnd()) report.corrupt.push_back(i);
+    report.torn_tail_bytes = file.tornTailBytes();
     data_end = file.dataEnd();
     index = file.index();
     nlohmann::json j;
     file.statistics().toJson(j);
-    summary = j.dump();
+    summary = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   }
   const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
   if (fd < 0) throw SessionError(path, std::string("cannot open for repair: ") + std::strerror(errno));
@@ -322,7 +336,8 @@ std::uint64_t SessionFile::repair(const std::string& path) {
   const int err = errno;
   ::close(fd);
   if (!ok) throw SessionError(path, std::string("repair failed: ") + std::strerror(err));
-  return data_end + tail.size();
+  report.size = data_end + tail.size();
+  return report;
 }
 
 }  // namespace aspace::replay

@@ -1,8 +1,10 @@
 #include "aspace/replay/SessionFormat.h"
 
-#include "aspace/replay/Crc32c.h"
+#include "aspace/base/Crc32c.h"
 
 namespace aspace::replay {
+
+using base::Crc32c;
 
 std::string SessionFormat::header(std::int64_t created_unix_ns) {
   std::string h(kMagic, sizeof kMagic);

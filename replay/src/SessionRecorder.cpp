@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "aspace/base/RegularFile.h"
 #include "aspace/replay/SessionError.h"
 #include "aspace/replay/SessionFormat.h"
 #include "aspace/stream/MonotonicClock.h"
@@ -26,12 +27,11 @@ constexpr std::int64_t kFlushSlackNs = 20'000'000;
 constexpr std::size_t kMaxPendingBytes = 4u << 20;
 
 std::string readWholeFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SessionError(path, "cannot read model file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (in.bad()) throw SessionError(path, "read failed");
-  return s.str();
+  try {
+    return base::RegularFile::read(path, 256ull << 20, "model file");  // never a FIFO or /dev/zero
+  } catch (const base::FileError& e) {
+    throw SessionError(path, e.reason());
+  }
 }
 }  // namespace
 
@@ -57,7 +57,7 @@ SessionRecorder::SessionRecorder(zmq::context_t& context, const std::string& pat
                       {"started_unix_ns", std::chrono::duration_cast<std::chrono::nanoseconds>(started).count()},
                       {"model", options_.model_path}};
   const std::int64_t now = MonotonicClock::nowNs();
-  writer_.appendRecorderInfo(now, info.dump());
+  writer_.appendRecorderInfo(now, info.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));  // a path may not be UTF-8
   if (!options_.model_path.empty()) {
     const std::string model = readWholeFile(options_.model_path);
     writer_.appendAttachment(now, SessionFormat::kAttachmentModel,
@@ -146,6 +146,7 @@ bool SessionRecorder::step(int max_wait_ms) {
     if ((n & 63) == 63) flushIfDue(now);
   }
   flushIfDue(MonotonicClock::nowNs());
+  subscriber_.maintainConnections();  // a publisher cut off for an oversized frame is connected again
   return true;
 }
 

@@ -36,6 +36,10 @@ void SessionStatistics::observe(const stream::Envelope& message, std::int64_t re
       ++c.restarts;
     } else if (seen.verdict == stream::SequenceVerdict::Stale) {
       ++c.stale;
+    } else if (seen.verdict == stream::SequenceVerdict::Suspect) {
+      ++c.suspect;
+    } else if (seen.verdict == stream::SequenceVerdict::Rival) {
+      ++c.rival;
     }
   } else if (std::holds_alternative<proto::PhaseState>(message.message)) {
     ++c.phase_states;
@@ -59,6 +63,10 @@ std::uint64_t SessionStatistics::totalFrames() const {
 void SessionStatistics::toJson(nlohmann::json& out) const {
   out["records"] = records_;
   out["record_bytes"] = record_bytes_;
+  if (corrupt_records_ > 0) {  // only a repaired file has them: clean recordings keep their summary
+    out["corrupt_records"] = corrupt_records_;
+    out["corrupt_bytes"] = corrupt_bytes_;
+  }
   out["first_receive_ns"] = first_receive_ns_;
   out["last_receive_ns"] = last_receive_ns_;
   nlohmann::json sessions = nlohmann::json::array();
@@ -74,6 +82,8 @@ void SessionStatistics::toJson(nlohmann::json& out) const {
                         {"frames_lost", c.frames_lost},
                         {"stale", c.stale},
                         {"restarts", c.restarts},
+                        {"suspect", c.suspect},
+                        {"rival", c.rival},
                         {"first_receive_ns", c.first_receive_ns},
                         {"last_receive_ns", c.last_receive_ns},
                         {"first_time_s", c.first_time_s},
@@ -94,6 +104,8 @@ SessionStatistics SessionStatistics::fromJson(const nlohmann::json& in) {
   try {
     s.records_ = in.at("records").get<std::uint64_t>();
     s.record_bytes_ = in.at("record_bytes").get<std::uint64_t>();
+    s.corrupt_records_ = in.value("corrupt_records", std::uint64_t{0});
+    s.corrupt_bytes_ = in.value("corrupt_bytes", std::uint64_t{0});
     s.first_receive_ns_ = in.at("first_receive_ns").get<std::int64_t>();
     s.last_receive_ns_ = in.at("last_receive_ns").get<std::int64_t>();
     for (const auto& j : in.at("sessions")) {
@@ -109,6 +121,8 @@ SessionStatistics SessionStatistics::fromJson(const nlohmann::json& in) {
       c.frames_lost = j.at("frames_lost").get<std::uint64_t>();
       c.stale = j.at("stale").get<std::uint64_t>();
       c.restarts = j.at("restarts").get<std::uint64_t>();
+      c.suspect = j.value("suspect", std::uint64_t{0});  // absent in files recorded before these counters
+      c.rival = j.value("rival", std::uint64_t{0});
       c.first_receive_ns = j.at("first_receive_ns").get<std::int64_t>();
       c.last_receive_ns = j.at("last_receive_ns").get<std::int64_t>();
       c.first_time_s = j.at("first_time_s").get<double>();

@@ -137,7 +137,8 @@ void SessionWriter::close() {
   nlohmann::json summary;
   statistics_.toJson(summary);
   const std::uint64_t summary_offset = file_offset_ + buffer_.size();
-  SessionFormat::appendRecord(buffer_, RecordType::Summary, now, summary.dump());
+  SessionFormat::appendRecord(buffer_, RecordType::Summary, now,
+                              summary.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   std::string footer;
   SessionFormat::put<std::uint64_t>(footer, index_offset);
   SessionFormat::put<std::uint64_t>(footer, summary_offset);

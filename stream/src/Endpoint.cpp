@@ -12,13 +12,36 @@ bool allDigits(std::string_view s) {
     if (c < '0' || c > '9') return false;
   return true;
 }
+
+// A port number as typed: digits only, at most 65535 (ZeroMQ would take 99999 modulo 65536).
+long portOf(std::string_view digits) {
+  if (digits.size() > 5) return -1;
+  long port = 0;
+  for (char c : digits) port = port * 10 + (c - '0');
+  return port <= 65535 ? port : -1;
+}
 }  // namespace
 
 std::string Endpoint::normalise(std::string_view text) {
+  const std::string_view typed = text;
   if (text.starts_with(":")) text.remove_prefix(1);
-  if (allDigits(text)) return "tcp://127.0.0.1:" + std::string(text);
-  if (text.starts_with("tcp://") || text.starts_with("ipc://") || text.starts_with("inproc://"))
+  if (allDigits(text)) {
+    const long port = portOf(text);
+    if (port < 1)
+      throw std::invalid_argument("endpoint '" + std::string(typed) + "': port " + std::string(text.substr(0, 12)) +
+                                  " is outside 1-65535");
+    return "tcp://127.0.0.1:" + std::to_string(port);
+  }
+  if (text.starts_with("tcp://")) {
+    const auto colon = text.rfind(':');
+    const std::string_view port = colon > 5 ? text.substr(colon + 1) : std::string_view();
+    // 0 (or *) asks for any free port when binding; anything else must be a real port.
+    if (allDigits(port) && portOf(port) < 0)
+      throw std::invalid_argument("endpoint '" + std::string(typed) + "': port " + std::string(port.substr(0, 12)) +
+                                  " is outside 1-65535");
     return std::string(text);
+  }
+  if (text.starts_with("ipc://") || text.starts_with("inproc://")) return std::string(text);
   throw std::invalid_argument("endpoint '" + std::string(text) +
                               "': expected a port (5555), tcp://HOST:PORT, ipc://PATH or inproc://NAME");
 }

@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <ostream>
 #include <sstream>
 #include <thread>
 
@@ -47,6 +49,8 @@ struct OnlineStage::Session {
   std::uint32_t last_pass = 0;
   bool pass_reset = false;  // the last frame began a new loop pass: the tracker was reset
   std::int64_t stride_base = 0;  // strides completed before the tracker's last reset
+  std::int64_t last_input_ns = 0;  // last frame or SessionInfo (idle expiry)
+  std::string conflict;            // a two-publisher report waiting for the next events
 };
 
 OnlineStage::OnlineStage(zmq::context_t& context, std::shared_ptr<const analysis::OnlineModel> model, OnlineStageOptions options)
@@ -86,8 +90,30 @@ void OnlineStage::requestSnapshots() {
   }
 }
 
+void OnlineStage::note(const std::string& line) {
+  if (options_.log) *options_.log << "online: " << line << "\n" << std::flush;
+}
+
 void OnlineStage::onSessionInfo(const proto::SessionInfo& info) {
+  const std::int64_t now = MonotonicClock::nowNs();
   auto it = sessions_.find(info.session());
+  if (it != sessions_.end() && it->second->sequence->rival_epoch != 0 &&
+      info.epoch() == it->second->sequence->rival_epoch) {
+    ++counters_.infos_rival;  // the second publisher's description must not replace the first's
+    return;
+  }
+  if (it == sessions_.end() && sessions_.size() >= options_.max_sessions) {
+    if (now >= next_sweep_ns_) expireIdle(now);  // at most once a second, however many are refused
+    if (sessions_.size() >= options_.max_sessions) {
+      ++counters_.sessions_refused;
+      if (now - last_refusal_note_ns_ > 10'000'000'000) {
+        last_refusal_note_ns_ = now;
+        note("session cap reached (" + std::to_string(options_.max_sessions) + " sessions, --max-sessions): session " +
+             info.session() + " refused (" + std::to_string(counters_.sessions_refused) + " refused so far)");
+      }
+      return;
+    }
+  }
   if (it == sessions_.end()) {
     auto s = std::make_unique<Session>();
     s->name = info.session();
@@ -101,6 +127,7 @@ void OnlineStage::onSessionInfo(const proto::SessionInfo& info) {
     ++counters_.sessions;
   }
   Session& s = *it->second;
+  s.last_input_ns = now;
   const bool same = s.has_info && s.info.epoch() == info.epoch() && s.info.labels_size() == info.labels_size() &&
                     std::equal(s.info.labels().begin(), s.info.labels().end(), info.labels().begin());
   s.info = info;
@@ -131,7 +158,9 @@ void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received
   Session* found = session_index_.find(frame.session());
   if (!found || !found->has_info) {
     ++counters_.frames_without_info;
-    if (MonotonicClock::nowNs() - last_snapshot_ns_ > static_cast<std::int64_t>(options_.snapshot_retry_s * 1e9))
+    // At the session cap a snapshot could add nothing: do not ask (each answer may be thousands).
+    if (sessions_.size() < options_.max_sessions &&
+        MonotonicClock::nowNs() - last_snapshot_ns_ > static_cast<std::int64_t>(options_.snapshot_retry_s * 1e9))
       requestSnapshots();
     return;
   }
@@ -141,8 +170,17 @@ void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received
     return;
   }
   const SequenceTracker::Observation seen = SequenceTracker::observe(*s.sequence, frame.epoch(), frame.sequence());
+  if (seen.conflict) {
+    ++counters_.publisher_conflicts;
+    s.conflict = "two publishers of session " + s.name + " (runs " + std::to_string(frame.epoch()) + " and " +
+                 std::to_string(s.sequence->rival_epoch) + "): following run " + std::to_string(frame.epoch()) +
+                 ", the other's messages are dropped";
+    note(s.conflict);
+  }
   switch (seen.verdict) {
     case SequenceVerdict::Stale: ++counters_.frames_stale; return;
+    case SequenceVerdict::Suspect: ++counters_.frames_suspect; return;
+    case SequenceVerdict::Rival: ++counters_.frames_rival; return;
     case SequenceVerdict::Restart:
       ++counters_.capture_restarts;
       s.stride_base += s.tracker->estimate().stride_index;
@@ -156,13 +194,17 @@ void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received
       break;
     default: break;
   }
+  s.last_input_ns = received_ns;
   const int values = static_cast<int>(s.xyz.size());
-  if (frame.xyz_size() != values) {
-    ++counters_.frames_unusable;  // disagrees with its SessionInfo: wrong marker count
+  if (frame.xyz_size() != values || !std::isfinite(frame.time_s())) {
+    ++counters_.frames_unusable;  // disagrees with its SessionInfo (wrong marker count), or no usable time
     return;
   }
   const int markers = values / 3;
-  for (int i = 0; i < values; ++i) s.xyz[i] = frame.xyz(i);
+  for (int i = 0; i < values; ++i) {
+    const float v = frame.xyz(i);
+    s.xyz[i] = std::isfinite(v) ? v : NAN;  // inf is no position: a missing sample
+  }
   if (frame.missing_size() == markers)
     for (int k = 0; k < markers; ++k)
       if (frame.missing(k)) s.xyz[3 * k] = s.xyz[3 * k + 1] = s.xyz[3 * k + 2] = NAN;
@@ -257,6 +299,16 @@ void OnlineStage::publishEvents(Session& s, const proto::MarkerFrame& frame, std
     lat->set_computed_ns(s.state.latency().computed_ns());
     queueEvent(ev);
   };
+  if (!s.conflict.empty()) {
+    // Said live, on the session's own events: the status is unchanged (the first publisher is
+    // still tracked), the reason names both runs.
+    auto* k = ev.mutable_tracking();
+    k->set_from(s.last_status);
+    k->set_to(s.last_status);
+    k->set_reason(s.conflict);
+    s.conflict.clear();
+    send(frame.time_s());
+  }
   if (s.pass_reset && s.last_status != proto::TRACKING_ACQUIRING) {
     auto* k = ev.mutable_tracking();
     k->set_from(s.last_status);
@@ -325,6 +377,33 @@ void OnlineStage::handle(Envelope& envelope) {
   else if (auto* info = std::get_if<proto::SessionInfo>(&envelope.message)) onSessionInfo(*info);
 }
 
+void OnlineStage::expireIdle(std::int64_t now_ns) {
+  next_sweep_ns_ = now_ns + 1'000'000'000;
+  if (!(options_.session_idle_s > 0)) return;
+  const auto idle_ns = static_cast<std::int64_t>(options_.session_idle_s * 1e9);
+  std::size_t expired = 0;
+  char idle[32];
+  std::snprintf(idle, sizeof idle, "%g", options_.session_idle_s);
+  for (auto it = sessions_.begin(); it != sessions_.end();) {
+    Session& s = *it->second;
+    if (now_ns - s.last_input_ns <= idle_ns) {
+      ++it;
+      continue;
+    }
+    if (expired == 0) flushOutputs();  // queued outputs point at sessions
+    if (++expired <= 10)  // named while few; a mass expiry is one more line below
+      note("session " + s.name + " expired: no frame or SessionInfo for " + idle + " s (--session-idle)");
+    cache_.eraseSession(s.name);
+    sequences_.erase(s.name);
+    it = sessions_.erase(it);
+    ++counters_.sessions_expired;
+  }
+  if (expired == 0) return;
+  if (expired > 10) note("and " + std::to_string(expired - 10) + " more sessions expired");
+  session_index_ = StringIndex<Session>();  // rebuilt: expiry is rare, lookups are per frame
+  for (auto& [name, session] : sessions_) session_index_.insert(&session->name, session.get());
+}
+
 int OnlineStage::poll(int timeout_ms) {
   if (last_snapshot_ns_ == 0) requestSnapshots();
   if (holding_) {  // held outputs must not wait past their deadline for input that may not come
@@ -379,6 +458,7 @@ int OnlineStage::poll(int timeout_ms) {
       if (last_drain_ns_ >= hold_deadline_ns_) flushOutputs();
     }
   }
+  if (MonotonicClock::nowNs() >= next_sweep_ns_) expireIdle(MonotonicClock::nowNs());
   // Only the sockets the poll saw ready: no extra syscall per wake-up under load.
   if (state_ && (items[2].revents & ZMQ_POLLIN)) handled += state_->serve(cache_, 0);
   if (items[1].revents & ZMQ_POLLIN) publisher_.pollSubscriptions(0);

@@ -2,11 +2,27 @@
 
 #include <stdexcept>
 
+#include "aspace/base/Utf8.h"
 #include "aspace/stream/MonotonicClock.h"
 #include "aspace/stream/Topic.h"
 #include "aspace/stream/WireCodec.h"
 
 namespace aspace::stream {
+
+namespace {
+// Every string of a SessionInfo must be UTF-8 or no receiver can parse it: a path named by the
+// user or a device's own strings may not be (readers already replace what they read, RecordingText).
+std::string utf8(std::string s) {
+  base::Utf8::replaceInvalid(s);
+  return s;
+}
+void makeUtf8(proto::SessionInfo& info) {
+  for (auto& l : *info.mutable_labels()) base::Utf8::replaceInvalid(l);
+  for (std::string* s : {info.mutable_source_name(), info.mutable_subject(), info.mutable_marker_set(),
+                         info.mutable_up_axis(), info.mutable_source_detail()})
+    base::Utf8::replaceInvalid(*s);
+}
+}  // namespace
 
 SessionPublisher::SessionPublisher(StatefulPublisher& bus, std::string session, std::uint64_t epoch)
     : bus_(bus), epoch_(epoch) {
@@ -34,6 +50,7 @@ void SessionPublisher::onDescriptor(const proto::SessionInfo& descriptor) {
   next.set_source_frames_lost(info_.source_frames_lost());
   next.set_source_gaps(info_.source_gaps());
   next.set_source_errors(info_.source_errors());
+  makeUtf8(next);
   info_.Swap(&next);
   has_descriptor_ = true;
   publishInfo();
@@ -41,7 +58,7 @@ void SessionPublisher::onDescriptor(const proto::SessionInfo& descriptor) {
 
 void SessionPublisher::setSource(proto::SourceKind kind, const std::string& name) {
   info_.set_source(kind);
-  info_.set_source_name(name);
+  info_.set_source_name(utf8(name));
 }
 
 void SessionPublisher::onFrame(proto::MarkerFrame& frame) {
@@ -62,7 +79,7 @@ void SessionPublisher::onFrame(proto::MarkerFrame& frame) {
 
 void SessionPublisher::onSourceState(proto::SourceState state, const std::string& detail) {
   info_.set_source_state(state);
-  info_.set_source_detail(detail);
+  info_.set_source_detail(utf8(detail));
   publishInfo();
 }
 

@@ -21,6 +21,7 @@ void ShutdownSignal::install() {
   action.sa_flags = 0;
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGHUP, &action, nullptr);  // a closed terminal or ssh session: stop cleanly, as for SIGTERM
 }
 
 }  // namespace aspace::stream

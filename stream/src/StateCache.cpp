@@ -17,10 +17,10 @@ std::string& StateCache::slot(std::string_view topic) {
 }
 
 void StateCache::eraseSession(std::string_view session) {
-  for (auto it = values_.begin(); it != values_.end();) {
-    auto topic = Topic::parse(it->first);
-    if (topic && topic->session == session) it = values_.erase(it);
-    else ++it;
+  if (!Topic::isValidSession(session)) return;  // no topic of ours can name it
+  for (TopicKind kind : {TopicKind::Frames, TopicKind::Phase, TopicKind::Events, TopicKind::Session}) {
+    auto it = values_.find(Topic::build(kind, session));  // exact topics: no scan of every session
+    if (it != values_.end()) values_.erase(it);
   }
 }
 

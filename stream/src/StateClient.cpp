@@ -3,6 +3,7 @@
 #include <charconv>
 
 #include "aspace/stream/Endpoint.h"
+#include "aspace/stream/WireLimits.h"
 
 namespace aspace::stream {
 
@@ -12,6 +13,7 @@ SnapshotStatus StateClient::fetch(std::string_view endpoint, std::string_view se
   // for this one, and linger 0 means an absent server costs nothing on close.
   zmq::socket_t socket(context_, zmq::socket_type::dealer);
   socket.set(zmq::sockopt::linger, 0);
+  socket.set(zmq::sockopt::maxmsgsize, WireLimits::kMaxMessageBytes);  // each frame is one topic or payload
   const std::string address = Endpoint::normalise(endpoint);
   try {
     socket.connect(address);
@@ -24,10 +26,20 @@ SnapshotStatus StateClient::fetch(std::string_view endpoint, std::string_view se
     }
     std::vector<zmq::message_t> reply;
     zmq::message_t part;
+    std::uint64_t bytes = 0;
+    bool oversized = false;
     do {
       if (!socket.recv(part, zmq::recv_flags::none)) break;
-      reply.emplace_back(std::move(part));
-    } while (reply.back().more());
+      bytes += part.size();
+      const bool more = part.more();
+      if (bytes > WireLimits::kMaxSnapshotBytes) oversized = true;  // drained, not kept
+      if (!oversized) reply.emplace_back(std::move(part));
+      if (!more) break;
+    } while (true);
+    if (oversized) {
+      error_ = address + ": snapshot larger than " + std::to_string(WireLimits::kMaxSnapshotBytes) + " bytes; ignored";
+      return SnapshotStatus::BadReply;
+    }
     std::size_t count = 0;
     if (reply.size() < 2 || reply[0].to_string_view() != "SNAPSHOT") {
       error_ = address + ": reply is not [\"SNAPSHOT\", N, ...]" +

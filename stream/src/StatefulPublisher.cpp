@@ -38,8 +38,18 @@ bool StatefulPublisher::waitSlice(std::int64_t due_ns) {
 
 void StatefulPublisher::settleSubscribers() {
   // The subscription reaches the publisher before the subscriber's pipe is fully attached on other
-  // connections; a short pause lets every subscriber that connected together settle.
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  // connections; a short pause lets every subscriber that connected together settle. A subscriber
+  // that asks for a snapshot (aspace listen, the online stage) asks right after subscribing: it is
+  // answered before the first message, so nothing it then receives live is older than its snapshot
+  // (and dropped as stale). Waits for that at most kSnapshotWaitMs.
+  const std::int64_t start = MonotonicClock::nowNs();
+  const std::uint64_t served = state_ ? state_->counters().snapshots : 0;
+  for (;;) {
+    const std::int64_t waited_ms = (MonotonicClock::nowNs() - start) / 1'000'000;
+    const bool asked = !state_ || state_->counters().snapshots > served;
+    if (waited_ms >= kSettleMs && (asked || waited_ms >= kSnapshotWaitMs)) break;
+    serve(5);
+  }
 }
 
 std::string StatefulPublisher::describe() const {

@@ -235,9 +235,9 @@ TEST(AmcReader, Errors) {
   std::filesystem::copy_file(kCmu + "07_06.amc", dir / "07_06.amc", std::filesystem::copy_options::overwrite_existing);
   const std::string lonely = (dir / "07_06.amc").string();
   EXPECT_THAT(errorOf([&] { AmcReader::read(lonely); }), HasSubstr(lonely + ": no ASF skeleton found (tried "));
-  EXPECT_THAT(errorOf([&] { AmcReader::read(lonely, (dir / "none.asf").string()); }), HasSubstr("none.asf: cannot open"));
+  EXPECT_THAT(errorOf([&] { AmcReader::read(lonely, (dir / "none.asf").string()); }), HasSubstr("none.asf: no such file"));
   std::filesystem::remove_all(dir);
-  EXPECT_THAT(errorOf([&] { AmcReader::read(kCmu + "nope_01.amc"); }), HasSubstr("nope_01.amc: cannot open"));
+  EXPECT_THAT(errorOf([&] { AmcReader::read(kCmu + "nope_01.amc"); }), HasSubstr("nope_01.amc: no such file"));
 }
 
 TEST(AsfSkeleton, Errors) {

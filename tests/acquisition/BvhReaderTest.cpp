@@ -145,6 +145,6 @@ TEST(BvhReader, MissingFile) {
     BvhReader::read("/nonexistent/a.bvh");
     FAIL();
   } catch (const ReadError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("/nonexistent/a.bvh: cannot open"));
+    EXPECT_THAT(e.what(), HasSubstr("/nonexistent/a.bvh: no such file"));
   }
 }

@@ -350,7 +350,7 @@ TEST(C3dReader, EmptyFileIsAClearError) {
     C3dReader::read(dataPath("c3d"));
     FAIL() << "expected ReadError for a directory";
   } catch (const ReadError& e) {
-    EXPECT_EQ(e.reason(), "not a regular file");
+    EXPECT_EQ(e.reason(), "is a directory, expected a regular file");
   }
 }
 

@@ -181,3 +181,25 @@ TEST(FileFrameSource, AsAFrameSourceDescribesThenYieldsEachFrameAndEndsWithTheLa
   looping.stop();
   EXPECT_EQ(looping.pump(loop_sink, 0), FrameSource::PumpResult::Ended);
 }
+
+TEST(FileFrameSource, RatesItCannotResampleAreRefusedNamingTheFile) {
+  // Before: 0 resampled frames, then element 0 of an empty vector read (capture crashed).
+  aspace::acquisition::Recording rec;
+  rec.file = "slow.trc";
+  rec.markers.labels = {"A"};
+  rec.markers.resize(10, 1);
+  for (int k = 0; k < 10; ++k) rec.markers.setPosition(k, 0, Eigen::Vector3d(k, 0, 0));
+  for (double rate : {0.5, 1e-6, 2e5, 1e300}) {
+    rec.markers.rate_hz = rate;
+    try {
+      aspace::acquisition::FileFrameSource source(rec, 30.0);
+      ADD_FAILURE() << rate << " Hz accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("slow.trc: recording rate ", 0), 0u) << e.what();
+      EXPECT_NE(std::string(e.what()).find("outside 1 Hz - 100 kHz"), std::string::npos) << e.what();
+    }
+  }
+  rec.markers.rate_hz = 100;
+  EXPECT_THROW(aspace::acquisition::FileFrameSource(rec, 1e6), std::invalid_argument);
+  EXPECT_NO_THROW(aspace::acquisition::FileFrameSource(rec, 30.0));
+}

@@ -63,7 +63,7 @@ TEST(RecordingReader, Errors) {
   EXPECT_THAT(errorOf(kData + "/trc"), HasSubstr("is a directory"));
   ReadOptions missing;
   missing.asf_path = kData + "/amc/cmu/99.asf";
-  EXPECT_THAT(errorOf(kData + "/amc/cmu/02_01.amc", missing), HasSubstr("99.asf: cannot open"));
+  EXPECT_THAT(errorOf(kData + "/amc/cmu/02_01.amc", missing), HasSubstr("99.asf: no such file"));
 }
 
 TEST(RecordingReader, GaitC3dAndTrcAgree) {

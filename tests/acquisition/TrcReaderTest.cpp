@@ -164,7 +164,7 @@ TEST(TrcReader, MissingFileNamesTheFile) {
     FAIL();
   } catch (const ReadError& e) {
     EXPECT_EQ(e.file(), "/nonexistent/x.trc");
-    EXPECT_THAT(e.what(), HasSubstr("cannot open"));
+    EXPECT_THAT(e.what(), HasSubstr("no such file"));
   }
 }
 

@@ -8,6 +8,8 @@
 
 #include "analysis/SyntheticGait.h"
 #include "aspace/analysis/ActionModelTrainer.h"
+#include "aspace/base/Crc32c.h"
+#include "common/ModelFileBytes.h"
 #include "aspace/model.pb.h"
 
 using aspace::analysis::ActionModel;
@@ -33,6 +35,9 @@ bool bitEqual(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
          std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
 }
 bool bitEqual(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+std::string wrap(const aspace::proto::ActionModelFile& f, bool checksum = true) {
+  return aspace::testing::modelFileBytes(f, checksum);
+}
 std::string expectError(const std::string& bytes) {
   try {
     ModelFile::decode(bytes, "bad.aspm");
@@ -124,11 +129,7 @@ TEST(ModelFile, ClearErrors) {
 
   aspace::proto::ActionModelFile file;
   ASSERT_TRUE(file.ParseFromString(good.substr(16)));
-  auto rewrap = [](const aspace::proto::ActionModelFile& f) {
-    std::string p = f.SerializeAsString(), bytes("ASPCMODL", 8);
-    for (int b = 0; b < 8; ++b) bytes.push_back(static_cast<char>((uint64_t(p.size()) >> (8 * b)) & 0xff));
-    return bytes + p;
-  };
+  auto rewrap = [](const aspace::proto::ActionModelFile& f) { return wrap(f); };
   auto major2 = file;
   major2.mutable_version()->set_major(2);
   EXPECT_EQ(expectError(rewrap(major2)), "schema major version 2, this reader understands major 1");
@@ -156,11 +157,52 @@ TEST(ModelFile, ClearErrors) {
             "right_heel_peak: expected phase in [0, 1) and a finite SD >= 0, found phase 1.500000, SD 0.010000");
   std::string garbage = rewrap(file);
   for (std::size_t i = 16; i < 40; ++i) garbage[i] = '\xff';
-  EXPECT_EQ(expectError(garbage), "payload is not a valid aspace.proto.ActionModelFile message");
+  EXPECT_EQ(expectError(garbage).rfind("checksum mismatch: stored 0x", 0), 0u);  // damaged, whatever it parses as
+  EXPECT_EQ(expectError(wrap(file, false).substr(0, 16) + std::string(40, '\xff')),
+            "truncated: header announces " + std::to_string(wrap(file, false).size() - 16) + " payload bytes, file has 40");
+  std::string unsealed = wrap(file, false);  // no checksum: read as a file of before 1.4 would be
+  for (std::size_t i = 16; i < 40; ++i) unsealed[i] = '\xff';
+  EXPECT_EQ(expectError(unsealed), "payload is not a valid aspace.proto.ActionModelFile message");
   try {
     ModelFile::load("/nonexistent/dir/model.aspm");
     ADD_FAILURE();
   } catch (const ModelFileError& e) {
-    EXPECT_STREQ(e.what(), "/nonexistent/dir/model.aspm: cannot open for reading");
+    EXPECT_STREQ(e.what(), "/nonexistent/dir/model.aspm: no such file");
   }
+}
+
+TEST(ModelFile, ChecksumAndContentsAreChecked) {
+  const std::string good = ModelFile::encode(trained());
+  // The payload ends with field 22: tag B5 01 and the CRC-32C of what precedes it.
+  ASSERT_GE(good.size(), 22u);
+  EXPECT_EQ(good.substr(good.size() - 6, 2), "\xB5\x01");
+  std::uint32_t stored = 0;
+  for (int b = 0; b < 4; ++b) stored |= std::uint32_t(static_cast<unsigned char>(good[good.size() - 4 + b])) << (8 * b);
+  EXPECT_EQ(stored, aspace::base::Crc32c::of(good.data() + 16, good.size() - 22));
+  EXPECT_NO_THROW(ModelFile::decode(good, "good.aspm"));
+  // Any single flipped bit is refused.
+  for (std::size_t bit : {std::size_t{8 * 16 + 3}, 8 * (good.size() / 2), 8 * (good.size() - 5) + 1, 8 * (good.size() - 1) + 7}) {
+    std::string flipped = good;
+    flipped[bit / 8] = static_cast<char>(flipped[bit / 8] ^ (1 << (bit % 8)));
+    EXPECT_THROW(ModelFile::decode(flipped, "flip.aspm"), ModelFileError) << bit;
+  }
+  aspace::proto::ActionModelFile file;
+  ASSERT_TRUE(file.ParseFromString(good.substr(16)));
+  EXPECT_EQ(file.version().minor(), 4u);
+  auto old = file;  // 1.2 and 1.3 files have no checksum and still load
+  for (int minor : {2, 3}) {
+    old.mutable_version()->set_minor(minor);
+    EXPECT_NO_THROW(ModelFile::decode(wrap(old, false), "old.aspm")) << minor;
+  }
+  EXPECT_EQ(expectError(wrap(file, false)),
+            "checksum missing: a model file of version 1.4 ends with its CRC-32C (the file is damaged)");
+  auto nanMean = file;
+  nanMean.set_mean(0, std::nan(""));
+  EXPECT_EQ(expectError(wrap(nanMean)), "mean: expected finite values, found nan at value 0");
+  auto negative = file;
+  negative.set_eigenvalues(negative.eigenvalues_size() - 1, -1e-3);
+  EXPECT_EQ(expectError(wrap(negative)).rfind("eigenvalues[15]: expected >= 0 (a variance), found -0.001", 0), 0u);
+  auto skew = file;
+  skew.mutable_eigenvectors()->set_values(1, skew.eigenvectors().values(1) + 0.1);
+  EXPECT_EQ(expectError(wrap(skew)).rfind("eigenvectors: expected an orthonormal basis", 0), 0u);
 }

@@ -58,13 +58,13 @@ TEST(CaptureUsb, BadSelectorAndMixedSourcesAreRefused) {
   ASSERT_EQ(bad.wait(10000), 1);
   EXPECT_THAT(bad.err(), HasSubstr("--usb 'zz:1': vendor id 'zz' is not hexadecimal"));
   ChildProcess both("both", {kBinary, "capture", kWalk, "--usb", "1209:0001", "--publish", std::to_string(port)});
-  ASSERT_EQ(both.wait(10000), 1);
+  ASSERT_EQ(both.wait(10000), 2);  // a usage error (README, "Exit status")
   EXPECT_THAT(both.err(), HasSubstr("give either FILEs or --usb, not both"));
   ChildProcess ep("endpoint", {kBinary, "capture", "--usb", "1209:0001", "--endpoint", "0x02", "--publish", std::to_string(port)});
   ASSERT_NE(ep.wait(10000).value_or(0), 0);
   EXPECT_THAT(ep.err(), HasSubstr("expected an IN endpoint address 0x81-0x8f"));
   ChildProcess none("none", {kBinary, "capture", "--publish", std::to_string(port)});
-  ASSERT_EQ(none.wait(10000), 1);
+  ASSERT_EQ(none.wait(10000), 2);
   EXPECT_THAT(none.err(), HasSubstr("give recordings to replay (FILE...) or --usb VID:PID"));
 }
 

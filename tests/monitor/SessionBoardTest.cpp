@@ -192,3 +192,28 @@ TEST(SessionBoard, EventsAreNumberedPerSessionOrderedAcrossSessionsAndBounded) {
   EXPECT_EQ(last["keyframe"], 19 % 6);
   EXPECT_EQ(board.counters().events, 40u);
 }
+
+TEST(SessionBoard, ForgedSequenceNumbersAreNotShownAndSessionsAreCapped) {
+  // A phase message with sequence 2^64 - 2 (issue 14's forged number) must neither show on the
+  // board nor make the genuine messages after it stale.
+  monitor::BoardLimits limits;
+  limits.max_sessions = 3;
+  SessionBoard board(limits);
+  Feed feed;
+  board.apply(feed.info("s"), feed.now_ns);
+  for (int k = 1; k <= 10; ++k) board.apply(Feed::phase("s", k, k / 100.0, feed.now_ns), feed.now_ns);
+  board.apply(Feed::phase("s", ~0ull - 1, 0.99, feed.now_ns), feed.now_ns);
+  for (int k = 11; k <= 20; ++k) board.apply(Feed::phase("s", k, k / 100.0, feed.now_ns), feed.now_ns);
+  EXPECT_EQ(board.counters().suspect, 1u);
+  EXPECT_EQ(board.counters().stale, 0u);
+  EXPECT_EQ(board.counters().lost, 0u);
+  const auto snap = board.snapshot(feed.now_ns, {"s"}, nullptr);
+  EXPECT_DOUBLE_EQ(row(*snap, 0)["phase"].get<double>(), 0.2);
+  EXPECT_EQ(snap->sessions[0].trail->back().seq, 20u);
+  // Sessions beyond the cap are refused (counted), those on the board still update.
+  for (int i = 0; i < 10; ++i) board.apply(feed.info("n" + std::to_string(i)), feed.now_ns);
+  EXPECT_EQ(board.size(), 3u);
+  EXPECT_EQ(board.counters().sessions_refused, 8u);
+  board.apply(Feed::phase("s", 21, 0.21, feed.now_ns), feed.now_ns);
+  EXPECT_EQ(board.counters().sessions_refused, 8u);
+}

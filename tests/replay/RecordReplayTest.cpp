@@ -180,7 +180,7 @@ TEST(Record, ModelFileIsEmbeddedAndExportedByteForByte) {
   EXPECT_EQ(testing::readBytes(dir.file("model.out")), testing::readBytes(model));
   EXPECT_EQ(testing::runAspace({"record", "--from", dir.endpoint("m"), "--out", dir.file("n.asr"), "--model", dir.file("none")},
                                dir.file("n.log"), &log), 1);
-  EXPECT_NE(log.find(dir.file("none") + ": cannot read model file"), std::string::npos) << log;
+  EXPECT_NE(log.find("error: " + dir.file("none") + ": no such file"), std::string::npos) << log;
 }
 
 TEST(Record, SessionsRepairMakesAKilledRecordingClean) {

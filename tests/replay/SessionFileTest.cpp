@@ -2,6 +2,7 @@
 // byte, corrupt records in the middle, bad headers, refusing to overwrite, unwritable paths, disk
 // full, repair. Frames are real: data/trc files through the real FileFrameSource.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <nlohmann/json.hpp>
 
 #include "ReplayTestSupport.h"
@@ -259,7 +260,7 @@ TEST(SessionFile, RepairTruncatesTheTornTailAndMakesTheFileClean) {
     frames_before = f.statistics().totalFrames();
     EXPECT_EQ(frames_before, 150u);
   }
-  const auto size = SessionFile::repair(dir.file("r.asr"));
+  const auto size = SessionFile::repair(dir.file("r.asr")).size;
   EXPECT_EQ(size, std::filesystem::file_size(dir.file("r.asr")));
   SessionFile g(dir.file("r.asr"));
   EXPECT_TRUE(g.closedCleanly());
@@ -283,6 +284,63 @@ TEST(SessionFile, AttachmentsRoundTrip) {
   EXPECT_EQ(*got, model);
   ASSERT_EQ(f.statistics().attachments().size(), 1u);
   EXPECT_EQ(f.statistics().attachments()[0].size, model.size());
+}
+
+}  // namespace
+}  // namespace aspace::replay
+
+namespace aspace::replay {
+namespace {
+
+TEST(SessionFile, ZeroedMiddleOfACleanFileIsFoundByVerifyAndRepairedSummary) {
+  // Before: a clean footer hid it — verify() found nothing to report up front, repair said "clean".
+  ScratchDir dir("zeroed");
+  const auto written = writeRealSession(dir.file("z.asr"));
+  std::string bytes = testing::readBytes(dir.file("z.asr"));
+  const std::uint64_t at = written.offsets[100], end = written.offsets[100] + 4096;
+  std::fill(bytes.begin() + static_cast<std::ptrdiff_t>(at), bytes.begin() + static_cast<std::ptrdiff_t>(end), '\0');
+  testing::writeBytes(dir.file("z.asr"), bytes);
+  std::uint64_t lost = 0;  // frames whose records begin in the zeroed stretch
+  for (std::uint64_t o : written.offsets) lost += o >= at && o < end;
+  ASSERT_GT(lost, 3u);
+  {
+    SessionFile f(dir.file("z.asr"));
+    EXPECT_TRUE(f.closedCleanly());  // the footer is intact
+    EXPECT_EQ(f.verify(), 1u);
+    ASSERT_EQ(f.issues().size(), 1u);
+    EXPECT_EQ(f.issues()[0].offset, at);
+    EXPECT_EQ(f.corruptRecords(), 1u);
+  }
+  const auto report = SessionFile::repair(dir.file("z.asr"));
+  EXPECT_FALSE(report.was_clean);
+  ASSERT_EQ(report.corrupt.size(), 1u);
+  EXPECT_EQ(report.corrupt[0].offset, at);
+  EXPECT_EQ(report.torn_tail_bytes, 0u);
+  SessionFile g(dir.file("z.asr"));
+  EXPECT_TRUE(g.closedCleanly());
+  EXPECT_EQ(g.statistics().corruptRecords(), 1u);
+  EXPECT_EQ(g.statistics().totalFrames(), written.payloads.size() - lost);  // the summary counts what is readable
+  EXPECT_EQ(g.verify(), 1u) << "the lost bytes stay lost: verify keeps saying so";
+  // A file that checks out is left alone.
+  writeRealSession(dir.file("ok.asr"));
+  const auto size = std::filesystem::file_size(dir.file("ok.asr"));
+  const auto clean = SessionFile::repair(dir.file("ok.asr"));
+  EXPECT_TRUE(clean.was_clean);
+  EXPECT_EQ(clean.size, size);
+  EXPECT_EQ(std::filesystem::file_size(dir.file("ok.asr")), size);
+}
+
+TEST(SessionFile, AFifoOrADeviceIsRefusedWithoutBlocking) {
+  ScratchDir dir("fifo");
+  ASSERT_EQ(::mkfifo(dir.file("f.asr").c_str(), 0600), 0);
+  for (const std::string path : {dir.file("f.asr"), std::string("/dev/zero")}) {
+    try {
+      SessionFile f(path);
+      ADD_FAILURE() << path;
+    } catch (const SessionError& e) {
+      EXPECT_NE(std::string(e.what()).find("expected a regular file"), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

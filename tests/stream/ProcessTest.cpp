@@ -254,6 +254,7 @@ TEST(CaptureListen, BadInputIsAClearErrorNotACrash) {
   struct Case {
     std::vector<std::string> args;
     std::string message;
+    int status = 1;  // 1: a file that cannot be used; 2: the command line is wrong (README, "Exit status")
   };
   const int port = freePortPair();
   const std::string ep = std::to_string(port);
@@ -262,17 +263,17 @@ TEST(CaptureListen, BadInputIsAClearErrorNotACrash) {
       {{"capture", std::string(ASPACE_DATA_DIR) + "/SOURCES.md", "--publish", ep},
        "SOURCES.md: unsupported format; expected .c3d, .trc, .amc or .bvh"},
       {{"capture", std::string(ASPACE_DATA_DIR) + "/c3d/btk/Empty.c3d", "--publish", ep}, "Empty.c3d: file is empty"},
-      {{"capture", kWalk1, kWalk1, "--publish", ep}, "session 'subject01_walk1' given twice"},
-      {{"capture", kWalk1, "--session", "a", "--session", "b", "--publish", ep}, "--session given 2 times for 1 files"},
-      {{"capture", kWalk1, "--session", "a b", "--publish", ep}, "session 'a b': expected 1-64 characters"},
-      {{"capture", kWalk1, "--publish", "somewhere"}, "endpoint 'somewhere': expected a port (5555), tcp://HOST:PORT"},
-      {{"listen", "tcp://127.0.0.1:" + ep, "--session", "a/b"}, "--session 'a/b': expected 1-64 characters"},
+      {{"capture", kWalk1, kWalk1, "--publish", ep}, "session 'subject01_walk1' given twice", 2},
+      {{"capture", kWalk1, "--session", "a", "--session", "b", "--publish", ep}, "--session given 2 times for 1 files", 2},
+      {{"capture", kWalk1, "--session", "a b", "--publish", ep}, "session 'a b': expected 1-64 characters", 2},
+      {{"capture", kWalk1, "--publish", "somewhere"}, "endpoint 'somewhere': expected a port (5555), tcp://HOST:PORT", 2},
+      {{"listen", "tcp://127.0.0.1:" + ep, "--session", "a/b"}, "--session 'a/b': expected 1-64 characters", 2},
   };
   for (const auto& c : cases) {
     std::vector<std::string> argv{kBinary};
     argv.insert(argv.end(), c.args.begin(), c.args.end());
     ChildProcess p("bad", argv);
-    EXPECT_EQ(p.wait(5000), 1) << c.message;
+    EXPECT_EQ(p.wait(5000), c.status) << c.message;
     EXPECT_NE(p.err().find(c.message), std::string::npos) << "expected '" << c.message << "' in: " << p.err();
   }
   // An endpoint already bound by another capture.

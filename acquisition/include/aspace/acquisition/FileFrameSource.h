@@ -3,6 +3,7 @@
 // at a fixed output rate (30 Hz), standing in for a live optical system. Resampling is done once,
 // up front, so producing a frame is a copy into reused message storage. As a FrameSource it is
 // Recorded: the caller paces it, one frame per pump(), again from the start when looping.
+#include <cstdint>
 #include <string>
 
 #include "aspace/acquisition/FrameSource.h"
@@ -16,8 +17,12 @@ class FileFrameSource : public FrameSource {
  public:
   /// Resamples `recording` to `rate_hz` with analysis::Resampler (cubic Hermite; gaps up to 0.1 s
   /// bridged, longer gaps stay missing; samples on the output grid copied exactly). Throws std::invalid_argument naming the file when the
-  /// recording has no frames, no markers or no valid rate, or rate_hz is not positive.
+  /// recording has no frames, no markers or a rate outside [1 Hz, 100 kHz], or rate_hz is outside
+  /// that range, or the output would exceed kMaxOutputSamples.
   FileFrameSource(const Recording& recording, double rate_hz = 30.0);
+  /// Most marker samples (frames x markers) a resampled recording may hold (~4 GB of storage):
+  /// far beyond a real trial, so only a corrupt rate or count meets it.
+  static constexpr std::uint64_t kMaxOutputSamples = 1ull << 27;
 
   /// Frames in one pass of the file at the output rate: floor(duration * rate) + 1.
   int framesPerPass() const { return resampled_.frameCount(); }

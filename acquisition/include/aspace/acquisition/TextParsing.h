@@ -3,6 +3,7 @@
 // keeps 1-based line numbers, tokenising and strict number parsing. Every failure is a ReadError
 // naming the file and line, so a reader never has to guess where a bad value came from.
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -40,8 +41,14 @@ class TextLines {
   std::string name_;
 };
 
-/// Reads a whole file; throws ReadError(path, "cannot open ...") when it cannot.
-std::string readTextFile(const std::string& path);
+/// Largest recording (or skeleton, or marker-set) file a reader loads: far above any real trial,
+/// so only a corrupt or hostile file meets it.
+inline constexpr std::uint64_t kMaxRecordingFileBytes = 4ull << 30;
+
+/// Reads a whole regular file of at most `max_bytes` (base::RegularFile: a FIFO, device or
+/// directory is refused, never waited on or read without bound); throws ReadError(path, reason).
+std::string readTextFile(const std::string& path, std::uint64_t max_bytes = kMaxRecordingFileBytes,
+                         std::string_view what = "recording");
 /// Splits on runs of spaces/tabs (and commas when `commas`); no empty tokens.
 std::vector<std::string_view> splitWhitespace(std::string_view s);
 /// Splits on every tab, keeping empty fields (TRC blanks).

@@ -20,7 +20,8 @@ class Resampler {
   /// input labels.
   MarkerSequence resample(const MarkerSequence& input) const;
 
-  /// Number of output rows for `frames` input rows at `source_hz`.
+  /// Number of output rows for `frames` input rows at `source_hz` (0 when a rate is outside
+  /// [1 Hz, 100 kHz] or the count would not fit an int).
   int outputFrames(int frames, double source_hz) const;
 
  private:

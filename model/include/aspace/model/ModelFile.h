@@ -1,10 +1,12 @@
 #pragma once
 // aspace::model — the action-model file (proto/aspace/model.proto): lossless save/load of an
 // analysis::ActionModel. Layout: magic "ASPCMODL" (8 bytes), payload length (uint64, little
-// endian), payload = serialized aspace.proto.ActionModelFile. Loading checks, in order: magic
-// (not a model file), length (truncated / trailing bytes), protobuf parse, schema major version,
-// then every size against n and m, so a corrupt file is an error naming the file and the field,
-// never a crash or a wrong model.
+// endian), payload = serialized aspace.proto.ActionModelFile ending (since 1.4) with its CRC-32C.
+// Loading checks, in order: magic (not a model file), length (truncated / trailing bytes), the
+// checksum (damaged), protobuf parse, schema major version, every size against n and m, then the
+// contents (finite values, eigenvalues >= 0 and > 0 for the m retained, descending, an orthonormal
+// basis, key-frame phases in [0, 1)), so a corrupt file is an error naming the file and the field,
+// never a crash or a wrong model. Files of 1.0-1.3 (no checksum) are read as before.
 #include <cstdint>
 #include <string>
 
@@ -16,7 +18,9 @@ namespace aspace::model {
 class ModelFile {
  public:
   static constexpr std::uint32_t kMajorVersion = 1;
-  static constexpr std::uint32_t kMinorVersion = 3;
+  static constexpr std::uint32_t kMinorVersion = 4;
+  /// Largest model file load() reads (real ones are well under 1 MB).
+  static constexpr std::uint64_t kMaxFileBytes = 256ull << 20;
   static constexpr char kMagic[9] = "ASPCMODL";
 
   /// Writes atomically (temporary file then rename). Throws ModelFileError.

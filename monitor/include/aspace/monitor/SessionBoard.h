@@ -5,7 +5,9 @@
 // and trajectory). No sockets, threads or clocks: the caller passes the times and holds the one
 // lock that guards a board (MonitorServer's), for each apply() and for snapshot().
 //
-// Memory is bounded per session (rings of BoardLimits sizes), whatever the traffic.
+// Memory is bounded per session (rings of BoardLimits sizes) and in sessions (max_sessions; more are
+// refused and counted), whatever the traffic. A message whose sequence number is implausible or
+// from a second publisher of a session (stream::SequenceTracker: suspect, rival) is counted, not shown.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -31,6 +33,7 @@ struct BoardLimits {
   int lag_samples = 256;      ///< capture -> monitor lags kept for p50 / p99
   double silent_after_s = 2;  ///< no message for this long: the session shows as silent
   double overview_interval_s = 0.25;  ///< an overview row is rebuilt at most this often (4 Hz)
+  std::size_t max_sessions = 4096;    ///< sessions on the board at most (the online stage's default cap)
 };
 
 struct BoardCounters {
@@ -40,6 +43,9 @@ struct BoardCounters {
   std::uint64_t gaps = 0;      ///< sequence gaps of the monitor's own subscription
   std::uint64_t lost = 0;      ///< messages those gaps skipped
   std::uint64_t stale = 0;
+  std::uint64_t suspect = 0;           ///< implausible sequence numbers (not shown)
+  std::uint64_t rival = 0;             ///< messages of a second publisher of a session (not shown)
+  std::uint64_t sessions_refused = 0;  ///< messages of new sessions while max_sessions were on the board
   std::uint64_t events = 0;
 };
 
@@ -68,7 +74,8 @@ class SessionBoard {
 
  private:
   struct Session;
-  Session& session(std::string_view name);
+  /// nullptr when the session is new and the board full.
+  Session* session(std::string_view name);
   void onInfo(Session& s, const proto::SessionInfo& info);
   void onFrame(Session& s, const proto::MarkerFrame& frame, std::int64_t received_ns);
   void onPhase(Session& s, const proto::PhaseState& phase, std::int64_t received_ns);

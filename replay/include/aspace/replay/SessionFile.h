@@ -1,4 +1,7 @@
 #pragma once
+// aspace::replay — recorded sessions: the append-only session file (writer, reader with recovery),
+// the recorder that tees the live bus into it, the replayer that publishes it again on the same
+// wire contract, and exports (C3D, CSV). May use: stream, acquisition, base, proto.
 // SessionFile: reads a session file, whatever state the recorder left it in. A file with a valid
 // footer was closed cleanly: its summary and seek index are read from the footer's records and the
 // records are checked as they are visited. A file without one (the recorder was killed, the disk
@@ -62,7 +65,9 @@ class SessionFile {
   void forEach(const std::function<bool(const RecordView&)>& visit) const { forEach(kFirstRecord, visit); }
   /// Offset of an indexed record received at or before receive_ns (the first record if none).
   std::uint64_t offsetAtOrBefore(std::int64_t receive_ns) const;
-  /// Scans the whole file checking every record; adds what it finds to issues(). Returns the count.
+  /// Scans the whole file checking every record; adds what it finds to issues() and counts it in
+  /// corruptRecords(). Returns the count found by this scan. A file closed cleanly is otherwise
+  /// checked only as records are visited: readers that must not skip silently verify first.
   std::size_t verify();
   /// Content of an attachment record (the model in use). nullopt when none of that kind.
   std::optional<std::string> attachment(std::uint8_t kind, std::string* name = nullptr) const;
@@ -70,10 +75,18 @@ class SessionFile {
   /// Splits a Message record body. False when it is malformed.
   static bool splitMessage(std::string_view body, std::string_view& topic, std::string_view& payload);
 
-  /// Makes a recovered file clean in place: truncates the torn tail (and any partial
-  /// index/summary/footer) at dataEnd() and appends Index, Summary and Footer. Returns the file's
-  /// new size. Throws SessionError on I/O failure.
-  static std::uint64_t repair(const std::string& path);
+  struct RepairReport {
+    std::uint64_t size = 0;             ///< the file's size afterwards
+    bool was_clean = false;             ///< footer valid and every record checked out: nothing done
+    std::uint64_t torn_tail_bytes = 0;  ///< dropped from the end
+    std::vector<FileIssue> corrupt;     ///< corrupt records inside the data (kept, skipped by readers)
+  };
+  /// Makes a file clean in place. A recovered file: truncates the torn tail (and any partial
+  /// index/summary/footer) at dataEnd() and appends Index, Summary and Footer. A file closed
+  /// cleanly is verified first: when corrupt records are found inside it the index and summary are
+  /// rebuilt from what is readable (the summary counts the corrupt records) and written again.
+  /// Nothing before dataEnd() is rewritten. Throws SessionError on I/O failure.
+  static RepairReport repair(const std::string& path);
 
   static constexpr std::uint64_t kFirstRecord = SessionFormat::kHeaderSize;
 

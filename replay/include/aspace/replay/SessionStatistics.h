@@ -25,6 +25,8 @@ struct SessionCounts {
   std::uint64_t frames_lost = 0;     ///< frames skipped by those jumps
   std::uint64_t stale = 0;           ///< repeated or old frame sequence numbers
   std::uint64_t restarts = 0;        ///< publisher epoch changes after the first frame
+  std::uint64_t suspect = 0;         ///< frames with an implausible sequence jump (SequenceTracker)
+  std::uint64_t rival = 0;           ///< frames of a second publisher of the session
   std::int64_t first_receive_ns = 0; ///< of the first frame (0 = none)
   std::int64_t last_receive_ns = 0;
   double first_time_s = 0.0;         ///< MarkerFrame.time_s of the first and last frames
@@ -50,11 +52,18 @@ class SessionStatistics {
     ++records_;
     record_bytes_ += bytes;
   }
+  /// A stretch of `bytes` that is not a valid record, found by a recovery scan or a repair.
+  void countCorrupt(std::uint64_t bytes) {
+    ++corrupt_records_;
+    corrupt_bytes_ += bytes;
+  }
 
   const std::map<std::string, SessionCounts>& sessions() const { return sessions_; }
   const std::vector<Attachment>& attachments() const { return attachments_; }
   std::uint64_t records() const { return records_; }
   std::uint64_t recordBytes() const { return record_bytes_; }
+  std::uint64_t corruptRecords() const { return corrupt_records_; }
+  std::uint64_t corruptBytes() const { return corrupt_bytes_; }
   std::uint64_t totalFrames() const;
   std::int64_t firstReceiveNs() const { return first_receive_ns_; }
   std::int64_t lastReceiveNs() const { return last_receive_ns_; }
@@ -69,6 +78,8 @@ class SessionStatistics {
   stream::SequenceTracker frame_sequences_;
   std::uint64_t records_ = 0;
   std::uint64_t record_bytes_ = 0;
+  std::uint64_t corrupt_records_ = 0;  // skipped inside the data (written to the summary by repair)
+  std::uint64_t corrupt_bytes_ = 0;
   std::int64_t first_receive_ns_ = 0;
   std::int64_t last_receive_ns_ = 0;
 };

@@ -10,7 +10,12 @@
 // SessionInfo are counted and dropped. Sequence gaps are counted per session and reported in
 // PhaseState; the tracker coasts short gaps and re-acquires after long ones; a capture restart
 // (new epoch) resets that session's tracker. Garbage and wrong-schema messages are counted and
-// skipped. Single-threaded: call poll() in a loop (run() does, until ShutdownSignal).
+// skipped. Bounded (docs/wire.md, "Bounds"): at most max_sessions sessions, each dropped after
+// session_idle_s without input; a frame whose sequence number jumps implausibly is counted as
+// suspect and dropped (it never moves the baseline); a second capture publishing the same session
+// is reported once (a tracking event on events/<s> and a log line) and its frames and SessionInfos
+// are counted and dropped while the first one publishes. Non-finite coordinates are missing
+// samples. Single-threaded: call poll() in a loop (run() does, until ShutdownSignal).
 //
 // Cost per frame (docs/online.md, Capacity): one flat-table lookup of the session (StringIndex);
 // the session keeps its sequence stats and its state-cache slot. Outputs of a burst of input are
@@ -57,6 +62,13 @@ struct OnlineStageOptions {
   /// under heavy load; 0: never hold. At 2000 sessions it cut the stage's CPU by a quarter
   /// (docs/capacity.md §4c).
   int hold_us = 1000;
+  /// Sessions tracked at most (each holds ~17 kB); a new session beyond it is refused (counted and
+  /// logged) until an idle one expires.
+  std::size_t max_sessions = 4096;
+  /// A session without a frame or SessionInfo for this long is dropped (0: never).
+  double session_idle_s = 60;
+  /// Where two publishers of one session, refused and expired sessions are reported (null: quiet).
+  std::ostream* log = nullptr;
 };
 
 struct OnlineStageCounters {
@@ -69,7 +81,13 @@ struct OnlineStageCounters {
   std::uint64_t gaps = 0;
   std::uint64_t capture_restarts = 0;
   std::uint64_t pass_resets = 0;          ///< tracker restarts because a looping file began a new pass
-  std::uint64_t sessions = 0;
+  std::uint64_t frames_suspect = 0;       ///< dropped: implausible sequence jump (forged or corrupt number)
+  std::uint64_t frames_rival = 0;         ///< dropped: from a second publisher of the session
+  std::uint64_t infos_rival = 0;          ///< SessionInfos of a second publisher, ignored
+  std::uint64_t publisher_conflicts = 0;  ///< times a session was found to have two publishers
+  std::uint64_t sessions = 0;             ///< sessions created
+  std::uint64_t sessions_refused = 0;     ///< SessionInfos of a new session while max_sessions were held
+  std::uint64_t sessions_expired = 0;     ///< dropped after session_idle_s without input
   std::uint64_t phase_published = 0;
   std::uint64_t events_published = 0;
   std::uint64_t snapshot_requests = 0;
@@ -93,10 +111,13 @@ class OnlineStage {
 
   const OnlineStageCounters& counters() const { return counters_; }
   const WireCounters& wireCounters() const { return subscriber_.counters(); }
+  /// Connections to capture endpoints lost (and made again) so far.
+  std::uint64_t inputDisconnects() const { return subscriber_.disconnects(); }
   const PublisherCounters& publisherCounters() const { return publisher_.counters(); }
   const std::string& publishEndpoint() const { return publisher_.endpoint(); }
   std::string stateEndpoint() const { return state_ ? state_->endpoint() : std::string(); }
   std::uint64_t epoch() const { return epoch_; }
+  std::size_t activeSessions() const { return sessions_.size(); }
   /// Status line per session (for logs): name, marker set, frames, strides, status.
   std::vector<std::string> sessionSummaries() const;
 
@@ -106,6 +127,9 @@ class OnlineStage {
   void onSessionInfo(const proto::SessionInfo& info);
   void onFrame(const proto::MarkerFrame& frame, std::int64_t received_ns);
   void requestSnapshots();
+  /// Drops sessions without input for session_idle_s (flushes held outputs first).
+  void expireIdle(std::int64_t now_ns);
+  void note(const std::string& line);  // a line to options_.log
   void publishEvents(Session& s, const proto::MarkerFrame& frame, std::int64_t received_ns);
   /// Queues the session's PhaseState, or the event just filled in, for the next flushOutputs().
   void queuePhase(Session& s);
@@ -134,6 +158,8 @@ class OnlineStage {
   OnlineStageCounters counters_;
   std::uint64_t epoch_ = 0;
   std::int64_t last_snapshot_ns_ = 0;
+  std::int64_t next_sweep_ns_ = 0;
+  std::int64_t last_refusal_note_ns_ = 0;
   std::int64_t last_drain_ns_ = 0;
   std::int64_t hold_deadline_ns_ = 0;  // held outputs go out by then
   bool holding_ = false;               // outgoing_ holds outputs of an earlier poll

@@ -1,10 +1,13 @@
 #pragma once
 // Publisher: binds one PUB-type socket (XPUB, so it can also see subscriptions arrive) and sends
 // [topic, payload]. Sending never blocks: at the high-water mark ZeroMQ drops per subscriber, so a
-// slow subscriber cannot slow the pipeline; receivers see such drops as sequence gaps.
+// slow subscriber cannot slow the pipeline; receivers see such drops as sequence gaps. What peers
+// send it is bounded: a subscription longer than WireLimits::kMaxSubscriptionBytes disconnects
+// that peer, and more than WireLimits::kMaxSubscriptions distinct ones drop every peer.
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <unordered_set>
 #include <zmq.hpp>
 
 #include "aspace/stream/Topic.h"
@@ -22,6 +25,8 @@ struct PublisherCounters {
   std::uint64_t send_failures = 0;  ///< messages ZeroMQ refused (counted, never fatal)
   std::uint64_t subscriptions = 0;  ///< subscribe requests seen
   std::uint64_t unsubscriptions = 0;
+  std::uint64_t distinct_subscriptions = 0;  ///< prefixes some peer holds now
+  std::uint64_t peer_drops = 0;     ///< times every peer was dropped for holding too many subscriptions
 };
 
 class Publisher {
@@ -48,6 +53,7 @@ class Publisher {
   /// Sends arbitrary frames (tests use it to inject garbage).
   bool sendRaw(std::string_view topic, std::string_view payload);
   /// Reads subscription notices for up to timeout_ms; returns how many subscribe notices arrived.
+  /// Call it regularly (every poll that sees the socket readable): unread notices queue up.
   int pollSubscriptions(int timeout_ms);
 
   /// Bytes of the payload last sent by publish() (for a StateCache).
@@ -58,9 +64,11 @@ class Publisher {
   zmq::socket_t& socket() { return socket_; }
 
  private:
+  void dropPeers();  // unbind and bind again: every connection and its subscriptions go
   zmq::socket_t socket_;
   std::string endpoint_;
   PublisherCounters counters_;
+  std::unordered_set<std::string> subscribed_;  // distinct prefixes (XPUB tells the first and the last)
   std::string topic_buffer_;
   std::string payload_buffer_;
 };

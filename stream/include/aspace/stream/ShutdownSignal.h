@@ -1,6 +1,6 @@
 #pragma once
-// ShutdownSignal: SIGINT and SIGTERM set a flag that every loop polls; no work is done in the
-// handler. Loops wait in zmq_poll with short timeouts so a signal is seen within ~100 ms.
+// ShutdownSignal: SIGINT, SIGTERM and SIGHUP set a flag that every loop polls; no work is done in
+// the handler. Loops wait in zmq_poll with short timeouts so a signal is seen within ~100 ms.
 #include <atomic>
 
 namespace aspace::stream {

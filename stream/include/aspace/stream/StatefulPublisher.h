@@ -46,7 +46,8 @@ class StatefulPublisher {
   template <class Interrupted>
   bool waitUntil(std::int64_t due_ns, Interrupted&& interrupted);
   /// Waits up to `seconds` for a first subscriber (so a short unpaced run is not lost to the slow
-  /// joiner), serving snapshots meanwhile. Returns whether one came.
+  /// joiner), serving snapshots meanwhile. Returns whether one came. When one came, waits a little
+  /// longer (kSettleMs, and up to kSnapshotWaitMs for the snapshot request a late joiner sends).
   template <class Interrupted>
   bool waitForSubscriber(double seconds, Interrupted&& interrupted);
 
@@ -57,6 +58,8 @@ class StatefulPublisher {
   std::string describe() const;
 
  private:
+  static constexpr int kSettleMs = 50;
+  static constexpr int kSnapshotWaitMs = 500;
   bool waitSlice(std::int64_t due_ns);  // one slice of waitUntil; true when due
   void settleSubscribers();
   Publisher publisher_;

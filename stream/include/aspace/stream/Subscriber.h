@@ -5,14 +5,17 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 #include <zmq.hpp>
 
 #include "aspace/stream/WireCodec.h"
+#include "aspace/stream/WireLimits.h"
 
 namespace aspace::stream {
 
 struct SubscriberOptions {
   int receive_hwm = 10000;  ///< messages queued before ZeroMQ drops (ZMQ_RCVHWM)
+  std::int64_t max_message_bytes = WireLimits::kMaxMessageBytes;  ///< per frame (ZMQ_MAXMSGSIZE)
 };
 
 enum class ReceiveStatus { Message, Timeout, Interrupted };
@@ -20,6 +23,9 @@ enum class ReceiveStatus { Message, Timeout, Interrupted };
 class Subscriber {
  public:
   explicit Subscriber(zmq::context_t& context, SubscriberOptions options = {});
+  ~Subscriber();
+  Subscriber(const Subscriber&) = delete;
+  Subscriber& operator=(const Subscriber&) = delete;
 
   /// Connects to a publisher (normalised by Endpoint). Throws std::runtime_error naming the endpoint.
   void connect(std::string_view endpoint);
@@ -30,12 +36,24 @@ class Subscriber {
   /// Interrupted: a signal arrived (EINTR) — check ShutdownSignal.
   ReceiveStatus receive(Envelope& out, int timeout_ms);
 
+  /// Connects again to every endpoint whose connection was lost since the last call (a publisher
+  /// that sent a frame above max_message_bytes is cut off by ZeroMQ and not reconnected otherwise).
+  /// receive() calls it when nothing is queued; callers reading socket() directly call it. Returns
+  /// how many connections were renewed.
+  int maintainConnections();
+  /// Connections lost so far (publisher restarts, oversized frames, network errors).
+  std::uint64_t disconnects() const { return disconnects_; }
+
   const WireCounters& counters() const { return codec_.counters(); }
   const std::string& lastError() const { return codec_.lastError(); }
   zmq::socket_t& socket() { return socket_; }
 
  private:
   zmq::socket_t socket_;
+  zmq::socket_t monitor_;  // ZMQ_EVENT_DISCONNECTED of socket_
+  std::vector<std::string> endpoints_;
+  std::uint64_t disconnects_ = 0;
+  std::int64_t last_maintenance_ns_ = 0;
   WireCodec codec_;
   zmq::message_t topic_;
   zmq::message_t payload_;

@@ -1,15 +1,13 @@
 #pragma once
-// aspace::replay — recorded sessions: the append-only session file (writer, reader with recovery),
-// the recorder that tees the live bus into it, the replayer that publishes it again on the same
-// wire contract, and exports (C3D, CSV).
-// Crc32c: CRC-32C (Castagnoli, reflected polynomial 0x82F63B78), the checksum of every record.
+// Crc32c: CRC-32C (Castagnoli, reflected polynomial 0x82F63B78), the checksum of every session-file
+// record and of the model file.
 // Chosen over CRC-32 (zlib) for its better error detection on short messages (same choice as
 // iSCSI, ext4 metadata, LevelDB); computed in software, 8 bytes per step.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
 
-namespace aspace::replay {
+namespace aspace::base {
 
 class Crc32c {
  public:
@@ -19,4 +17,4 @@ class Crc32c {
   static std::uint32_t of(std::string_view bytes) { return extend(0, bytes.data(), bytes.size()); }
 };
 
-}  // namespace aspace::replay
+}  // namespace aspace::base

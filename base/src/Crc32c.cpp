@@ -1,9 +1,9 @@
-#include "aspace/replay/Crc32c.h"
+#include "aspace/base/Crc32c.h"
 
 #include <array>
 #include <cstring>
 
-namespace aspace::replay {
+namespace aspace::base {
 
 namespace {
 
@@ -46,4 +46,4 @@ std::uint32_t Crc32c::extend(std::uint32_t crc, const void* data, std::size_t si
   return ~c;
 }
 
-}  // namespace aspace::replay
+}  // namespace aspace::base
