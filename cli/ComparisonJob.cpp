@@ -45,7 +45,8 @@ struct Aligned {
 };
 
 Aligned alignPerformer(const ActionModel& model, const ASpace& space, const PerformerStrides& in,
-                       report::Performer& out, const ComparisonOptions& options) {
+                       report::Performer& out, const ComparisonOptions& options, ClinicalAccumulator& clinical) {
+  const bool withClinical = !in.clinical.empty() && in.clinical.size() == in.strides.size();
   Aligned al;
   Synchroniser::Options sync_options;
   sync_options.timingWeight = options.timingWeight;
@@ -74,6 +75,7 @@ Aligned alignPerformer(const ActionModel& model, const ASpace& space, const Perf
       out.skipped.push_back({where, "linear time normalisation failed"});
       continue;
     }
+    if (withClinical) clinical.add(in.clinical[static_cast<std::size_t>(index - 1)], sync);
     al.syncY.push_back(sync.samples());
     al.syncX.push_back(space.backProjectRows(sync.samples()));
     al.linearY.push_back(lin.samples());
@@ -207,6 +209,7 @@ report::ComparisonResult compareStrides(const ActionModel& model, const Performe
   r.alpha = options.alpha;
 
   Aligned al[2];
+  ClinicalAccumulator clinical[2] = {ClinicalAccumulator(model), ClinicalAccumulator(model)};
   const PerformerStrides* in[2] = {&a, &b};
   report::Performer* out[2] = {&r.a, &r.b};
   for (int side = 0; side < 2; ++side) {
@@ -216,7 +219,7 @@ report::ComparisonResult compareStrides(const ActionModel& model, const Performe
     p.stridesFound = static_cast<int>(in[side]->strides.size());
     for (const auto& s : in[side]->skipped) p.skipped.push_back({s.file, s.reason});
     if (progress) progress("synchronise", side, 2, p.label);
-    al[side] = alignPerformer(model, space, *in[side], p, options);
+    al[side] = alignPerformer(model, space, *in[side], p, options, clinical[side]);
     p.stridesSynchronised = static_cast<int>(al[side].used.size());
     p.postureProjections = al[side].projections;
     if (p.stridesSynchronised < 2)
@@ -233,6 +236,13 @@ report::ComparisonResult compareStrides(const ActionModel& model, const Performe
     throw JobError("comparison failed on the synchronised curves (non-finite values or shape mismatch)");
   r.dimensions = main.dimensions();
   r.ranking = main.limbRanking();
+  // Clinical angles over the same synchronised cycle (a separate block of the result).
+  if (a.clinical.empty() || b.clinical.empty()) {
+    r.clinical.note = "no clinical angles were computed for these strides";
+    r.clinical.alpha = options.alpha;
+  } else {
+    r.clinical = compareClinical(clinical[0], clinical[1], options.alpha);
+  }
 
   auto alignment = [&](const std::string& method, const std::vector<Eigen::MatrixXd>& yA,
                        const std::vector<Eigen::MatrixXd>& yB, const std::vector<Eigen::MatrixXd>& xA,
@@ -281,6 +291,7 @@ report::ComparisonResult compareWalkers(const ActionModel& model, const std::vec
     throw JobError("model variant '" + model.variant + "' unknown; expected full-body-37 or lower-body-16");
   TrialOptions to;
   to.markerSet = options.markerSet;
+  to.clinical = true;
   PerformerStrides side[2];
   const std::vector<std::string>* files[2] = {&filesA, &filesB};
   for (int s = 0; s < 2; ++s) {
@@ -289,6 +300,7 @@ report::ComparisonResult compareWalkers(const ActionModel& model, const std::vec
     side[s].files = *files[s];
     side[s].strides = std::move(t.strides);
     side[s].skipped = std::move(t.skipped);
+    side[s].clinical = std::move(t.clinical);
   }
   report::ComparisonResult r = compareStrides(model, side[0], side[1], options, progress);
   if (!outDir.empty()) report::ReportWriter::write(r, outDir);

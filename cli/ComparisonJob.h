@@ -37,6 +37,9 @@ struct PerformerStrides {
   std::vector<std::string> files;
   std::vector<analysis::Stride> strides;
   std::vector<SkippedInput> skipped;
+  /// Clinical angles, events and joints per stride, same order as strides; empty = the comparison
+  /// has no clinical part (report::ComparisonResult::clinical says so).
+  std::vector<ClinicalStride> clinical;
 };
 
 /// Compares two performers' strides. Throws JobError when a performer has fewer than 2 strides

@@ -34,9 +34,10 @@ struct Analysed {
   TrialReport report;
   analysis::TrialAnalysis analysis;
   double t0 = 0;  ///< file time of posture row 0
+  std::vector<ClinicalStride> clinical;  ///< one per stride when asked for
 };
 
-Analysed analyseFile(const std::string& file, const analysis::MarkerSet* set) {
+Analysed analyseFile(const std::string& file, const analysis::MarkerSet* set, bool clinical) {
   Analysed out;
   out.report.file = file;
   acquisition::Recording rec;
@@ -77,6 +78,7 @@ Analysed analyseFile(const std::string& file, const analysis::MarkerSet* set) {
     return out;
   }
   out.report.usable = true;
+  if (clinical) out.clinical = clinicalStrides(rec, out.analysis, out.t0);
   return out;
 }
 
@@ -126,7 +128,7 @@ TrialStrides collectStrides(const std::vector<std::string>& files, const TrialOp
   analysed.reserve(files.size());
   for (size_t i = 0; i < files.size(); ++i) {
     if (progress) progress("read", static_cast<int>(i), static_cast<int>(files.size()), files[i]);
-    analysed.push_back(analyseFile(files[i], set));
+    analysed.push_back(analyseFile(files[i], set, options.clinical));
   }
   if (progress) progress("read", static_cast<int>(files.size()), static_cast<int>(files.size()), "");
 
@@ -187,6 +189,7 @@ TrialStrides collectStrides(const std::vector<std::string>& files, const TrialOp
       s.right_heel_trough = right_troughs[k];
       s.left_heel_trough = left_troughs[k];
       out.strides.push_back(std::move(s));
+      if (options.clinical) out.clinical.push_back(k < a.clinical.size() ? std::move(a.clinical[k]) : ClinicalStride{});
     }
     out.trials.push_back(r);
   }

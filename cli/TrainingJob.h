@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "ClinicalComparison.h"
 #include "aspace/analysis/ActionModel.h"
 #include "aspace/analysis/BodyModel.h"
 #include "aspace/analysis/Stride.h"
@@ -23,6 +24,7 @@ class JobError : public std::runtime_error {
 struct TrialOptions {
   std::string markerSet;  ///< preset name (MarkerSetCatalog); empty = choose per file
   std::string variant;    ///< "full", "lower", or empty = full when every trial fills it, else lower
+  bool clinical = false;  ///< also each stride's clinical angles, events and joints (TrialStrides::clinical)
 };
 
 struct TrainingOptions : TrialOptions {
@@ -53,6 +55,7 @@ struct TrialStrides {
   std::vector<analysis::Stride> strides;  ///< source = file path
   std::vector<TrialReport> trials;        ///< one per input file, input order
   std::vector<SkippedInput> skipped;      ///< whole files left out
+  std::vector<ClinicalStride> clinical;   ///< with TrialOptions::clinical: one per stride, same order
 };
 
 /// stage ("read", "train"), item done so far, total, current item.

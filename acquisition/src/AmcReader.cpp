@@ -1,5 +1,7 @@
 #include "aspace/acquisition/AmcReader.h"
 
+#include <Eigen/Geometry>
+
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
@@ -110,6 +112,14 @@ Recording AmcReader::parse(std::string_view amc_text, const std::string& name, c
 
   ForwardKinematics fk(skeleton);
   std::vector<double> pose(fk.poseSize(), 0.0);
+  // Rest pose (all motion values zero): the reference of every segment orientation.
+  fk.compute(pose.data());
+  const double restMetres = skeleton.metresPerUnit();
+  rec.orientations.rest.resize(markerCount, 3);
+  rec.orientations.rest.row(0) = (fk.rootPosition() * restMetres).transpose();
+  for (std::size_t b = 0; b < bones.size(); ++b)
+    rec.orientations.rest.row(static_cast<Eigen::Index>(b) + 1) = (fk.boneEnd(static_cast<int>(b)) * restMetres).transpose();
+  rec.orientations.rotations.resize(static_cast<Eigen::Index>(frameCount), 4 * markerCount);
   std::vector<char> given(bones.size() + 1, 0), givenInFirst;  // slot 0: root
   std::size_t frameLine = 0;
   long long frameNumber = 0, previousFrame = 0;
@@ -138,6 +148,13 @@ Recording AmcReader::parse(std::string_view amc_text, const std::string& name, c
     fk.compute(pose.data());
     rec.markers.setPosition(row, 0, fk.rootPosition() * metres);
     for (std::size_t b = 0; b < bones.size(); ++b) rec.markers.setPosition(row, static_cast<int>(b) + 1, fk.boneEnd(b) * metres);
+    auto orientation = rec.orientations.rotations.row(row);
+    const auto store = [&](int m, const Eigen::Matrix3d& r) {
+      const Eigen::Quaterniond q(r);
+      orientation.segment<4>(4 * m) << q.w(), q.x(), q.y(), q.z();
+    };
+    store(0, fk.rootRotation());
+    for (std::size_t b = 0; b < bones.size(); ++b) store(static_cast<int>(b) + 1, fk.boneRotation(static_cast<int>(b)));
   };
 
   for (i = firstFrameLine; i < lines.size(); ++i) {

@@ -1,5 +1,7 @@
 #include "aspace/acquisition/BvhReader.h"
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <cstdio>
 
@@ -68,6 +70,14 @@ Recording BvhReader::parse(std::string_view text, const std::string& name) {
   std::vector<double> values(hierarchy.channelCount());
   std::vector<Eigen::Vector3d> positions(joints.size());
   std::vector<Eigen::Matrix3d> rotations(joints.size());
+  // Rest pose (all channels zero): the reference of every joint orientation.
+  {
+    const std::vector<double> zeros(hierarchy.channelCount(), 0.0);
+    hierarchy.pose(zeros.data(), positions, rotations);
+    rec.orientations.rest.resize(markerCount, 3);
+    for (int m = 0; m < markerCount; ++m) rec.orientations.rest.row(m) = (positions[m] * kMetresPerUnit).transpose();
+  }
+  rec.orientations.rotations.resize(static_cast<Eigen::Index>(rows), 4 * markerCount);
   const std::size_t expected = values.size();
   int row = 0;
   for (; i < lines.size(); ++i) {
@@ -78,7 +88,11 @@ Recording BvhReader::parse(std::string_view text, const std::string& name) {
       lines.fail(i, "expected " + std::to_string(expected) + " channel values, found " + std::to_string(cells.size()));
     for (std::size_t k = 0; k < expected; ++k) values[k] = lines.toDouble(i, cells[k], "a channel value");
     hierarchy.pose(values.data(), positions, rotations);
-    for (int m = 0; m < markerCount; ++m) rec.markers.setPosition(row, m, positions[m] * kMetresPerUnit);
+    for (int m = 0; m < markerCount; ++m) {
+      rec.markers.setPosition(row, m, positions[m] * kMetresPerUnit);
+      const Eigen::Quaterniond q(rotations[m]);
+      rec.orientations.rotations.row(row).segment<4>(4 * m) << q.w(), q.x(), q.y(), q.z();
+    }
     ++row;
   }
 

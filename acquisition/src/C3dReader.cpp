@@ -142,6 +142,40 @@ std::int64_t twoWordField(const C3dParameter* p) {
   return static_cast<std::int64_t>(p->unsignedNumber(0)) + 65536 * static_cast<std::int64_t>(p->unsignedNumber(1));
 }
 
+// Model outputs named by POINT:TYPE_GROUPS (pairs: list parameter, unit type, e.g. ANGLES/ANGLE) or,
+// without it, the groups the C3D format names. Their values are in POINT:<TYPE>_UNITS, not in
+// POINT:UNITS: the decoder applied the marker scaling, so the value in the quantity's own unit is the
+// decoded coordinate divided by it. Groups whose unit is a length are positions (modelled markers) and
+// stay markers only.
+PointQuantities pointQuantities(const C3dParameters& params, const std::vector<std::string>& stored_labels,
+                                const analysis::MarkerSequence& seq, double unit_m) {
+  std::vector<std::string> groups = params.strings("POINT", "TYPE_GROUPS");
+  if (groups.size() < 2) groups = {"ANGLES", "ANGLE", "FORCES", "FORCE", "MOMENTS", "MOMENT", "POWERS", "POWER"};
+  PointQuantities q;
+  std::vector<int> points;
+  for (std::size_t g = 0; g + 1 < groups.size(); g += 2) {
+    const std::string kind = lower(groups[g + 1]);
+    if (kind.empty()) continue;
+    const std::vector<std::string> units = params.strings("POINT", groups[g + 1] + "_UNITS");
+    const std::string unit = units.empty() ? std::string() : units[0];
+    if (metresPerUnit(unit) != 0) continue;
+    for (const std::string& label : params.strings("POINT", groups[g])) {
+      const auto at = std::find(stored_labels.begin(), stored_labels.end(), label);
+      if (label.empty() || at == stored_labels.end()) continue;
+      const int point = static_cast<int>(at - stored_labels.begin());
+      if (std::find(points.begin(), points.end(), point) != points.end()) continue;
+      points.push_back(point);
+      q.labels.push_back(seq.labels[static_cast<std::size_t>(point)]);
+      q.kinds.push_back(kind);
+      q.units.push_back(unit);
+    }
+  }
+  q.values.resize(seq.frameCount(), 3 * static_cast<Eigen::Index>(points.size()));
+  for (std::size_t k = 0; k < points.size(); ++k)
+    q.values.middleCols(3 * static_cast<Eigen::Index>(k), 3) = seq.positions.middleCols(3 * points[k], 3) / unit_m;
+  return q;
+}
+
 }  // namespace
 
 Recording C3dReader::read(const std::string& path) {
@@ -316,6 +350,7 @@ Recording C3dReader::read(std::span<const std::uint8_t> bytes, const std::string
     rec.warnings.push_back("POINT:LABELS holds " + std::to_string(labels.size()) + " labels for " + std::to_string(points) +
                            " points; the rest are named P<n>");
   labels.resize(static_cast<std::size_t>(points));
+  const std::vector<std::string> stored_labels = labels;  // before duplicates are renamed
   std::map<std::string, int> seen;
   std::vector<std::string> duplicates;
   for (int i = 0; i < points; ++i) {
@@ -364,6 +399,8 @@ Recording C3dReader::read(std::span<const std::uint8_t> bytes, const std::string
       rec.warnings.push_back(std::to_string(zero_gaps) + " samples stored as (0,0,0) with word 4 = 0 read as missing");
   }
 
+  rec.quantities = pointQuantities(params, stored_labels, seq, unit_m);
+
   // --- events ------------------------------------------------------------------------------------
   const C3dParameter* times = params.find("EVENT", "TIMES");
   if (times && !times->numbers.empty()) {
@@ -388,6 +425,8 @@ Recording C3dReader::read(std::span<const std::uint8_t> bytes, const std::string
   }
 
   // --- metadata ----------------------------------------------------------------------------------
+  rec.parameters.reserve(params.all().size());
+  for (const C3dParameter& p : params.all()) rec.parameters.push_back({p.group, p.name, p.numbers, p.strings});
   auto firstString = [&](const char* g, const char* n) {
     auto s = params.strings(g, n);
     return s.empty() ? std::string() : s[0];

@@ -135,25 +135,34 @@ Synchroniser& Synchroniser::compute(const CubicSpline& curve) {
   const int U = std::max(options_.outputSamples, 1);
   samples_.resize(U, m);
   samplePhases_.resize(U);
-  Eigen::Index k = 0;
   for (int i = 0; i < U; ++i) {
-    const double u = static_cast<double>(i) / U;
-    while (k + 1 < K && u >= reference_.arcs(k + 1)) ++k;
-    const double s0 = reference_.arcs(k), s1 = k + 1 < K ? reference_.arcs(k + 1) : 1.0;
-    const double frac = (u - s0) / (s1 - s0);
-    double phi;
-    if (ownArcs_(k + 1) - ownArcs_(k) > 1e-12 * arc_.totalLength()) {
-      phi = phaseOfArc(ownArcs_(k) + frac * (ownArcs_(k + 1) - ownArcs_(k)));
-    } else {  // the curve does not move in this segment: fall back to linear in phase
-      const double phiEnd = k + 1 < K ? unrolled_(k + 1) : unrolled_(0) + 1.0;
-      phi = unrolled_(k) + frac * (phiEnd - unrolled_(k));
-    }
-    samplePhases_(i) = phi - std::floor(phi);
+    samplePhases_(i) = inverseWarp(static_cast<double>(i) / U);
     curve_.evaluate(curve.start() + period * samplePhases_(i), y);
     samples_.row(i) = y.transpose();
   }
   status_ = Status::Ok;
   return *this;
+}
+
+double Synchroniser::inverseWarp(double u) const {
+  const Eigen::Index K = unrolled_.size();
+  Eigen::Index k = 0;
+  while (k + 1 < K && u >= reference_.arcs(k + 1)) ++k;
+  const double s0 = reference_.arcs(k), s1 = k + 1 < K ? reference_.arcs(k + 1) : 1.0;
+  const double frac = (u - s0) / (s1 - s0);
+  double phi;
+  if (ownArcs_(k + 1) - ownArcs_(k) > 1e-12 * arc_.totalLength()) {
+    phi = phaseOfArc(ownArcs_(k) + frac * (ownArcs_(k + 1) - ownArcs_(k)));
+  } else {  // the curve does not move in this segment: fall back to linear in phase
+    const double phiEnd = k + 1 < K ? unrolled_(k + 1) : unrolled_(0) + 1.0;
+    phi = unrolled_(k) + frac * (phiEnd - unrolled_(k));
+  }
+  return phi - std::floor(phi);
+}
+
+double Synchroniser::curvePhase(double s) const {
+  if (status_ != Status::Ok || !std::isfinite(s)) return std::numeric_limits<double>::quiet_NaN();
+  return inverseWarp(s - std::floor(s));
 }
 
 double Synchroniser::warp(double phi) const {

@@ -1,5 +1,7 @@
 #include "aspace/report/ReportWriter.h"
 
+#include "ClinicalReport.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -125,6 +127,7 @@ json ReportWriter::summary(const ComparisonResult& r) {
   j["alignment"] = al;
   j["alpha"] = r.alpha;
   j["significance"] = "Welch t per phase sample, Benjamini-Hochberg FDR per limb angle";
+  j["clinical"] = clinical::summary(r);
   return j;
 }
 
@@ -149,6 +152,7 @@ std::string ReportWriter::curvesCsv(const ComparisonResult& r) {
       }
     }
   }
+  out << clinical::csvRows(r);  // the clinical angles: limb = joint ("left_knee"), angle = plane, 0-100 %
   return out.str();
 }
 
@@ -206,6 +210,7 @@ std::string ReportWriter::html(const ComparisonResult& r) {
                     {"romA", round4(d.rangeA)}, {"romB", round4(d.rangeB)}, {"share", round4(d.significantShare)}});
   }
   data["dimensions"] = dims;
+  data["clinical"] = clinical::pageData(r);
   std::string payload = data.dump();
   // Inside <script>, "</" would end the element: JSON allows "\/" for "/".
   for (size_t pos = 0; (pos = payload.find("</", pos)) != std::string::npos; pos += 3) payload.replace(pos, 2, "<\\/");
@@ -272,7 +277,9 @@ share of the cycle where the difference is significant (Welch t per phase sample
 <p class="note">The same comparison under three alignments of every stride. Residual phase variance: across-stride variance
 left after aligning (aSpace units, summed over coordinates, mean over the cycle); lower = more timing removed.</p>
 <div class="panel"><table id="alignment-table"></table></div>
-<h2>Limb angles over the gait cycle (paper Fig. 9)</h2>
+)html";
+  page += clinical::sectionHtml();
+  page += R"html(<h2>Limb angles over the gait cycle (paper Fig. 9)</h2>
 <p class="note">Mean &plusmn; SD over strides, each stride warped by its own key-frame warp; dashed: the curve back-projected from the
 performer's own p-action. Grey background: difference significant. Purple dotted: the model's key-frames. 0 % = right foot strike.</p>
 <div id="limbs"></div>
@@ -430,6 +437,9 @@ performer's own p-action. Grey background: difference significant. Purple dotted
     '</span> &nbsp; bands ±1 SD · dashed: own p-action');
   limbsDiv.insertBefore(legend, limbsDiv.firstChild);
 
+)html";
+  page += clinical::sectionScript();
+  page += R"html(
   // Render check for tests: every chart drawn with a non-empty canvas, no script error.
   const drawn = charts.filter((c) => c.canvas && c.canvas.width > 0 && c.canvas.height > 0 && c.data.datasets.length > 0).length;
   const root = document.documentElement;

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 
 #include "CliFixtures.h"
 #include "aspace/model/ModelFile.h"
@@ -74,7 +75,17 @@ TEST(CompareCommand, WritesSummaryCurvesAndReport) {
 
   const std::string csv = slurp(dir + "/curves.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "performer,limb,angle,phase_pct,mean,sd,strides");
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 37 * 100);
+  // The limb angles (37 dimensions x 100 samples per performer), then the clinical angles (limb = a joint).
+  int limbRows = 0, clinicalRows = 0;
+  std::istringstream rows(csv.substr(csv.find('\n') + 1));
+  for (std::string row; std::getline(rows, row);) {
+    const std::string limb = row.substr(row.find(',') + 1, row.find(',', row.find(',') + 1) - row.find(',') - 1);
+    const bool clinical = limb == "pelvis" || limb.find("_hip") != std::string::npos || limb.find("_knee") != std::string::npos ||
+                          limb.find("_ankle") != std::string::npos || limb.find("_foot") != std::string::npos;
+    ++(clinical ? clinicalRows : limbRows);
+  }
+  EXPECT_EQ(limbRows, 2 * 37 * 100);
+  EXPECT_EQ(clinicalRows, 2 * 23 * 101);
   EXPECT_NE(csv.find("\nCMU 07,right_arm,elevation,"), std::string::npos);
 
   const std::string html = slurp(dir + "/report.html");
@@ -119,7 +130,11 @@ TEST(CompareCommand, ReportRendersInHeadlessChromium) {
   std::cout << "charts " << charts << ", drawn " << attribute(page, "data-charts-drawn") << ", errors "
             << attribute(page, "data-errors") << "\n";
   EXPECT_EQ(attribute(page, "data-errors"), "0");
-  EXPECT_EQ(charts, "42");  // ranking, profile, postures, 2 p-actions, 37 limb angles (u included)
+  // ranking, profile, postures, 2 p-actions, 37 limb angles (u included), and the clinical section's
+  // charts: curves and differences of 19 angles, curves only of the 4 constant knee angles.
+  EXPECT_EQ(attribute(page, "data-clinical-charts"), "42");
+  EXPECT_EQ(attribute(page, "data-stick-figures"), "6");
+  EXPECT_EQ(charts, "84");
   EXPECT_EQ(attribute(page, "data-charts-drawn"), charts);
   EXPECT_EQ(attribute(page, "data-rendered"), "ok");
 
@@ -130,4 +145,59 @@ TEST(CompareCommand, ReportRendersInHeadlessChromium) {
   ASSERT_TRUE(std::filesystem::exists(png));
   EXPECT_GT(std::filesystem::file_size(png), 50'000u);
   std::cout << "screenshot: " << png << "\n";
+}
+
+// The clinical block (docs/kinematics.md, "In the comparison"): every angle compared on 0-100 %,
+// the difference inside its interval, foot off found, the key-frame postures, rows in curves.csv.
+TEST(CompareCommand, ClinicalAnglesBesideTheLimbAngles) {
+  const std::string dir = reportDir();
+  const auto j = nlohmann::json::parse(slurp(dir + "/summary.json"));
+  const auto& c = j["clinical"];
+  ASSERT_TRUE(c["computed"].get<bool>()) << c["note"];
+  ASSERT_EQ(c["angles"].size(), 23u);
+  for (const auto& a : c["angles"]) {
+    const std::string name = a["name"];
+    SCOPED_TRACE(name);
+    // CMU knees have one degree of freedom: their abduction and rotation are constant, not compared.
+    if (name.find("knee_abduction") != std::string::npos || name.find("knee_rotation") != std::string::npos) {
+      EXPECT_FALSE(a["compared"].get<bool>());
+      EXPECT_NE(a["note"].get<std::string>().find("constant"), std::string::npos);
+      continue;
+    }
+    ASSERT_TRUE(a["compared"].get<bool>());
+    EXPECT_EQ(a["strides_a"].get<int>(), j["performers"]["a"]["strides_synchronised"].get<int>());
+    const auto& d = a["difference_deg"];
+    ASSERT_EQ(d.size(), 101u);
+    for (size_t i = 0; i < d.size(); ++i) {
+      EXPECT_LE(a["difference_ci95_low_deg"][i].get<double>(), d[i].get<double>() + 1e-9);
+      EXPECT_GE(a["difference_ci95_high_deg"][i].get<double>(), d[i].get<double>() - 1e-9);
+    }
+  }
+  // Knee flexion of a normal walk: a range of motion of about 60°.
+  for (const auto& a : c["angles"])
+    if (a["name"] == "right_knee_flexion") {
+      EXPECT_GT(a["rom_a_deg"].get<double>(), 45);
+      EXPECT_LT(a["rom_a_deg"].get<double>(), 80);
+    }
+  for (const char* side : {"a", "b"}) {
+    const auto& p = c["performers"][side];
+    EXPECT_EQ(p["models"], "skeleton (cmu-asf)");
+    EXPECT_EQ(p["foot_off_source"], "detected");  // CMU files carry no events
+    EXPECT_GT(p["right_foot_off_pct"]["mean"].get<double>(), 55);
+    EXPECT_LT(p["right_foot_off_pct"]["mean"].get<double>(), 68);
+    EXPECT_GT(p["left_foot_off_pct"]["mean"].get<double>(), 5);
+    EXPECT_LT(p["left_foot_off_pct"]["mean"].get<double>(), 18);
+  }
+  ASSERT_EQ(c["keyframe_postures"].size(), j["keyframes"].size());
+  for (const auto& k : c["keyframe_postures"]) {
+    EXPECT_GT(k["a"]["strides"].get<int>(), 0);
+    EXPECT_TRUE(k["a"]["joints_m"].contains("right_knee"));
+    EXPECT_TRUE(k["b"]["joints_m"].contains("head"));
+  }
+  const std::string csv = slurp(dir + "/curves.csv");
+  EXPECT_NE(csv.find("\nCMU 07,left_knee,flexion,0.000,"), std::string::npos);
+  EXPECT_NE(csv.find("\nCMU 35,pelvis,tilt,100.000,"), std::string::npos);
+  EXPECT_NE(csv.find("\nCMU 35,right_foot,progression,50.000,"), std::string::npos);
+  const std::string html = slurp(dir + "/report.html");
+  EXPECT_NE(html.find("<div id=\"clinical\"></div>"), std::string::npos);
 }

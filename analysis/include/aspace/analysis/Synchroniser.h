@@ -53,11 +53,15 @@ class Synchroniser {
   const Eigen::MatrixXd& samples() const { return samples_; }
   /// Curve phase of each output sample (the inverse warp).
   const Eigen::VectorXd& samplePhases() const { return samplePhases_; }
+  /// The inverse warp at any reference phase s (wrapped into [0, 1)): the curve phase φ ∈ [0, 1)
+  /// that lands on s. samplePhases()(i) == curvePhase(i / outputSamples). NaN before compute().
+  double curvePhase(double s) const;
   const Reference& reference() const { return reference_; }
 
  private:
   double ownArc(double unrolledPhi) const;          // curve's arc length from φ = 0, unrolled
   double phaseOfArc(double unrolledArc) const;      // inverse of ownArc
+  double inverseWarp(double s) const;               // curve phase at reference phase s ∈ [0, 1)
 
   Reference reference_;
   Options options_;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "aspace/analysis/StrideComparison.h"
+#include "aspace/report/ClinicalComparison.h"
 
 namespace aspace::report {
 
@@ -61,6 +62,8 @@ struct ComparisonResult {
   std::vector<analysis::StrideComparison::Limb> ranking;
   std::vector<Alignment> alignments;  ///< keyframe, linear, dtw
   double alpha = 0.05;
+  /// Hip, knee, ankle and pelvis angles over the synchronised cycle (its own block).
+  ClinicalComparison clinical;
 };
 
 }  // namespace aspace::report

@@ -1,0 +1,290 @@
+#include "ClinicalReport.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "aspace/analysis/BodyModel.h"
+
+namespace aspace::report::clinical {
+namespace {
+
+using nlohmann::json;
+
+double round3(double v) { return std::isfinite(v) ? std::round(v * 1e3) / 1e3 : 0.0; }
+
+json vec(const Eigen::VectorXd& v) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(std::isfinite(v(i)) ? json(round3(v(i))) : json(nullptr));
+  return a;
+}
+
+json timing(const EventTiming& e) {
+  if (e.strides == 0) return nullptr;
+  return {{"mean", e.meanPercent}, {"sd", e.sdPercent}, {"strides", e.strides}};
+}
+
+json performer(const ClinicalPerformer& p) {
+  return {{"models", p.models},
+          {"foot_off_source", p.eventSource},
+          {"right_foot_off_pct", timing(p.rightFootOff)},
+          {"left_foot_off_pct", timing(p.leftFootOff)},
+          {"left_foot_strike_pct", timing(p.leftFootStrike)},
+          {"unavailable", p.unavailable}};
+}
+
+double significantShare(const ClinicalCurve& c) {
+  return c.significant.size() ? static_cast<double>(c.significant.count()) / static_cast<double>(c.significant.size()) : 0.0;
+}
+
+// Mean joint positions of a key-frame in the sagittal view: [forward (z), up (y)] or null.
+json sagittal(const KeyFramePosture& k) {
+  json j = json::array();
+  for (int m = 0; m < analysis::kLandmarkCount; ++m)
+    j.push_back((k.valid >> m) & 1u ? json::array({round3(k.joints(2, m)), round3(k.joints(1, m))}) : json(nullptr));
+  return j;
+}
+
+}  // namespace
+
+json summary(const ComparisonResult& r) {
+  const ClinicalComparison& c = r.clinical;
+  json j;
+  j["computed"] = c.computed;
+  j["note"] = c.note;
+  j["conventions"] = "Plug-in Gait (docs/kinematics.md): flexion, adduction, internal rotation, dorsiflexion positive; "
+                     "pelvis as the right side; foot progression toe-in positive";
+  j["grid"] = "0-100 % of the gait cycle from the right foot strike, 101 samples, key-frame synchronised";
+  j["alpha"] = c.alpha;
+  j["performers"] = {{"a", performer(c.a)}, {"b", performer(c.b)}};
+  json angles = json::array();
+  for (const auto& curve : c.curves) {
+    json e = {{"name", curve.name}, {"joint", curve.joint}, {"plane", curve.plane}, {"compared", curve.compared},
+              {"strides_a", curve.stridesA}, {"strides_b", curve.stridesB}};
+    if (!curve.note.empty()) e["note"] = curve.note;
+    if (curve.compared) {
+      e["rms_diff_deg"] = curve.rmsDifference;
+      e["max_diff_deg"] = curve.maxAbsDifference;
+      e["max_diff_pct"] = curve.maxDifferencePercent;
+      e["rom_a_deg"] = curve.rangeA;
+      e["rom_b_deg"] = curve.rangeB;
+      e["significant_share"] = significantShare(curve);
+      e["difference_deg"] = vec(curve.difference);
+      e["difference_ci95_low_deg"] = vec(curve.lower);
+      e["difference_ci95_high_deg"] = vec(curve.upper);
+    }
+    angles.push_back(e);
+  }
+  j["angles"] = angles;
+  json kfs = json::array();
+  for (std::size_t k = 0; k < std::max(c.a.keyFrames.size(), c.b.keyFrames.size()); ++k) {
+    json e;
+    e["number"] = k + 1;
+    for (const auto* p : {&c.a, &c.b}) {
+      if (k >= p->keyFrames.size()) continue;
+      const auto& kf = p->keyFrames[k];
+      e["pct"] = kf.percent;
+      json joints = json::object();
+      for (int m = 0; m < analysis::kLandmarkCount; ++m)
+        if ((kf.valid >> m) & 1u)
+          joints[std::string(analysis::jointName(m))] = {round3(kf.joints(0, m)), round3(kf.joints(1, m)), round3(kf.joints(2, m))};
+      e[p == &c.a ? "a" : "b"] = {{"strides", kf.strides}, {"joints_m", joints}};
+    }
+    kfs.push_back(e);
+  }
+  j["keyframe_postures"] = kfs;
+  return j;
+}
+
+std::string csvRows(const ComparisonResult& r) {
+  std::ostringstream out;
+  char line[256];
+  for (int side = 0; side < 2; ++side) {
+    std::string label = side == 0 ? r.a.label : r.b.label;
+    std::replace(label.begin(), label.end(), ',', ';');
+    for (const auto& c : r.clinical.curves) {
+      const Eigen::VectorXd& mean = side == 0 ? c.meanA : c.meanB;
+      const Eigen::VectorXd& sd = side == 0 ? c.sdA : c.sdB;
+      if (mean.size() != r.clinical.percent.size()) continue;
+      for (Eigen::Index i = 0; i < mean.size(); ++i) {
+        std::snprintf(line, sizeof line, "%s,%s,%s,%.3f,%.6g,%.6g,%d\n", label.c_str(), c.joint.c_str(), c.plane.c_str(),
+                      r.clinical.percent(i), mean(i), sd(i), side == 0 ? c.stridesA : c.stridesB);
+        out << line;
+      }
+    }
+  }
+  return out.str();
+}
+
+json pageData(const ComparisonResult& r) {
+  const ClinicalComparison& c = r.clinical;
+  json j;
+  j["computed"] = c.computed;
+  j["note"] = c.note;
+  j["percent"] = vec(c.percent);
+  json curves = json::array();
+  for (const auto& curve : c.curves) {
+    json sig = json::array();
+    for (Eigen::Index i = 0; i < curve.significant.size(); ++i) sig.push_back(curve.significant(i) ? 1 : 0);
+    curves.push_back({{"name", curve.name}, {"joint", curve.joint}, {"plane", curve.plane}, {"compared", curve.compared},
+                      {"note", curve.note}, {"na", curve.stridesA}, {"nb", curve.stridesB},
+                      {"meanA", vec(curve.meanA)}, {"sdA", vec(curve.sdA)}, {"meanB", vec(curve.meanB)}, {"sdB", vec(curve.sdB)},
+                      {"diff", vec(curve.difference)}, {"lo", vec(curve.lower)}, {"hi", vec(curve.upper)}, {"sig", sig},
+                      {"rms", round3(curve.rmsDifference)}, {"max", round3(curve.maxAbsDifference)},
+                      {"maxPct", round3(curve.maxDifferencePercent)}, {"romA", round3(curve.rangeA)}, {"romB", round3(curve.rangeB)},
+                      {"share", round3(significantShare(curve))}});
+  }
+  j["curves"] = curves;
+  json perf = json::array();
+  for (const auto* p : {&c.a, &c.b}) {
+    json kfs = json::array();
+    for (const auto& k : p->keyFrames)
+      kfs.push_back({{"number", k.keyFrame + 1}, {"pct", round3(k.percent)}, {"strides", k.strides}, {"joints", sagittal(k)}});
+    perf.push_back({{"models", p->models}, {"source", p->eventSource}, {"rfo", timing(p->rightFootOff)},
+                    {"lfo", timing(p->leftFootOff)}, {"lfs", timing(p->leftFootStrike)}, {"keyframes", kfs},
+                    {"unavailable", p->unavailable}});
+  }
+  j["performers"] = perf;
+  json bones = json::array();
+  for (const auto& l : analysis::BodyModel::limbs()) bones.push_back({analysis::index(l.from), analysis::index(l.to)});
+  bones.push_back({analysis::index(analysis::Joint::LeftAnkle), analysis::index(analysis::Joint::LeftHeel)});
+  bones.push_back({analysis::index(analysis::Joint::RightAnkle), analysis::index(analysis::Joint::RightHeel)});
+  bones.push_back({analysis::index(analysis::Joint::Pelvis), analysis::index(analysis::Joint::LeftHip)});
+  bones.push_back({analysis::index(analysis::Joint::Pelvis), analysis::index(analysis::Joint::RightHip)});
+  j["bones"] = bones;
+  return j;
+}
+
+const char* sectionHtml() {
+  return R"html(<h2>Clinical kinematics (Plug-in Gait conventions)</h2>
+<p class="note">Hip, knee, ankle and pelvis angles as the conventional gait model defines them (docs/kinematics.md), over the same
+key-frame synchronised cycle as the limb angles, resampled on 0-100 % of the gait cycle from the right foot strike (101 samples).
+Bands: mean &plusmn; 1 SD over strides. Below each: the difference A &minus; B with its 95 % interval (Welch); grey: significant
+(Benjamini-Hochberg). Vertical lines: foot off (solid right, dashed left) of each performer.</p>
+<div id="clinical"></div>
+)html";
+}
+
+const char* sectionScript() {
+  return R"js(
+  // Clinical kinematics: key-frame stick figures, then one row of charts per joint.
+  (function () {
+    const C = D.clinical, box = document.getElementById('clinical');
+    if (!C || !C.computed) { box.appendChild(el('p', {className: 'note'}, esc(C ? C.note : 'not computed'))); return; }
+    const P = C.performers, pc = C.percent;
+    const t = (e) => e ? fmt(e.mean, 1) + ' ± ' + fmt(e.sd, 1) + ' %' : 'unknown';
+    box.appendChild(el('p', {className: 'note'}, [0, 1].map((i) => '<span class="' + (i ? 'b' : 'a') + '">' + esc(L[i]) + '</span>: ' +
+      esc(P[i].models || 'no angle model') + '; right foot off ' + t(P[i].rfo) + ', left foot off ' + t(P[i].lfo) +
+      ', left foot strike ' + t(P[i].lfs) + (P[i].source ? ' (' + esc(P[i].source) + ')' : '')).join('<br>')));
+    const missing = P[0].unavailable.concat(P[1].unavailable);
+    if (missing.length) box.appendChild(el('ul', {className: 'skipped'}, missing.slice(0, 12).map((m) => '<li>' + esc(m) + '</li>').join('') +
+      (missing.length > 12 ? '<li>… ' + (missing.length - 12) + ' more</li>' : '')));
+
+    // Key-frame postures, side view (walking to the right), both performers overlaid, numbered.
+    const figs = el('div', {className: 'panel', id: 'clinical-keyframes'});
+    figs.appendChild(el('h3', {}, 'Postures at the model\'s key-frames (side view, walking to the right)'));
+    const row = el('div', {}); row.style.display = 'flex'; row.style.flexWrap = 'wrap'; row.style.gap = '6px';
+    figs.appendChild(row); box.appendChild(figs);
+    let zmin = Infinity, zmax = -Infinity, ymin = Infinity, ymax = -Infinity;
+    P.forEach((p) => p.keyframes.forEach((k) => k.joints.forEach((j) => { if (j) {
+      zmin = Math.min(zmin, j[0]); zmax = Math.max(zmax, j[0]); ymin = Math.min(ymin, j[1]); ymax = Math.max(ymax, j[1]); } })));
+    const W = 130, H = 200, pad = 10;
+    const scale = Math.min((W - 2 * pad) / Math.max(zmax - zmin, 0.3), (H - 2 * pad - 16) / Math.max(ymax - ymin, 0.3));
+    const sx = (z) => W / 2 + (z - (zmin + zmax) / 2) * scale, sy = (y) => H - pad - (y - ymin) * scale;
+    const count = Math.max(P[0].keyframes.length, P[1].keyframes.length);
+    for (let k = 0; k < count; ++k) {
+      const canvas = el('canvas', {className: 'stick'});
+      canvas.width = W; canvas.height = H;
+      canvas.style.setProperty('width', W + 'px', 'important');  // not the panels' full-width charts
+      canvas.style.setProperty('height', H + 'px', 'important');
+      canvas.style.background = '#fff'; canvas.style.border = '1px solid #dde2ea'; canvas.style.borderRadius = '6px';
+      const g = canvas.getContext('2d');
+      g.lineCap = 'round';
+      P.forEach((p, i) => {
+        const kf = p.keyframes[k]; if (!kf) return;
+        g.strokeStyle = g.fillStyle = i ? CB : CA; g.lineWidth = 2.2;
+        C.bones.forEach((b) => { const u = kf.joints[b[0]], v = kf.joints[b[1]]; if (!u || !v) return;
+          g.beginPath(); g.moveTo(sx(u[0]), sy(u[1])); g.lineTo(sx(v[0]), sy(v[1])); g.stroke(); });
+        kf.joints.forEach((j) => { if (!j) return; g.beginPath(); g.arc(sx(j[0]), sy(j[1]), 2.2, 0, 2 * Math.PI); g.fill(); });
+      });
+      const kf = P[0].keyframes[k] || P[1].keyframes[k];
+      g.fillStyle = '#1d2430'; g.font = '600 12px system-ui, sans-serif';
+      g.fillText((k + 1) + ' · ' + fmt(kf.pct, 0) + ' %', 6, 14);
+      row.appendChild(canvas);
+    }
+    box.setAttribute('data-stick-figures', String(count));
+
+    // Curves.
+    const marks = {id: 'clinicalMarks', beforeDatasetsDraw(chart, args, opts) {
+      if (!opts.on) return;  // registered globally: only the clinical charts ask for it
+      const x = chart.scales.x, area = chart.chartArea, ctx = chart.ctx;
+      ctx.save();
+      if (opts.sig) { ctx.fillStyle = 'rgba(120,120,120,0.13)';
+        for (let i = 0; i < opts.sig.length; ++i) if (opts.sig[i]) {
+          const lo = x.getPixelForValue(Math.max(0, pc[i] - 0.5)), hi = x.getPixelForValue(Math.min(100, pc[i] + 0.5));
+          ctx.fillRect(lo, area.top, Math.max(1, hi - lo), area.bottom - area.top); } }
+      [0, 1].forEach((i) => [['rfo', []], ['lfo', [4, 3]]].forEach((m) => { const e = P[i][m[0]]; if (!e) return;
+        const px = x.getPixelForValue(e.mean); ctx.strokeStyle = i ? CB : CA; ctx.lineWidth = 1.2; ctx.setLineDash(m[1]);
+        ctx.beginPath(); ctx.moveTo(px, area.top); ctx.lineTo(px, area.bottom); ctx.stroke(); }));
+      ctx.restore();
+    }};
+    Chart.register(marks);
+    const meaning = (name) => {
+      if (name.endsWith('ankle_flexion')) return 'dorsiflexion +';
+      if (name.endsWith('_flexion')) return 'flexion +';
+      if (name.endsWith('knee_abduction')) return 'varus +';
+      if (name.endsWith('ankle_abduction')) return 'about the foot axis';
+      if (name.endsWith('_abduction')) return 'adduction +';
+      if (name.endsWith('_rotation') && name.startsWith('pelvis')) return 'right side forward +';
+      if (name.endsWith('_rotation')) return 'internal +';
+      if (name.endsWith('tilt')) return 'anterior +';
+      if (name.endsWith('obliquity')) return 'right side up +';
+      if (name.endsWith('progression')) return 'toe-in +';
+      return '';
+    };
+    const up = (m, s) => m.map((v, i) => v + s[i]), lo = (m, s) => m.map((v, i) => v - s[i]);
+    let n = 0;
+    const joints = ['pelvis', 'left_hip', 'right_hip', 'left_knee', 'right_knee', 'left_ankle', 'right_ankle', 'left_foot', 'right_foot'];
+    const rows = {};
+    joints.forEach((j) => { rows[j] = C.curves.filter((c) => c.joint === j); });
+    const ordered = joints.filter((j) => j.indexOf('foot') < 0).map((j) => [j, rows[j]]).concat([['foot progression', rows.left_foot.concat(rows.right_foot)]]);
+    ordered.forEach(([title, curves]) => {
+      if (!curves.some((c) => c.meanA.length || c.meanB.length)) return;
+      const sec = el('div', {className: 'limb'});
+      sec.appendChild(el('h3', {}, esc(title.replace('_', ' '))));
+      const grid = el('div', {className: 'grid3'}); sec.appendChild(grid); box.appendChild(sec);
+      curves.forEach((c) => {
+        const panel = el('div', {className: 'panel'}); grid.appendChild(panel);
+        panel.appendChild(el('div', {className: 'muted'}, esc(c.name.replace(/_/g, ' ')) + ' (' + meaning(c.name) + ')' +
+          (c.compared ? ' · RMS diff ' + fmt(c.rms, 1) + '° · max ' + fmt(c.max, 1) + '° at ' + fmt(c.maxPct, 0) + ' % · ' + fmt(100 * c.share, 0) + '% signif.'
+                      : ' · ' + esc(c.note))));
+        const id = 'chart-clin-' + (n++), idd = 'chart-clin-' + (n++);
+        // Each canvas in a box of its own: make() sizes the canvas' parent to the canvas' height.
+        const holder = (canvas) => { const d = el('div', {}); d.appendChild(canvas); panel.appendChild(d); };
+        const c1 = el('canvas', {id: id}); c1.setAttribute('height', '170'); holder(c1);
+        const ds = [];
+        [[c.meanA, c.sdA, CA, CA_F, L[0]], [c.meanB, c.sdB, CB, CB_F, L[1]]].forEach((s) => { if (!s[0].length) return;
+          ds.push({label: s[4] + ' +SD', data: pts(pc, up(s[0], s[1])), borderWidth: 0, pointRadius: 0, fill: false},
+                  {label: s[4] + ' −SD', data: pts(pc, lo(s[0], s[1])), borderWidth: 0, pointRadius: 0, fill: '-1', backgroundColor: s[3]},
+                  {label: s[4], data: pts(pc, s[0]), borderColor: s[2], borderWidth: 2, pointRadius: 0}); });
+        make(id, {type: 'line', data: {datasets: ds}, options: {plugins: {legend: {display: false}, clinicalMarks: {on: true, sig: c.sig}},
+          scales: {x: {type: 'linear', min: 0, max: 100, ticks: {stepSize: 20}}, y: {title: {display: true, text: 'degrees'}}}}});
+        if (!c.compared) return;
+        const c2 = el('canvas', {id: idd}); c2.setAttribute('height', '110'); holder(c2);
+        make(idd, {type: 'line', data: {datasets: [
+          {label: '95 % high', data: pts(pc, c.hi), borderWidth: 0, pointRadius: 0, fill: false},
+          {label: '95 % low', data: pts(pc, c.lo), borderWidth: 0, pointRadius: 0, fill: '-1', backgroundColor: 'rgba(138,92,208,0.18)'},
+          {label: 'A − B', data: pts(pc, c.diff), borderColor: '#8a5cd0', borderWidth: 1.6, pointRadius: 0},
+          {label: 'zero', data: [{x: 0, y: 0}, {x: 100, y: 0}], borderColor: '#999', borderWidth: 1, pointRadius: 0, borderDash: [3, 3]}]},
+          options: {plugins: {legend: {display: false}, clinicalMarks: {on: true, sig: c.sig}},
+            scales: {x: {type: 'linear', min: 0, max: 100, ticks: {stepSize: 20}, title: {display: true, text: '% gait cycle'}},
+                     y: {title: {display: true, text: 'A − B °'}}}}});
+      });
+    });
+    box.setAttribute('data-clinical-charts', String(n));
+  })();
+)js";
+}
+
+}  // namespace aspace::report::clinical
