@@ -23,7 +23,9 @@
 #include "aspace/acquisition/RecordingReader.h"
 
 namespace aspace::cli {
-namespace {
+// Named, not anonymous: the command files are compiled in unity batches, where file-local helpers
+// of different commands (run, fixed, ...) would otherwise meet in one translation unit.
+namespace kinematics_command {
 
 using analysis::kClinicalChannelCount;
 using analysis::kClinicalJointCount;
@@ -250,19 +252,19 @@ int run(const KinematicsOptions& o) {
   return status;
 }
 
-}  // namespace
+}  // namespace kinematics_command
 
 ASPACE_REGISTER_COMMAND(kinematics, "kinematics",
                         "Clinical joint angles (Plug-in Gait conventions) per frame; --validate against stored Vicon angles",
                         [](CLI::App& sub) -> std::function<int()> {
-                          auto o = std::make_shared<KinematicsOptions>();
+                          auto o = std::make_shared<kinematics_command::KinematicsOptions>();
                           sub.add_option("files", o->files, "Recordings (C3D, TRC, AMC, BVH)")->required();
                           sub.add_option("--csv", o->csv, "Write one row per frame (a `file` column first for several files)");
                           sub.add_flag("--validate", o->validate,
                                        "Compare with the Plug-in Gait angles the file stores (RMS, r, targets)");
                           sub.add_flag("--markdown", o->markdown, "Print the validation as a Markdown table (docs/kinematics.md)");
                           sub.add_flag("--json", o->json, "One JSON object per file (an array for several)");
-                          return [o] { return run(*o); };
+                          return [o] { return kinematics_command::run(*o); };
                         });
 
 }  // namespace aspace::cli
