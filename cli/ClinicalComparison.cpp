@@ -294,9 +294,12 @@ report::ClinicalComparison compareClinical(const ClinicalAccumulator& a, const C
     }
     // A channel constant in every stride of both performers (a skeleton joint without that degree of
     // freedom, such as the CMU knee's abduction) has nothing to compare: no variance, no test.
+    // "Constant" within 0.001°: the CMU knee's abduction varies by 3e-5° from rounding in the
+    // rotation chain, a thousandth of anything a clinician reads.
+    constexpr double kConstantWithinDeg = 1e-3;
     bool constant = true;
     for (const auto* set : {&ca, &cb})
-      for (const auto& x : *set) constant = constant && (x.array() - ca.front()(0)).abs().maxCoeff() < 1e-6;
+      for (const auto& x : *set) constant = constant && (x.array() - ca.front()(0)).abs().maxCoeff() < kConstantWithinDeg;
     if (constant) {
       meanSd(ca, curve.meanA, curve.sdA);
       meanSd(cb, curve.meanB, curve.sdB);

@@ -244,7 +244,7 @@ const char* sectionScript() {
       return '';
     };
     const up = (m, s) => m.map((v, i) => v + s[i]), lo = (m, s) => m.map((v, i) => v - s[i]);
-    let n = 0;
+    let n = 0, ids = 0;  // n: charts drawn (a curve not compared has no difference chart)
     const joints = ['pelvis', 'left_hip', 'right_hip', 'left_knee', 'right_knee', 'left_ankle', 'right_ankle', 'left_foot', 'right_foot'];
     const rows = {};
     joints.forEach((j) => { rows[j] = C.curves.filter((c) => c.joint === j); });
@@ -259,7 +259,7 @@ const char* sectionScript() {
         panel.appendChild(el('div', {className: 'muted'}, esc(c.name.replace(/_/g, ' ')) + ' (' + meaning(c.name) + ')' +
           (c.compared ? ' · RMS diff ' + fmt(c.rms, 1) + '° · max ' + fmt(c.max, 1) + '° at ' + fmt(c.maxPct, 0) + ' % · ' + fmt(100 * c.share, 0) + '% signif.'
                       : ' · ' + esc(c.note))));
-        const id = 'chart-clin-' + (n++), idd = 'chart-clin-' + (n++);
+        const id = 'chart-clin-' + (ids++), idd = 'chart-clin-' + (ids++);
         // Each canvas in a box of its own: make() sizes the canvas' parent to the canvas' height.
         const holder = (canvas) => { const d = el('div', {}); d.appendChild(canvas); panel.appendChild(d); };
         const c1 = el('canvas', {id: id}); c1.setAttribute('height', '170'); holder(c1);
@@ -270,6 +270,7 @@ const char* sectionScript() {
                   {label: s[4], data: pts(pc, s[0]), borderColor: s[2], borderWidth: 2, pointRadius: 0}); });
         make(id, {type: 'line', data: {datasets: ds}, options: {plugins: {legend: {display: false}, clinicalMarks: {on: true, sig: c.sig}},
           scales: {x: {type: 'linear', min: 0, max: 100, ticks: {stepSize: 20}}, y: {title: {display: true, text: 'degrees'}}}}});
+        ++n;
         if (!c.compared) return;
         const c2 = el('canvas', {id: idd}); c2.setAttribute('height', '110'); holder(c2);
         make(idd, {type: 'line', data: {datasets: [
@@ -280,6 +281,7 @@ const char* sectionScript() {
           options: {plugins: {legend: {display: false}, clinicalMarks: {on: true, sig: c.sig}},
             scales: {x: {type: 'linear', min: 0, max: 100, ticks: {stepSize: 20}, title: {display: true, text: '% gait cycle'}},
                      y: {title: {display: true, text: 'A − B °'}}}}});
+        ++n;
       });
     });
     box.setAttribute('data-clinical-charts', String(n));
