@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <regex>
 
 #include "CliFixtures.h"
@@ -39,13 +40,13 @@ const cli::StoredAgreement* channel(const Checked& c, analysis::ClinicalChannel 
   return nullptr;
 }
 
-// The files with Vicon Plug-in Gait angles stored as points (data/SOURCES.md).
+// The files with Vicon Plug-in Gait angles stored as points, as data/splits.json declares them
+// ("kinematics": "validated"; data/SOURCES.md says where they come from).
 const std::vector<std::string>& validationFiles() {
-  static const std::vector<std::string> files = {
-      "c3d/btk/FunctionalWalk.c3d",          "c3d/btk/PiG_Motion-FlatFoot-Full.c3d",
-      "c3d/c3d.org/sample23/Vicon_analysis.c3d", "c3d/c3d.org/sample03/gait-pig.c3d",
-      "c3d/c3d.org/sample03/gait-pig-nz.c3d", "c3d/c3d.org/sample00_Vicon/pyCGM2_lower_limb_CGM24_Walking01.c3d",
-      "c3d/btk/parameterOverflow.c3d"};
+  static const std::vector<std::string> files = [] {
+    const auto j = nlohmann::json::parse(slurp(std::string(ASPACE_DATA_DIR) + "/splits.json"));
+    return j.at("kinematics").at("validated").get<std::vector<std::string>>();
+  }();
   return files;
 }
 
@@ -183,6 +184,7 @@ TEST(KinematicsCommand, UnreadableFileIsAnErrorAndTheOthersAreStillWritten) {
 // docs/kinematics.md carries the table `aspace kinematics --markdown` prints for the validation
 // files; its figures must be the ones measured now (to the 0.01° they are printed with).
 TEST(KinematicsCommand, ValidationTableInTheDocsIsTheMeasuredOne) {
+  ASSERT_EQ(validationFiles().size(), 7u);
   std::string files;
   for (const auto& f : validationFiles()) files += " " + data(f);
   const auto r = runAspace("kinematics --markdown" + files, "kin_markdown");
