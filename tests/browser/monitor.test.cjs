@@ -111,7 +111,10 @@ async function main() {
     const m = window.aspaceMonitor;
     const r = m.state.rows.get('02_01');
     const events = m.state.events.get('02_01') || [];
-    return r && r.phase !== null && m.panels.size === 2 && events.length >= 10 && events[events.length - 1].seq !== s;
+    // Enough key-frames for the order check: foot strikes and offs (wire 1.1) share the event list.
+    const keyframes = events.filter((e) => e.type === 'keyframe').length;
+    return r && r.phase !== null && m.panels.size === 2 && events.length >= 10 && keyframes >= 6 &&
+      events[events.length - 1].seq !== s;
   }, seqBefore), 15000);
   step(`monitor restart survived (down ${((upAt - downAt) / 1000).toFixed(1)} s)`);
   await checkEvents();
