@@ -241,7 +241,11 @@ TEST(MonitorServer, ABrowserThatNeverReadsIsDroppedWhileOthersAndTheBusCarryOn) 
       updates = static_cast<int>(n);
     }
   });
-  const auto decoded_before = stats(port)["bus"]["decoded"].get<std::uint64_t>();
+  // Counted from here: frames published before the monitor's subscription took effect are counted as
+  // lost at start-up (the state snapshot says where each session was), and that is not this test's case.
+  const json stats_before = stats(port);
+  const auto decoded_before = stats_before["bus"]["decoded"].get<std::uint64_t>();
+  const auto lost_before = stats_before["bus"]["lost"].get<std::uint64_t>();
   const auto t_before = std::chrono::steady_clock::now();
   ASSERT_TRUE(waitFor([&] { return stats(port)["clients"]["dropped_stalled"] == 1; }, 8000)) << stats(port).dump();
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));
@@ -253,7 +257,7 @@ TEST(MonitorServer, ABrowserThatNeverReadsIsDroppedWhileOthersAndTheBusCarryOn) 
   // 20 sessions x 30 Hz kept flowing into the monitor (at least half the nominal rate on a loaded
   // machine), and its subscription lost nothing.
   EXPECT_GT(static_cast<double>(s["bus"]["decoded"].get<std::uint64_t>() - decoded_before), 0.5 * 600 * seconds);
-  EXPECT_EQ(s["bus"]["lost"], 0);
+  EXPECT_EQ(s["bus"]["lost"].get<std::uint64_t>() - lost_before, 0u) << s.dump();
   EXPECT_GT(updates.load(), 10);
   // Waiting on the stalled page would show as a pause of the whole write timeout (1.5 s).
   EXPECT_LT(longest_gap_ms.load(), 1000) << "the reading page waited on the stalled one";
