@@ -144,7 +144,8 @@ void expectWholeWalk(const Received& r, const acquisition::FileFrameSource& file
 TEST(NatNetPath, AWalkServedMulticastArrivesWholeAndInOrder) {
   const auto rec = acquisition::readRecording(kWalk);
   const acquisition::FileFrameSource file(rec, 30.0);
-  const auto [cmd, data] = freeUdpPorts();
+  const auto udp_ports = freeUdpPorts();  // not a structured binding: clang 14 cannot capture one
+  const std::uint16_t cmd = udp_ports.first, data = udp_ports.second;
   NatNetServerOptions so;
   so.command_port = cmd, so.data_port = data, so.rate_hz = 30, so.speed = 8, so.wait_client_s = 5;
   ServerThread server(rec, so);
@@ -164,7 +165,8 @@ TEST(NatNetPath, AWalkServedMulticastArrivesWholeAndInOrder) {
 TEST(NatNetPath, AWalkServedUnicastArrivesWholeAndInOrder) {
   const auto rec = acquisition::readRecording(kWalk);
   const acquisition::FileFrameSource file(rec, 30.0);
-  const auto [cmd, data] = freeUdpPorts();
+  const auto udp_ports = freeUdpPorts();  // not a structured binding: clang 14 cannot capture one
+  const std::uint16_t cmd = udp_ports.first, data = udp_ports.second;
   NatNetServerOptions so;
   so.command_port = cmd, so.data_port = data, so.rate_hz = 30, so.speed = 8, so.wait_client_s = 5, so.multicast = false;
   ServerThread server(rec, so);
@@ -188,7 +190,8 @@ TEST(NatNetPath, AServerRestartIsRecoveredWithinASecond) {
   const auto rec = acquisition::readRecording(kWalk);
   for (const bool multicast : {true, false}) {
     SCOPED_TRACE(multicast ? "multicast" : "unicast");
-    const auto [cmd, data] = freeUdpPorts();
+    const auto udp_ports = freeUdpPorts();  // not a structured binding: clang 14 cannot capture one
+    const std::uint16_t cmd = udp_ports.first, data = udp_ports.second;
     NatNetServerOptions so;
     so.command_port = cmd, so.data_port = data, so.rate_hz = 120, so.loop = true, so.multicast = multicast;
     auto server = std::make_unique<ServerThread>(rec, so);
@@ -222,7 +225,8 @@ TEST(NatNetPath, AServerRestartIsRecoveredWithinASecond) {
 }
 
 TEST(NatNetPath, AnAbsentServerLeavesTheSourceWaiting) {
-  const auto [cmd, data] = freeUdpPorts();
+  const auto udp_ports = freeUdpPorts();  // not a structured binding: clang 14 cannot capture one
+  const std::uint16_t cmd = udp_ports.first, data = udp_ports.second;
   (void)data;
   Bus net;
   NatNetFrameSource source(clientOptions(cmd));

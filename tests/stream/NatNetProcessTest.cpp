@@ -87,7 +87,8 @@ TEST(NatNetProcess, AWalkServedOverNatNetGivesTheEventsOfTheFileWithinOneFrame) 
 
   // The same walk over NatNet: capture waits for the online stage before it connects; the server
   // waits for a client that has read its model definitions before its first frame.
-  const auto [cmd, data] = freeUdpPorts();
+  const auto udp_ports = freeUdpPorts();  // not a structured binding: clang 14 cannot capture one
+  const std::uint16_t cmd = udp_ports.first, data = udp_ports.second;
   std::unique_ptr<ChildProcess> capture, serve;
   const auto from_natnet = runChain(
       model,
