@@ -10,7 +10,7 @@ target_link_libraries(aspace_cli_jobs PUBLIC aspace_report aspace_acquisition as
                       nlohmann_json::nlohmann_json)
 add_executable(aspace ${cli_srcs})
 target_include_directories(aspace PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(aspace PRIVATE aspace_cli_jobs aspace_report aspace_monitor aspace_replay aspace_stream aspace_acquisition aspace_model aspace_analysis
+target_link_libraries(aspace PRIVATE aspace_contract_files aspace_cli_jobs aspace_report aspace_monitor aspace_replay aspace_stream aspace_acquisition aspace_model aspace_analysis
                       aspace_proto CLI11::CLI11 nlohmann_json::nlohmann_json)
 # Where the bundled data is: see DataDirectory.h (environment, then the install, then the source tree).
 file(RELATIVE_PATH installed_data_dir ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/aspace/data)

@@ -1,12 +1,14 @@
-// `aspace export FILE --c3d OUT.c3d [--session S] | --csv DIR [--sessions S...] | --model OUT`:
-// a recorded session in other tools' formats. Every exporter of replay::ExporterRegistry is an
-// option here; this file only wires them.
+// `aspace export FILE --c3d OUT.c3d | --trc OUT.trc | --mot OUT.mot [--session S] [--pass N] |
+// --csv DIR | --mcap OUT.mcap [--sessions S...] | --model OUT`: a recorded session (a session file or
+// an MCAP file) in other tools' formats. Every exporter of replay::ExporterRegistry is an option
+// here; this file only wires them.
 #include <iostream>
 #include <map>
 #include <memory>
 
 #include "Command.h"
 #include "aspace/replay/Exporter.h"
+#include "aspace/replay/McapSession.h"
 
 namespace aspace::cli {
 namespace {
@@ -18,8 +20,11 @@ struct ExportOptions {
 };
 
 int runExport(const ExportOptions& o) {
-  replay::SessionFile file(o.file);
+  std::vector<std::string> notes;
+  const auto opened = replay::openRecording(o.file, &notes);
+  const replay::SessionFile& file = *opened;
   for (const auto& w : file.issues()) std::cerr << "warning: " << o.file << ": byte " << w.offset << ": " << w.what << "\n";
+  for (const auto& n : notes) std::cerr << "note: " << o.file << ": " << n << "\n";
   for (const replay::Exporter* exporter : replay::ExporterRegistry::all()) {
     const auto out = o.outputs.find(exporter->name());
     if (out == o.outputs.end() || out->second.empty()) continue;
@@ -30,7 +35,7 @@ int runExport(const ExportOptions& o) {
 
 std::function<int()> configureExport(CLI::App& sub) {
   auto o = std::make_shared<ExportOptions>();
-  sub.add_option("file", o->file, "Session file")->required();
+  sub.add_option("file", o->file, "Session file (or an MCAP file aspace wrote)")->required();
   std::vector<CLI::Option*> formats;
   for (const replay::Exporter* exporter : replay::ExporterRegistry::all()) {
     std::string& out = o->outputs[std::string(exporter->name())];
@@ -39,6 +44,7 @@ std::function<int()> configureExport(CLI::App& sub) {
   }
   sub.add_option("--session", o->request.session, "Session for single-session formats (default: the only one)");
   sub.add_option("--sessions", o->request.sessions, "Sessions for multi-session formats (default: all)");
+  sub.add_option("--pass", o->request.pass, "Loop pass for per-pass formats (default: every pass, one file each)");
   sub.callback([formats] {
     std::size_t given = 0;
     std::string names;
@@ -53,6 +59,7 @@ std::function<int()> configureExport(CLI::App& sub) {
 
 }  // namespace
 
-ASPACE_REGISTER_COMMAND(export_, "export", "Export a recorded session to C3D, CSV or its model", configureExport);
+ASPACE_REGISTER_COMMAND(export_, "export", "Export a recorded session to C3D, CSV, MCAP, OpenSim TRC/MOT or its model",
+                        configureExport);
 
 }  // namespace aspace::cli

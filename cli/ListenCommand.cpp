@@ -77,6 +77,7 @@ json toJson(const WireMessage& message, std::int64_t now_ns) {
         j["duration_s"] = e->stride().duration_s();
         j["cadence_steps_per_min"] = e->stride().cadence_steps_per_min();
         j["start_time_s"] = e->stride().start_time_s();
+        j["first_after_acquisition"] = e->stride().first_after_acquisition();
         break;
       case proto::PhaseEvent::kTracking:
         j["type"] = "tracking";

@@ -1,9 +1,10 @@
-// `aspace replay FILE --publish ENDPOINT`: republishes a recorded session on the live wire contract,
+// `aspace replay FILE --publish ENDPOINT`: republishes a recorded session (session file or MCAP) on the live wire contract,
 // paced by the recorded receive times (stream::Pacer, as `aspace capture`). SIGUSR1 pauses/resumes.
 #include <iostream>
 #include <memory>
 
 #include "Command.h"
+#include "aspace/replay/McapSession.h"
 #include "aspace/replay/SessionReplayer.h"
 #include "aspace/stream/Endpoint.h"
 #include "aspace/stream/MonotonicClock.h"
@@ -24,7 +25,10 @@ struct ReplayCliOptions {
 
 int runReplay(ReplayCliOptions& o) {
   stream::ShutdownSignal::install();
-  replay::SessionFile file(o.file);
+  std::vector<std::string> notes;
+  const auto opened = replay::openRecording(o.file, &notes);  // a session file, or MCAP
+  const replay::SessionFile& file = *opened;
+  for (const auto& n : notes) std::cerr << "note: " << o.file << ": " << n << "\n";
   for (const auto& w : file.issues()) std::cerr << "warning: " << o.file << ": byte " << w.offset << ": " << w.what << "\n";
   replay::SessionReplayer replayer(file, o.replay);
   zmq::context_t context(1);
@@ -51,7 +55,7 @@ int runReplay(ReplayCliOptions& o) {
 
 std::function<int()> configureReplay(CLI::App& sub) {
   auto o = std::make_shared<ReplayCliOptions>();
-  sub.add_option("file", o->file, "Session file")->required();
+  sub.add_option("file", o->file, "Session file or MCAP file (as `aspace export --mcap` writes)")->required();
   sub.add_option("--publish", o->publish, "Endpoint to bind")->required();
   auto* speed = sub.add_option("--speed", o->replay.speed, "Speed factor (2 = twice real time)")
                     ->default_val(1.0)->check(CLI::PositiveNumber);

@@ -17,3 +17,23 @@ protobuf_generate(TARGET aspace_proto LANGUAGE python IMPORT_DIRS ${CMAKE_CURREN
 # PYTHONPATH=<prefix>/share/aspace/python makes `from aspace import wire_pb2` work.
 install(FILES ${protos} DESTINATION ${CMAKE_INSTALL_DATADIR}/aspace/proto/aspace)
 install(FILES ${python_modules} DESTINATION ${CMAKE_INSTALL_DATADIR}/aspace/python/aspace)
+
+# The .proto files and the Python modules embedded in the binary (`aspace proto`): a client gets
+# them from the command, with no protoc and no build tree.
+set(contract_entries "")
+foreach(p ${protos})
+  get_filename_component(n ${p} NAME)
+  list(APPEND contract_entries "proto|aspace/${n}|${p}")
+endforeach()
+foreach(p ${python_modules})
+  get_filename_component(n ${p} NAME)
+  list(APPEND contract_entries "python|aspace/${n}|${p}")
+endforeach()
+set(contract_cpp ${CMAKE_CURRENT_BINARY_DIR}/ContractFiles.cpp)
+add_custom_command(OUTPUT ${contract_cpp}
+                   COMMAND ${CMAKE_COMMAND} -DOUT=${contract_cpp} "-DENTRIES=${contract_entries}"
+                           -P ${CMAKE_SOURCE_DIR}/cmake/EmbedFiles.cmake
+                   DEPENDS ${protos} ${python_modules} ${CMAKE_SOURCE_DIR}/cmake/EmbedFiles.cmake
+                   COMMENT "Embedding the contracts and their Python modules" VERBATIM)
+add_library(aspace_contract_files STATIC ${contract_cpp})
+target_include_directories(aspace_contract_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -13,7 +13,8 @@ foreach(mod acquisition analysis stream replay monitor cli)
       ASPACE_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
       ASPACE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       ASPACE_BINARY="$<TARGET_FILE:aspace>"
-      ASPACE_PROTO_PYTHON_DIR="${CMAKE_BINARY_DIR}/proto/python")
+      ASPACE_PROTO_PYTHON_DIR="${CMAKE_BINARY_DIR}/proto/python"
+      ASPACE_BUILD_DIR="${CMAKE_BINARY_DIR}")
     add_dependencies(test_${mod} aspace)
     # A test that calls GTEST_SKIP shows in CTest as skipped, not passed.
     gtest_discover_tests(test_${mod} DISCOVERY_TIMEOUT 120

@@ -4,7 +4,10 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
+
+#include "aspace/acquisition/C3dHeader.h"
 
 namespace aspace::acquisition {
 
@@ -45,6 +48,9 @@ class ParameterSection {
     parameter(group, name, 4, dims, data);
   }
   void real(int group, const std::string& name, float v) { floats(group, name, {}, {v}); }
+  void bytes8(int group, const std::string& name, const std::vector<int>& dims, const std::vector<std::uint8_t>& v) {
+    parameter(group, name, 1, dims, v);
+  }
   /// A character array of fixed-width, space-padded strings: dims (width, count), or (width) for one.
   void strings(int group, const std::string& name, const std::vector<std::string>& values, bool single = false) {
     std::size_t width = 1;
@@ -94,9 +100,48 @@ class ParameterSection {
   std::vector<std::uint8_t> bytes_;
 };
 
-enum Group { kPoint = 1, kAnalog = 2, kEvent = 3, kSubjects = 4, kManufacturer = 5 };
+enum Group { kPoint = 1, kAnalog = 2, kEvent = 3, kEventContext = 4, kSubjects = 5, kManufacturer = 6, kTrial = 7 };
+
+// Event contexts in the order of EVENT_CONTEXT (icon id = index), as gait tools write them.
+struct Context {
+  const char* label;
+  const char* description;
+  std::int16_t colour[3];
+};
+constexpr Context kContexts[] = {{"General", "For other events", {255, 164, 0}},
+                                 {"Left", "Left side", {255, 0, 0}},
+                                 {"Right", "Right side", {0, 255, 0}}};
+
+std::int16_t eventIcon(const std::string& label) {
+  if (label == "Foot Strike") return 1;
+  if (label == "Foot Off") return 2;
+  return 0;
+}
+
+/// A count of up to 65535 stored in a signed 16-bit parameter (the manual's convention).
+std::int16_t count16(std::size_t n) { return static_cast<std::int16_t>(static_cast<std::uint16_t>(n)); }
+
+/// Strings in chunks of 255 (a dimension is one byte): NAME, NAME2, NAME3...
+void chunkedStrings(ParameterSection& ps, int group, const std::string& name, const std::vector<std::string>& values) {
+  const std::size_t n = values.size();
+  for (std::size_t start = 0, k = 1; start < n || (n == 0 && k == 1); start += 255, ++k) {
+    std::vector<std::string> chunk(values.begin() + static_cast<std::ptrdiff_t>(start),
+                                   values.begin() + static_cast<std::ptrdiff_t>(std::min(n, start + 255)));
+    ps.strings(group, k == 1 ? name : name + std::to_string(k), chunk);
+    if (n == 0) break;
+  }
+}
 
 }  // namespace
+
+std::optional<std::pair<std::string, std::string>> C3dWriter::screenAxes(char up_axis) {
+  switch (up_axis) {
+    case 'x': return std::pair<std::string, std::string>{"+Y", "+X"};
+    case 'y': return std::pair<std::string, std::string>{"+X", "+Y"};
+    case 'z': return std::pair<std::string, std::string>{"+X", "+Z"};
+    default: return std::nullopt;
+  }
+}
 
 std::vector<std::uint8_t> C3dWriter::encode(const Recording& rec) {
   const analysis::MarkerSequence& m = rec.markers;
@@ -108,49 +153,77 @@ std::vector<std::uint8_t> C3dWriter::encode(const Recording& rec) {
   if (points > 65535) throw std::invalid_argument(rec.file + ": more than 65535 points");
   if (rec.first_frame < 1 || rec.first_frame > 65535)
     throw std::invalid_argument(rec.file + ": first frame " + std::to_string(rec.first_frame) + " outside 1..65535");
+  if (rec.events.size() > kMaxEvents)
+    throw std::invalid_argument(rec.file + ": " + std::to_string(rec.events.size()) + " events, C3D's EVENT group holds " +
+                                std::to_string(kMaxEvents));
   const bool has_residual = m.residual.rows() == frames && m.residual.cols() == points;
   const std::int64_t last_frame = static_cast<std::int64_t>(rec.first_frame) + frames - 1;
 
   ParameterSection ps;
   ps.group(kPoint, "POINT", "3-D point parameters");
-  ps.int16(kPoint, "USED", static_cast<std::int16_t>(static_cast<std::uint16_t>(points)));
-  if (frames <= 65535) ps.int16(kPoint, "FRAMES", static_cast<std::int16_t>(static_cast<std::uint16_t>(frames)));
+  ps.int16(kPoint, "USED", count16(static_cast<std::size_t>(points)));
+  if (frames <= 65535) ps.int16(kPoint, "FRAMES", count16(static_cast<std::size_t>(frames)));
   else ps.real(kPoint, "LONG_FRAMES", static_cast<float>(frames));  // beyond 16 bits (Vicon's convention)
   ps.int16(kPoint, "DATA_START", 0);  // patched below once the section size is known
   ps.real(kPoint, "SCALE", kScale);
   ps.real(kPoint, "RATE", static_cast<float>(m.rate_hz));
   ps.strings(kPoint, "UNITS", {"m"}, true);
-  // Labels: 255 per parameter (a dimension is one byte); the rest go to LABELS2, LABELS3...
-  for (int start = 0, k = 1; start < points || (points == 0 && k == 1); start += 255, ++k) {
-    std::vector<std::string> chunk(m.labels.begin() + start, m.labels.begin() + std::min(points, start + 255));
-    ps.strings(kPoint, k == 1 ? "LABELS" : "LABELS" + std::to_string(k), chunk.empty() ? std::vector<std::string>{} : chunk);
-    if (points == 0) break;
+  chunkedStrings(ps, kPoint, "LABELS", m.labels);
+  std::vector<std::string> descriptions;
+  descriptions.reserve(m.labels.size());
+  for (const auto& l : m.labels) descriptions.push_back(l.substr(0, 255));
+  chunkedStrings(ps, kPoint, "DESCRIPTIONS", descriptions);
+  if (const auto screen = screenAxes(rec.declared_up_axis)) {
+    ps.strings(kPoint, "X_SCREEN", {screen->first}, true);
+    ps.strings(kPoint, "Y_SCREEN", {screen->second}, true);
   }
+  // No analog channels: header word 10 (samples per frame) is 0, so ANALOG:RATE is 0 too
+  // (ANALOG:RATE = word 10 x POINT:RATE, the rule readers check).
   ps.group(kAnalog, "ANALOG", "analog data parameters");
   ps.int16(kAnalog, "USED", 0);
-  ps.real(kAnalog, "RATE", static_cast<float>(m.rate_hz));
+  ps.real(kAnalog, "RATE", 0.0f);
+
+  const int nevents = static_cast<int>(rec.events.size());
   ps.group(kEvent, "EVENT", "events");
-  const int nevents = static_cast<int>(std::min<std::size_t>(rec.events.size(), 255));
-  ps.int16(kEvent, "USED", static_cast<std::int16_t>(nevents));
+  ps.int16(kEvent, "USED", count16(static_cast<std::size_t>(nevents)));
   if (nevents > 0) {
-    std::vector<std::string> labels, contexts, descriptions;
+    std::vector<std::string> labels, contexts, event_descriptions, subjects;
     std::vector<float> times;
     std::vector<std::int16_t> icons;
-    for (int i = 0; i < nevents; ++i) {
-      const auto& e = rec.events[static_cast<std::size_t>(i)];
+    for (const auto& e : rec.events) {
       labels.push_back(e.label.empty() ? "Event" : e.label);
       contexts.push_back(e.context.empty() ? "General" : e.context);
-      descriptions.push_back(e.label);
+      event_descriptions.push_back((e.description.empty() ? labels.back() : e.description).substr(0, 255));
+      subjects.push_back(rec.subject.empty() ? " " : rec.subject);
       const double minutes = std::floor(e.time_s / 60.0);
       times.push_back(static_cast<float>(minutes));
       times.push_back(static_cast<float>(e.time_s - minutes * 60.0));
-      icons.push_back(0);
+      icons.push_back(eventIcon(labels.back()));
     }
     ps.strings(kEvent, "CONTEXTS", contexts);
     ps.strings(kEvent, "LABELS", labels);
-    ps.strings(kEvent, "DESCRIPTIONS", descriptions);
+    ps.strings(kEvent, "DESCRIPTIONS", event_descriptions);
+    ps.strings(kEvent, "SUBJECTS", subjects);
     ps.floats(kEvent, "TIMES", {2, nevents}, times);
     ps.int16s(kEvent, "ICON_IDS", {nevents}, icons);
+    ps.bytes8(kEvent, "GENERIC_FLAGS", {nevents}, std::vector<std::uint8_t>(static_cast<std::size_t>(nevents), 0));
+  }
+  ps.group(kEventContext, "EVENT_CONTEXT", "event contexts");
+  ps.int16(kEventContext, "USED", static_cast<std::int16_t>(std::size(kContexts)));
+  {
+    std::vector<std::string> labels, context_descriptions;
+    std::vector<std::int16_t> icons, colours;
+    for (std::size_t i = 0; i < std::size(kContexts); ++i) {
+      labels.emplace_back(kContexts[i].label);
+      context_descriptions.emplace_back(kContexts[i].description);
+      icons.push_back(static_cast<std::int16_t>(i));
+      colours.insert(colours.end(), std::begin(kContexts[i].colour), std::end(kContexts[i].colour));
+    }
+    const int n = static_cast<int>(std::size(kContexts));
+    ps.int16s(kEventContext, "ICON_IDS", {n}, icons);
+    ps.strings(kEventContext, "LABELS", labels);
+    ps.strings(kEventContext, "DESCRIPTIONS", context_descriptions);
+    ps.int16s(kEventContext, "COLOURS", {3, n}, colours);
   }
   ps.group(kSubjects, "SUBJECTS", "subjects");
   ps.int16(kSubjects, "USED", rec.subject.empty() ? 0 : 1);
@@ -158,6 +231,14 @@ std::vector<std::uint8_t> C3dWriter::encode(const Recording& rec) {
   ps.group(kManufacturer, "MANUFACTURER", "writer");
   ps.strings(kManufacturer, "COMPANY", {"aspace"}, true);
   ps.strings(kManufacturer, "SOFTWARE", {"aspace export"}, true);
+  // The frame range as two 16-bit words each (low, high): holds frame numbers beyond 65535.
+  ps.group(kTrial, "TRIAL", "trial");
+  auto field = [](std::int64_t v) {
+    const auto u = static_cast<std::uint32_t>(v);
+    return std::vector<std::int16_t>{static_cast<std::int16_t>(u & 0xFFFF), static_cast<std::int16_t>(u >> 16)};
+  };
+  ps.int16s(kTrial, "ACTUAL_START_FIELD", {2}, field(rec.first_frame));
+  ps.int16s(kTrial, "ACTUAL_END_FIELD", {2}, field(last_frame));
 
   std::vector<std::uint8_t> params = ps.bytes();
   const std::size_t param_bytes = 4 + params.size() + 2;  // + a zero terminator record
@@ -183,21 +264,21 @@ std::vector<std::uint8_t> C3dWriter::encode(const Recording& rec) {
   const std::size_t data_blocks = (data_bytes + kBlock - 1) / kBlock;
   std::vector<std::uint8_t> out((data_block - 1 + data_blocks) * kBlock, 0);
 
-  // Header block.
-  out[0] = 2;
-  out[1] = 0x50;
-  putU16(out, 2, static_cast<std::uint16_t>(points));
-  putU16(out, 4, 0);
-  putU16(out, 6, static_cast<std::uint16_t>(rec.first_frame));
-  putU16(out, 8, static_cast<std::uint16_t>(std::min<std::int64_t>(last_frame, 65535)));
-  putU16(out, 10, 10);  // max interpolation gap
-  putF32(out, 12, kScale);
-  putU16(out, 16, static_cast<std::uint16_t>(data_block));
-  putU16(out, 18, 0);
-  putF32(out, 20, static_cast<float>(m.rate_hz));
+  // Header block (words are 16-bit, 1-based in the manual; byte offset = 2 x (word - 1)).
+  out[0] = 2;                                   // word 1: parameter section at block 2
+  out[1] = 0x50;                                //         C3D key
+  putU16(out, 2, static_cast<std::uint16_t>(points));  // word 2: POINT:USED
+  putU16(out, 4, 0);                            // word 3: analog samples per frame, all channels
+  putU16(out, 6, static_cast<std::uint16_t>(rec.first_frame));  // word 4
+  putU16(out, 8, static_cast<std::uint16_t>(std::min<std::int64_t>(last_frame, 65535)));  // word 5
+  putU16(out, 10, 0);                           // word 6: maximum interpolation gap (none made)
+  putF32(out, 12, kScale);                      // words 7-8: POINT:SCALE
+  putU16(out, 16, static_cast<std::uint16_t>(data_block));  // word 9: POINT:DATA_START
+  putU16(out, 18, 0);                           // word 10: analog samples per channel per frame
+  putF32(out, 20, static_cast<float>(m.rate_hz));  // words 11-12: POINT:RATE
   const int header_events = std::min(nevents, 18);
   if (header_events > 0) {
-    putU16(out, 298, 0x3039);  // word 150: header events present
+    putU16(out, 298, C3dHeader::event_key);  // word 150: header events present
     putU16(out, 300, static_cast<std::uint16_t>(header_events));
     for (int i = 0; i < header_events; ++i) {
       const auto& e = rec.events[static_cast<std::size_t>(i)];

@@ -305,6 +305,9 @@ const PhaseEstimate& PhaseTracker::update(const double* y, double time_s,
   } else if (estimate_.confidence >= tables_->config().acquire_confidence && y != nullptr) {
     estimate_.status = TrackingStatus::Tracking;
     monotone_progress_ = estimate_.phase;
+    // A stride is measured between two crossings seen while locked: one ending before a loss does
+    // not begin the next (that would measure the gap as part of a stride).
+    last_completion_time_ = -1;
     PhaseTrackerEvent e;
     e.kind = PhaseTrackerEvent::Kind::TrackingAcquired;
     e.time_s = time_s;

@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
 """Example external subscriber for aspace's ZeroMQ stream, using Debian's python3-zmq and
-python3-protobuf. It asks the state endpoint for a snapshot (current SessionInfo of every
-session), then prints live frames, phase states and events, one line each.
+python3-protobuf. It asks each publisher's state endpoint for a snapshot (current SessionInfo of
+every session), then prints live frames, phase states and events, one line each.
 
-    python3 subscribe.py tcp://127.0.0.1:5555 [--state tcp://127.0.0.1:5556] [--count N] [--session S]
+    aspace proto --python DIR        # the generated wire_pb2.py / common_pb2.py, no protoc needed
+    python3 subscribe.py tcp://127.0.0.1:5555 [tcp://127.0.0.1:5557 ...] --proto DIR [--count N] [--session S]
 
-The generated wire_pb2.py / common_pb2.py are in build/proto/python: put that directory on
-PYTHONPATH or pass --proto DIR. Wire contract: docs/wire.md.
+Give the capture's endpoint for frames and the online stage's for phase states and events (or
+both). The modules are also installed in <prefix>/share/aspace/python and built in
+build/proto/python: put one on PYTHONPATH instead of --proto. Wire contract: docs/wire.md.
 """
 import argparse
 import math
@@ -15,8 +17,8 @@ import sys
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("endpoint")
-    ap.add_argument("--state", help="state endpoint (default: endpoint port + 1)")
+    ap.add_argument("endpoint", nargs="+", help="publishing endpoints to connect to")
+    ap.add_argument("--state", action="append", help="state endpoint (default: each TCP endpoint's port + 1)")
     ap.add_argument("--no-state", action="store_true", help="skip the snapshot")
     ap.add_argument("--session", default="", help="only this session")
     ap.add_argument("--count", type=int, default=0, help="stop after N frames/phase/events (0 = never)")
@@ -48,11 +50,13 @@ def main():
         return kind, message
 
     context = zmq.Context()
-    state = args.state
-    if not state and args.endpoint.startswith("tcp://") and not args.no_state:
-        host, port = args.endpoint.rsplit(":", 1)
-        state = "%s:%d" % (host, int(port) + 1)
-    if state:
+    states = args.state or []
+    if not states and not args.no_state:
+        for endpoint in args.endpoint:
+            if endpoint.startswith("tcp://"):
+                host, port = endpoint.rsplit(":", 1)
+                states.append("%s:%d" % (host, int(port) + 1))
+    for state in states:
         dealer = context.socket(zmq.DEALER)
         dealer.setsockopt(zmq.LINGER, 0)
         dealer.connect(state)
@@ -77,7 +81,8 @@ def main():
             sub.setsockopt(zmq.SUBSCRIBE, ("%s/%s" % (kind, args.session)).encode())
     else:
         sub.setsockopt(zmq.SUBSCRIBE, b"")
-    sub.connect(args.endpoint)
+    for endpoint in args.endpoint:
+        sub.connect(endpoint)
 
     printed = 0
     status = 0
@@ -110,7 +115,14 @@ def main():
             print("phase %s frame=%d phase=%.3f stride=%d confidence=%.2f" %
                   (m.session, m.frame, m.phase, m.stride, m.confidence), flush=True)
         else:
-            print("event %s %s frame=%d t=%.3f" % (m.session, m.WhichOneof("kind"), m.frame, m.time_s), flush=True)
+            kind = m.WhichOneof("kind")
+            detail = ""
+            if kind == "keyframe":
+                detail = " index=%d" % m.keyframe.index  # 0 is not sent on the wire; the field reads 0
+            elif kind == "stride":
+                detail = " stride=%d duration_s=%.3f first_after_acquisition=%d" % (
+                    m.stride.stride, m.stride.duration_s, m.stride.first_after_acquisition)
+            print("event %s %s frame=%d t=%.3f%s" % (m.session, kind, m.frame, m.time_s, detail), flush=True)
         printed += 1
     print("skipped garbage=%d wrong_schema=%d" % (skipped["garbage"], skipped["wrong_schema"]), file=sys.stderr)
     return status

@@ -1,13 +1,14 @@
 #include "aspace/replay/SessionExporter.h"
 
-#include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <algorithm>
-#include <limits>
+#include <cmath>
+#include <deque>
+#include <filesystem>
+#include <map>
 #include <stdexcept>
 
+#include "aspace/analysis/TrialAnalyser.h"
+#include "aspace/replay/CsvTable.h"
 #include "aspace/stream/WireCodec.h"
 
 namespace aspace::replay {
@@ -28,18 +29,92 @@ void forEachMessage(const SessionFile& file, Visit&& visit) {
   });
 }
 
-std::string num(double v) {
-  if (std::isnan(v)) return "";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+std::string schemaText(const proto::SchemaVersion& v) { return std::to_string(v.major()) + "." + std::to_string(v.minor()); }
+
+constexpr double kSameEventS = 1e-3;  // events of one label and context closer than this are one
+
+// --- the events of one pass ------------------------------------------------------------------------
+
+/// Key-frames, stride starts and foot events of `pass`, on the pass's clock, inside its frames,
+/// sorted, each once.
+PassEvents passEvents(const RecordedSession& s, const RecordedSession::Pass& pass, const acquisition::Recording& rec) {
+  PassEvents out;
+  const double offset = s.clockOffset(pass);
+  std::vector<acquisition::RecordingEvent> all;
+  std::vector<double> crossings;  // stride boundaries (right foot strikes as tracked), recording clock
+  std::size_t wire_foot_events = 0;
+  for (const auto& e : s.events()) {
+    const auto& m = e.message;
+    if (!m.has_keyframe() && !m.has_stride() && !m.has_foot()) continue;
+    if (e.frame == RecordedSession::npos) {
+      ++out.unmatched;
+      continue;
+    }
+    if (e.frame < pass.first || e.frame > pass.last) continue;
+    if (m.has_keyframe()) {
+      const std::uint32_t n = m.keyframe().index() + 1;
+      all.push_back({"Keyframe " + std::to_string(n), "General", m.keyframe().time_s() - offset,
+                     "key-frame " + std::to_string(n) + " of the p-action passed (KeyframePassed.index " +
+                         std::to_string(n - 1) + ")"});
+      ++out.keyframes;
+    } else if (m.has_foot()) {  // wire 1.1: the online stage's own foot strikes and foot offs
+      const bool off = m.foot().kind() == proto::FOOT_OFF, left = m.foot().foot() == proto::FOOT_LEFT;
+      all.push_back({off ? "Foot Off" : "Foot Strike", left ? "Left" : "Right", m.foot().time_s() - offset,
+                     std::string(off ? "foot off" : "foot strike") + " as the online stage detected it (FootEvent)"});
+      ++out.foot_events;
+      ++wire_foot_events;
+    } else if (m.stride().duration_s() > 0) {  // 1.0 recordings also hold unmeasured (zero) strides
+      crossings.push_back(m.stride().start_time_s());
+      crossings.push_back(m.time_s());
+    }
+  }
+  std::sort(crossings.begin(), crossings.end());
+  for (std::size_t i = 0; i < crossings.size(); ++i) {
+    if (i > 0 && crossings[i] - crossings[i - 1] < kSameEventS) continue;  // the end of one stride starts the next
+    all.push_back({"Stride Start", "Right", crossings[i] - offset,
+                   "right foot strike as the online tracker placed it (phase 0; StrideCompleted)"});
+    ++out.stride_starts;
+  }
+  if (wire_foot_events > 0) out.foot_source = "wire";
+  // Without foot events on the wire (recordings before 1.1): foot strikes detected from the recorded
+  // markers by the heel-peak rule the tracker observes (Zeni: heel farthest in front of the pelvis).
+  if (wire_foot_events == 0) {
+    analysis::TrialAnalyser::Options options;
+    options.rate_hz = rec.rate();
+    options.declared_up_axis = rec.declared_up_axis;
+    try {
+      const auto trial = analysis::TrialAnalyser(options).analyse(rec.markers, rec.timeOfRow(0), {});
+      for (const auto& strike : trial.detected_strikes) {
+        all.push_back({"Foot Strike", strike.right ? "Right" : "Left", strike.time_s,
+                       "heel farthest in front of the pelvis (Zeni), detected from the recorded markers"});
+        ++out.foot_events;
+      }
+      if (!trial.detected_strikes.empty()) out.foot_source = "markers";
+      else if (!trial.marker_set.set) out.foot_note = "no marker set preset fits the labels";
+    } catch (const std::exception& e) {
+      out.foot_note = e.what();  // the other events are still exported
+    }
+  }
+
+  const double first = rec.timeOfRow(0), last = rec.timeOfRow(rec.frameCount() - 1);
+  std::stable_sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
+  for (auto& e : all) {
+    if (!(e.time_s >= first - 1e-9 && e.time_s <= last + 1e-9)) {
+      ++out.outside_range;
+      continue;
+    }
+    const bool repeated = std::any_of(out.events.rbegin(), out.events.rend(), [&](const auto& o) {
+      return e.time_s - o.time_s < kSameEventS && o.label == e.label && o.context == e.context;
+    });
+    if (repeated) {
+      ++out.duplicates;
+      continue;
+    }
+    out.events.push_back(std::move(e));
+  }
+  return out;
 }
-std::string numf(float v) {
-  if (std::isnan(v)) return "";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(v));
-  return buf;
-}
+
 }  // namespace
 
 std::string SessionExporter::defaultSession() const {
@@ -53,54 +128,33 @@ std::string SessionExporter::defaultSession() const {
                                                                           : "several sessions (" + list + "); choose one with --session"));
 }
 
-acquisition::Recording SessionExporter::recording(const std::string& session) const {
-  const auto& known = file_.statistics().sessions();
-  auto it = known.find(session);
-  if (it == known.end() || it->second.frames == 0)
-    throw std::invalid_argument(file_.path() + ": no frames of session '" + session + "' recorded");
+std::vector<RecordedSession::Pass> SessionExporter::passesToExport(const RecordedSession& session,
+                                                                    std::optional<std::uint32_t> pass) {
+  if (pass) return {session.pass(*pass)};
+  return session.passes();
+}
 
-  proto::SessionInfo info;
-  bool have_info = false;
-  std::vector<proto::MarkerFrame> frames;
-  std::vector<proto::PhaseEvent> events;
-  std::uint64_t epoch = 0;
-  forEachMessage(file_, [&](const RecordView&, const stream::Envelope& m) {
-    if (m.topic.session != session) return;
-    if (const auto* f = std::get_if<proto::MarkerFrame>(&m.message)) {
-      if (frames.empty()) epoch = f->epoch();
-      if (f->epoch() != epoch) return;  // a later publisher run is another trial
-      if (!frames.empty() && f->sequence() <= frames.back().sequence()) return;  // stale
-      frames.push_back(*f);
-    } else if (const auto* i = std::get_if<proto::SessionInfo>(&m.message)) {
-      if (!have_info || frames.empty()) info = *i;
-      have_info = true;
-    } else if (const auto* e = std::get_if<proto::PhaseEvent>(&m.message)) {
-      if (e->has_keyframe() || e->has_stride() || e->has_foot()) events.push_back(*e);
-    }
-  });
-  if (!have_info) throw std::invalid_argument(file_.path() + ": session '" + session + "' has frames but no SessionInfo (labels unknown)");
-  const double rate = info.rate_hz();
-  if (!(rate > 0)) throw std::invalid_argument(file_.path() + ": session '" + session + "' SessionInfo rate " + num(rate));
+acquisition::Recording SessionExporter::recording(const RecordedSession& s, const RecordedSession::Pass& pass,
+                                                  PassEvents* events) const {
+  const proto::SessionInfo& info = s.info();
   const int markers = info.labels_size();
-  const std::int64_t rows64 = static_cast<std::int64_t>(frames.back().sequence() - frames.front().sequence()) + 1;
-  if (rows64 > kMaxRows)
-    throw std::invalid_argument(file_.path() + ": session '" + session + "' spans " + std::to_string(rows64) +
-                                " frames by sequence number, more than the " + std::to_string(kMaxRows) + " exportable");
-  const int rows = static_cast<int>(rows64);
-
+  const std::size_t rows = s.rowCount(pass, kMaxRows);
+  const proto::MarkerFrame& first = s.frames()[pass.first].message;
   acquisition::Recording rec;
-  rec.file = file_.path() + "#" + session;
+  rec.file = file_.path() + "#" + s.name() + (s.passes().size() > 1 ? "/pass" + std::to_string(pass.pass) : "");
   rec.format = "session";
   rec.units = "m";
   rec.subject = info.subject();
-  rec.first_frame = static_cast<int>(frames.front().frame()) + 1;
+  rec.first_frame = static_cast<int>(std::min<std::uint32_t>(first.frame(), 65534)) + 1;
+  if (info.up_axis().size() == 1) rec.declared_up_axis = info.up_axis()[0];
   rec.markers.labels.assign(info.labels().begin(), info.labels().end());
-  rec.markers.rate_hz = rate;
-  rec.markers.resize(rows, markers);
-  const std::uint64_t seq0 = frames.front().sequence();
-  for (const auto& f : frames) {
+  rec.markers.rate_hz = s.rate();
+  rec.markers.resize(static_cast<int>(rows), markers);
+  const std::uint64_t seq0 = first.sequence();
+  for (std::size_t i = pass.first; i <= pass.last; ++i) {
+    const proto::MarkerFrame& f = s.frames()[i].message;
     if (f.xyz_size() != 3 * markers)
-      throw std::invalid_argument(file_.path() + ": session '" + session + "' frame " + std::to_string(f.frame()) +
+      throw std::invalid_argument(file_.path() + ": session '" + s.name() + "' frame " + std::to_string(f.frame()) +
                                   " has " + std::to_string(f.xyz_size()) + " coordinates, expected " +
                                   std::to_string(3 * markers) + " (" + std::to_string(markers) + " labels)");
     const int row = static_cast<int>(f.sequence() - seq0);
@@ -111,122 +165,207 @@ acquisition::Recording SessionExporter::recording(const std::string& session) co
       rec.markers.residual(row, k) = k < f.residual_size() ? f.residual(k) : 0.0f;
     }
   }
-  // Event times: the row whose frame matches the event's frame, searched forward (loops repeat
-  // frame numbers), then the event's offset from that frame on the recording clock.
-  // Sessions recorded from wire 1.1 carry the stage's detected foot events: those become the C3D's
-  // "Foot Strike" / "Foot Off" (Left/Right) and stride starts "Stride Start"; before 1.1 the stride
-  // starts were the only foot strikes there were.
-  const bool foot_events = std::any_of(events.begin(), events.end(), [](const proto::PhaseEvent& e) { return e.has_foot(); });
-  std::size_t cursor = 0;
-  for (const auto& e : events) {
-    auto find = [&](std::size_t from, std::size_t to) {
-      for (std::size_t i = from; i < to; ++i)
-        if (frames[i].frame() == e.frame()) return i;
-      return frames.size();
-    };
-    std::size_t at = find(cursor, frames.size());
-    if (at == frames.size()) at = find(0, cursor);  // events from several publishers need not arrive in frame order
-    if (at == frames.size()) continue;              // detected on a frame that was not recorded
-    cursor = at;
-    const double row_time = (rec.first_frame - 1 + static_cast<double>(frames[at].sequence() - seq0)) / rate;
-    acquisition::RecordingEvent out;
-    if (e.has_stride()) {
-      out.label = foot_events ? "Stride Start" : "Foot Strike";
-      out.context = "Right";
-      out.time_s = row_time + (e.stride().start_time_s() - frames[at].time_s());
-    } else if (e.has_foot()) {
-      out.label = e.foot().kind() == proto::FOOT_OFF ? "Foot Off" : "Foot Strike";
-      out.context = e.foot().foot() == proto::FOOT_LEFT ? "Left" : "Right";
-      out.time_s = row_time + (e.foot().time_s() - frames[at].time_s());
-    } else {
-      out.label = "Keyframe";
-      out.context = "General";
-      out.time_s = row_time + (e.keyframe().time_s() - frames[at].time_s());
-    }
-    rec.events.push_back(out);
-  }
-  std::stable_sort(rec.events.begin(), rec.events.end(),
-                   [](const acquisition::RecordingEvent& a, const acquisition::RecordingEvent& b) { return a.time_s < b.time_s; });
+  PassEvents found = passEvents(s, pass, rec);
+  rec.events = found.events;
+  if (events) *events = std::move(found);
   return rec;
 }
+
+// --- CSV ---------------------------------------------------------------------------------------------
+
+namespace {
+
+/// What the CSV header needs before the first row: per (session, epoch) the labels of its first
+/// SessionInfo (so frames before it get them too), the limbs summaries name, the aSpace width.
+struct CsvPlan {
+  std::map<std::string, std::map<std::uint64_t, std::vector<std::string>>> labels;
+  std::vector<std::string> limbs;
+  int aspace = 0;
+};
+
+void latency(CsvTable& t, const proto::LatencyRecord& l) {
+  t.integer(l.capture_ns()).integer(l.received_ns()).integer(l.computed_ns()).integer(l.published_ns());
+}
+
+/// The input frames a session's outputs came from lately: wire 1.0 outputs do not name their pass
+/// (nor events their frame sequence); recent frames and phase states do.
+struct RecentInput {
+  std::deque<std::pair<std::uint64_t, std::uint32_t>> frames;  // (sequence, pass)
+  std::deque<std::pair<std::uint32_t, std::uint64_t>> phases;  // (frame, frame_sequence)
+  std::optional<std::uint32_t> passOf(std::uint64_t sequence) const {
+    for (auto it = frames.rbegin(); it != frames.rend(); ++it)
+      if (it->first == sequence) return it->second;
+    return std::nullopt;
+  }
+};
+constexpr std::size_t kRecent = 256;
+
+}  // namespace
 
 void SessionExporter::writeCsv(const std::string& dir, const std::vector<std::string>& sessions) const {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error(dir + ": cannot create directory: " + ec.message());
-  auto open = [&](const char* name) {
-    std::ofstream out(std::filesystem::path(dir) / name, std::ios::trunc);
-    if (!out) throw std::runtime_error((std::filesystem::path(dir) / name).string() + ": cannot create");
-    return out;
-  };
-  std::ofstream frames_csv = open("frames.csv"), phase_csv = open("phase.csv"), events_csv = open("events.csv");
-  frames_csv << "session,epoch,sequence,frame,pass,time_s,receive_s,marker,x,y,z,missing,residual\n";
-  phase_csv << "session,sequence,frame,frame_sequence,time_s,receive_s,phase,arc_length,stride,phase_rate_hz,"
-               "cadence_steps_per_min,distance,confidence,status,frames_lost,gaps\n";
-  events_csv << "type,session,sequence,frame,keyframe,stride,time_s,receive_s,start_time_s,duration_s,"
-                "cadence_steps_per_min,detail\n";
-  std::map<std::string, std::vector<std::string>> labels;
-  const std::int64_t t0 = file_.statistics().firstReceiveNs();
   auto wanted = [&](const std::string& s) {
     return sessions.empty() || std::find(sessions.begin(), sessions.end(), s) != sessions.end();
   };
+  CsvPlan plan;
+  forEachMessage(file_, [&](const RecordView&, const stream::Envelope& m) {
+    if (!wanted(m.topic.session)) return;
+    if (const auto* i = std::get_if<proto::SessionInfo>(&m.message)) {
+      plan.labels[m.topic.session].try_emplace(i->epoch(), i->labels().begin(), i->labels().end());
+    } else if (const auto* p = std::get_if<proto::PhaseState>(&m.message)) {
+      plan.aspace = std::max(plan.aspace, p->aspace_size());
+    } else if (const auto* e = std::get_if<proto::PhaseEvent>(&m.message)) {
+      if (e->has_summary())
+        for (const auto& l : e->summary().limbs())
+          if (std::find(plan.limbs.begin(), plan.limbs.end(), l.limb()) == plan.limbs.end()) plan.limbs.push_back(l.limb());
+    }
+  });
+
+  const auto path = [&](const char* name) { return (std::filesystem::path(dir) / name).string(); };
+  CsvTable frames_csv(path("frames.csv"),
+                      {"session", "epoch", "sequence", "frame", "pass", "time_s", "receive_s", "marker", "x", "y", "z",
+                       "missing", "residual", "marker_index", "source_frame", "capture_ns", "latency_capture_ns",
+                       "latency_received_ns", "latency_computed_ns", "latency_published_ns", "schema"});
+  std::vector<std::string> phase_header{"session", "sequence", "frame", "frame_sequence", "time_s", "receive_s", "phase",
+                                        "arc_length", "stride", "phase_rate_hz", "cadence_steps_per_min", "distance",
+                                        "confidence", "status", "frames_lost", "gaps", "epoch", "pass",
+                                        "latency_capture_ns", "latency_received_ns", "latency_computed_ns",
+                                        "latency_published_ns", "schema"};
+  for (int k = 1; k <= plan.aspace; ++k) phase_header.push_back("aspace_" + std::to_string(k));
+  CsvTable phase_csv(path("phase.csv"), phase_header);
+  std::vector<std::string> events_header{"type", "session", "sequence", "frame", "keyframe", "stride", "time_s",
+                                         "receive_s", "start_time_s", "duration_s", "cadence_steps_per_min", "detail",
+                                         "epoch", "frame_sequence", "pass", "first_after_acquisition", "tracking_from",
+                                         "tracking_to", "reason", "latency_capture_ns", "latency_received_ns",
+                                         "latency_computed_ns", "latency_published_ns", "schema"};
+  for (const auto& l : plan.limbs) events_header.push_back("deviation_" + l + "_rad");
+  CsvTable events_csv(path("events.csv"), events_header);
+
+  std::map<std::string, std::vector<std::string>> current;  // labels in force per session
+  std::map<std::string, std::uint64_t> current_epoch;
+  std::map<std::string, RecentInput> recent;
+  const std::int64_t t0 = file_.statistics().firstReceiveNs();
   forEachMessage(file_, [&](const RecordView& r, const stream::Envelope& m) {
     const std::string& s = m.topic.session;
     if (!wanted(s)) return;
-    const std::string receive_s = num((r.receive_ns - t0) * 1e-9);
+    const double receive_s = (r.receive_ns - t0) * 1e-9;
+    RecentInput& in = recent[s];
     if (const auto* i = std::get_if<proto::SessionInfo>(&m.message)) {
-      labels[s].assign(i->labels().begin(), i->labels().end());
+      current[s].assign(i->labels().begin(), i->labels().end());
+      current_epoch[s] = i->epoch();
     } else if (const auto* f = std::get_if<proto::MarkerFrame>(&m.message)) {
-      const auto& l = labels[s];
+      // Labels: the SessionInfo in force for this run, else the first one the run sent (it may come
+      // after its first frames), else the session's first at all.
+      const std::vector<std::string>* l = nullptr;
+      if (auto c = current.find(s); c != current.end() && current_epoch[s] == f->epoch()) l = &c->second;
+      if (!l)
+        if (auto ps = plan.labels.find(s); ps != plan.labels.end() && !ps->second.empty()) {
+          auto pe = ps->second.find(f->epoch());
+          l = pe != ps->second.end() ? &pe->second : &ps->second.begin()->second;
+        }
+      in.frames.emplace_back(f->sequence(), f->pass());
+      if (in.frames.size() > kRecent) in.frames.pop_front();
       const int markers = f->xyz_size() / 3;
-      const std::string prefix = s + "," + std::to_string(f->epoch()) + "," + std::to_string(f->sequence()) + "," +
-                                 std::to_string(f->frame()) + "," + std::to_string(f->pass()) + "," + num(f->time_s()) +
-                                 "," + receive_s + ",";
       for (int k = 0; k < markers; ++k) {
         const bool missing = (k < f->missing_size() && f->missing(k)) || std::isnan(f->xyz(3 * k));
-        frames_csv << prefix << (k < static_cast<int>(l.size()) ? l[k] : "P" + std::to_string(k + 1)) << ","
-                   << numf(f->xyz(3 * k)) << "," << numf(f->xyz(3 * k + 1)) << "," << numf(f->xyz(3 * k + 2)) << ","
-                   << (missing ? 1 : 0) << "," << (k < f->residual_size() ? numf(f->residual(k)) : "") << "\n";
+        frames_csv.text(s).unsignedInteger(f->epoch()).unsignedInteger(f->sequence()).unsignedInteger(f->frame());
+        frames_csv.unsignedInteger(f->pass()).number(f->time_s()).number(receive_s);
+        frames_csv.text(l && k < static_cast<int>(l->size()) ? std::string_view((*l)[k]) : std::string_view());
+        frames_csv.number(f->xyz(3 * k)).number(f->xyz(3 * k + 1)).number(f->xyz(3 * k + 2)).integer(missing ? 1 : 0);
+        if (k < f->residual_size()) frames_csv.number(f->residual(k));
+        else frames_csv.empty();
+        frames_csv.integer(k).integer(f->source_frame()).integer(f->capture_ns());
+        latency(frames_csv, f->latency());
+        frames_csv.text(schemaText(f->schema()));
+        frames_csv.endRow();
       }
     } else if (const auto* p = std::get_if<proto::PhaseState>(&m.message)) {
-      phase_csv << s << "," << p->sequence() << "," << p->frame() << "," << p->frame_sequence() << "," << num(p->time_s())
-                << "," << receive_s << "," << num(p->phase()) << "," << num(p->arc_length()) << "," << p->stride() << ","
-                << num(p->phase_rate_hz()) << "," << num(p->cadence_steps_per_min()) << "," << num(p->distance()) << ","
-                << num(p->confidence()) << "," << stream::trackingStatusName(p->status()) << "," << p->frames_lost() << "," << p->gaps()
-                << "\n";
+      in.phases.emplace_back(p->frame(), p->frame_sequence());
+      if (in.phases.size() > kRecent) in.phases.pop_front();
+      phase_csv.text(s).unsignedInteger(p->sequence()).unsignedInteger(p->frame()).unsignedInteger(p->frame_sequence());
+      phase_csv.number(p->time_s()).number(receive_s).number(p->phase()).number(p->arc_length());
+      phase_csv.unsignedInteger(p->stride()).number(p->phase_rate_hz()).number(p->cadence_steps_per_min());
+      phase_csv.number(p->distance()).number(p->confidence()).text(stream::trackingStatusName(p->status()));
+      phase_csv.unsignedInteger(p->frames_lost()).unsignedInteger(p->gaps()).unsignedInteger(p->epoch());
+      const std::optional<std::uint32_t> pass =
+          p->schema().minor() >= 2 ? std::optional<std::uint32_t>(p->pass()) : in.passOf(p->frame_sequence());
+      if (pass) phase_csv.unsignedInteger(*pass);
+      else phase_csv.empty();
+      latency(phase_csv, p->latency());
+      phase_csv.text(schemaText(p->schema()));
+      for (int k = 0; k < plan.aspace; ++k)
+        if (k < p->aspace_size()) phase_csv.number(p->aspace(k));
+        else phase_csv.empty();
+      phase_csv.endRow();
     } else if (const auto* e = std::get_if<proto::PhaseEvent>(&m.message)) {
-      std::string type = "other", keyframe, stride, start, duration, cadence, detail;
-      if (e->has_keyframe()) {
-        type = "keyframe";
-        keyframe = std::to_string(e->keyframe().index());
-      } else if (e->has_stride()) {
-        type = "stride";
-        stride = std::to_string(e->stride().stride());
-        start = num(e->stride().start_time_s());
-        duration = num(e->stride().duration_s());
-        cadence = num(e->stride().cadence_steps_per_min());
-      } else if (e->has_tracking()) {
-        type = "tracking";
-        detail = std::string(stream::trackingStatusName(e->tracking().from())) + "->" + stream::trackingStatusName(e->tracking().to());
-      } else if (e->has_summary()) {
-        type = "summary";
-        stride = std::to_string(e->summary().stride());
-      } else if (e->has_foot()) {
-        type = "foot";
-        detail = std::string(e->foot().foot() == proto::FOOT_LEFT ? "left" : "right") +
-                 (e->foot().kind() == proto::FOOT_OFF ? " off" : " strike");
+      std::optional<std::uint64_t> frame_sequence;
+      std::optional<std::uint32_t> pass;
+      if (e->schema().minor() >= 2) {
+        frame_sequence = e->frame_sequence();
+        pass = e->pass();
+      } else {
+        for (auto it = in.phases.rbegin(); it != in.phases.rend(); ++it)
+          if (it->first == e->frame()) {
+            frame_sequence = it->second;
+            break;
+          }
+        if (frame_sequence) pass = in.passOf(*frame_sequence);
       }
-      for (char& c : detail)
-        if (c == ',' || c == '\n') c = ' ';
-      events_csv << type << "," << s << "," << e->sequence() << "," << e->frame() << "," << keyframe << "," << stride << ","
-                 << num(e->time_s()) << "," << receive_s << "," << start << "," << duration << "," << cadence << ","
-                 << detail << "\n";
+      const char* type = e->has_keyframe() ? "keyframe"
+                         : e->has_stride() ? "stride"
+                         : e->has_tracking() ? "tracking"
+                         : e->has_summary() ? "summary"
+                         : e->has_foot()    ? "foot"
+                                            : "other";
+      events_csv.text(type).text(s).unsignedInteger(e->sequence()).unsignedInteger(e->frame());
+      if (e->has_keyframe()) events_csv.unsignedInteger(e->keyframe().index());
+      else events_csv.empty();
+      if (e->has_stride()) events_csv.unsignedInteger(e->stride().stride());
+      else if (e->has_summary()) events_csv.unsignedInteger(e->summary().stride());
+      else events_csv.empty();
+      events_csv.number(e->time_s()).number(receive_s);
+      if (e->has_stride())
+        events_csv.number(e->stride().start_time_s()).number(e->stride().duration_s()).number(e->stride().cadence_steps_per_min());
+      else
+        events_csv.empty().empty().empty();
+      if (e->has_tracking())
+        events_csv.text(std::string(stream::trackingStatusName(e->tracking().from())) + "->" +
+                        stream::trackingStatusName(e->tracking().to()));
+      else if (e->has_foot())  // "left strike", "right off"
+        events_csv.text(std::string(e->foot().foot() == proto::FOOT_LEFT ? "left" : "right") +
+                        (e->foot().kind() == proto::FOOT_OFF ? " off" : " strike"));
+      else
+        events_csv.empty();
+      events_csv.unsignedInteger(e->epoch());
+      if (frame_sequence) events_csv.unsignedInteger(*frame_sequence);
+      else events_csv.empty();
+      if (pass) events_csv.unsignedInteger(*pass);
+      else events_csv.empty();
+      if (e->has_stride()) events_csv.integer(e->stride().first_after_acquisition() ? 1 : 0);
+      else events_csv.empty();
+      if (e->has_tracking())
+        events_csv.text(stream::trackingStatusName(e->tracking().from()))
+            .text(stream::trackingStatusName(e->tracking().to()))
+            .text(e->tracking().reason());
+      else
+        events_csv.empty().empty().empty();
+      latency(events_csv, e->latency());
+      events_csv.text(schemaText(e->schema()));
+      for (const auto& limb : plan.limbs) {
+        double value = NAN;
+        if (e->has_summary())
+          for (const auto& l : e->summary().limbs())
+            if (l.limb() == limb) value = l.deviation();
+        events_csv.number(value);
+      }
+      events_csv.endRow();
     }
   });
-  for (auto* f : {&frames_csv, &phase_csv, &events_csv}) {
-    f->flush();
-    if (!*f) throw std::runtime_error(dir + ": write failed");
-  }
+  frames_csv.finish();
+  phase_csv.finish();
+  events_csv.finish();
 }
 
 }  // namespace aspace::replay

@@ -36,7 +36,7 @@ bool parseIndex(std::string_view body, std::vector<IndexEntry>& out) {
 }
 }  // namespace
 
-SessionFile::SessionFile(const std::string& path) : path_(path) {
+SessionFile::SessionFile(const std::string& path, const std::string& name) : path_(name.empty() ? path : name) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw SessionError(path, std::string("cannot open: ") + std::strerror(errno));
   struct stat st {};

@@ -47,6 +47,7 @@ struct OnlineStage::Session {
   std::uint32_t last_pass = 0;
   bool pass_reset = false;  // the last frame began a new loop pass: the tracker was reset
   std::int64_t stride_base = 0;  // strides completed before the tracker's last reset
+  bool first_stride_pending = false;  // an unmeasured crossing went by: the next stride is the first measured
 };
 
 OnlineStage::OnlineStage(zmq::context_t& context, std::shared_ptr<const analysis::OnlineModel> model, OnlineStageOptions options)
@@ -188,6 +189,7 @@ void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received
   st.set_epoch(epoch_);
   st.set_frame(frame.frame());
   st.set_frame_sequence(frame.sequence());
+  st.set_pass(frame.pass());
   st.set_time_s(frame.time_s());
   st.set_phase(e.phase);
   st.set_arc_length(e.arc);
@@ -250,6 +252,8 @@ void OnlineStage::publishEvents(Session& s, const proto::MarkerFrame& frame, std
     ev.set_sequence(s.event_sequence++);
     ev.set_epoch(epoch_);
     ev.set_frame(frame.frame());
+    ev.set_frame_sequence(frame.sequence());
+    ev.set_pass(frame.pass());
     ev.set_time_s(time_s);
     auto* lat = ev.mutable_latency();
     lat->set_capture_ns(frame.capture_ns());
@@ -265,6 +269,7 @@ void OnlineStage::publishEvents(Session& s, const proto::MarkerFrame& frame, std
     s.last_status = proto::TRACKING_ACQUIRING;
     send(frame.time_s());
   }
+  std::int64_t unmeasured_stride = -1;  // tracker stride index ended by an unmeasured crossing
   for (const PhaseTrackerEvent& e : s.tracker->events()) {
     const double t = e.time_s - offset;
     switch (e.kind) {
@@ -276,11 +281,20 @@ void OnlineStage::publishEvents(Session& s, const proto::MarkerFrame& frame, std
         break;
       }
       case PhaseTrackerEvent::Kind::StrideCompleted: {
+        // The first crossing since (re)acquisition ends a stride whose start was not seen: it
+        // measures nothing, so nothing is reported; the stride it begins is the first measured one.
+        if (!(e.stride_duration_s > 0)) {
+          unmeasured_stride = e.stride_index;
+          s.first_stride_pending = true;
+          break;
+        }
         auto* k = ev.mutable_stride();
         k->set_stride(static_cast<std::uint32_t>(s.stride_base + e.stride_index));
         k->set_duration_s(e.stride_duration_s);
-        k->set_cadence_steps_per_min(e.stride_duration_s > 0 ? 120.0 / e.stride_duration_s : 0.0);
-        k->set_start_time_s(e.stride_duration_s > 0 ? t - e.stride_duration_s : t);
+        k->set_cadence_steps_per_min(120.0 / e.stride_duration_s);
+        k->set_start_time_s(t - e.stride_duration_s);
+        k->set_first_after_acquisition(s.first_stride_pending);
+        s.first_stride_pending = false;
         send(t);
         break;
       }
@@ -305,7 +319,7 @@ void OnlineStage::publishEvents(Session& s, const proto::MarkerFrame& frame, std
     k->set_time_s(f.time_s - offset);
     send(f.time_s - offset);
   }
-  if (s.tracker->strideSummaryReady()) {
+  if (s.tracker->strideSummaryReady() && s.tracker->summaryStride() != unmeasured_stride) {
     auto* k = ev.mutable_summary();
     k->set_stride(static_cast<std::uint32_t>(s.stride_base + s.tracker->summaryStride()));
     const Eigen::VectorXd& d = s.tracker->limbDeviation();

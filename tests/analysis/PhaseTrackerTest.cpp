@@ -337,3 +337,46 @@ TEST(PhaseTracker, MatchesTheBeliefRecursionWrittenOut) {
   EXPECT_EQ(tracker.estimate().status, TrackingStatus::Coasting);
   EXPECT_GT(tracker.estimate().confidence, 0.9);
 }
+
+// A stride is measured between two phase-0 crossings both seen while locked. After tracking is
+// (re)acquired (at the start, and after confidence was lost to frames far from the cycle) the first
+// crossing ends a stride whose start was not seen: it carries duration 0, never the time since a
+// crossing before the loss; every other completion measures one true stride.
+TEST(PhaseTracker, AStrideIsMeasuredOnlyBetweenCrossingsSeenWhileLocked) {
+  PhaseTracker tracker(makeReference());
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> junk(-4.0, 4.0);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  const double hz = 0.9, start = 0.2;
+  std::vector<PhaseTrackerEvent> events;
+  for (int f = 0; f < 30 * 30; ++f) {
+    const double t = f / 30.0;
+    Eigen::Vector3d y = cycle(start + hz * t) + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    if (t >= 10.0 && t < 16.0) y = Eigen::Vector3d(junk(rng), junk(rng), junk(rng));  // no walker to be seen
+    tracker.update(y.data(), t);
+    for (const auto& e : tracker.events()) events.push_back(e);
+  }
+  int acquisitions = 0, losses = 0, unmeasured = 0, measured = 0;
+  bool first_crossing_pending = false;
+  for (const auto& e : events) {
+    if (e.kind == PhaseTrackerEvent::Kind::TrackingAcquired) {
+      ++acquisitions;
+      first_crossing_pending = true;
+    } else if (e.kind == PhaseTrackerEvent::Kind::TrackingLost) {
+      ++losses;
+    } else if (e.kind == PhaseTrackerEvent::Kind::StrideCompleted) {
+      if (first_crossing_pending) {
+        EXPECT_EQ(e.stride_duration_s, 0.0) << "the first crossing after acquisition at " << e.time_s << " s";
+        ++unmeasured;
+        first_crossing_pending = false;
+      } else {
+        EXPECT_NEAR(e.stride_duration_s, 1.0 / hz, 0.05) << "stride ending at " << e.time_s << " s";
+        ++measured;
+      }
+    }
+  }
+  ASSERT_GE(losses, 1) << "the junk frames must make the tracker lose confidence";
+  ASSERT_GE(acquisitions, 2);
+  EXPECT_EQ(unmeasured, acquisitions);
+  EXPECT_GE(measured, 15);
+}

@@ -41,52 +41,49 @@ class Export : public ::testing::Test {
                                   "--max", "--wait-subscriber", "10", "--quiet"},
                                  dir_->file("cap.log")),
               0);
-    // Stand-in for the online stage: stride starts at the file's own right foot strikes, a
-    // key-frame at each left foot strike, and (wire 1.1) foot events: a left strike 1 ms after each
-    // left foot strike and a foot off at each annotated foot off; each on the first 30 Hz frame at
-    // or after it. With foot events in the session, stride starts export as "Stride Start".
+    // Stand-in for the online stage, as wire 1.1 sends it: a measured stride between consecutive
+    // right foot strikes of the file (StrideCompleted at the strike that ends it, the first flagged
+    // as the first after acquisition) and a key-frame at each left foot strike, each detected on
+    // the first 30 Hz frame at or after it.
     zmq::context_t context(1);
     stream::Publisher events(context, events_ep);
     for (int i = 0; i < 200 && events.counters().subscriptions == 0; ++i) events.pollSubscriptions(20);
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     const double start = original_->timeOfRow(0);
     std::uint64_t sequence = 0;
-    std::uint32_t stride = 0, keyframe = 0;
+    std::uint32_t keyframe = 0;
+    std::vector<double> right;
     auto event = [&](double t) {
       proto::PhaseEvent pe;
       pe.set_session("pig");
       pe.set_sequence(sequence++);
-      pe.set_frame(static_cast<std::uint32_t>(std::ceil((t - start) * 30.0 - 1e-9)));
+      const auto frame = static_cast<std::uint32_t>(std::ceil((t - start) * 30.0 - 1e-9));
+      pe.set_frame(frame);
+      pe.set_frame_sequence(frame);  // capture numbers a single pass's frames from 0
       pe.set_time_s(t);
       return pe;
     };
-    auto foot = [&](double t, bool right, proto::FootEventKind kind) {
-      proto::PhaseEvent pe = event(t);
-      pe.mutable_foot()->set_foot(right ? proto::FOOT_RIGHT : proto::FOOT_LEFT);
-      pe.mutable_foot()->set_kind(kind);
-      pe.mutable_foot()->set_time_s(t);
-      events.publish(pe);
-      expected_.push_back({kind == proto::FOOT_OFF ? "Foot Off" : "Foot Strike", right ? "Right" : "Left", t - start});
-    };
     for (const auto& e : original_->events) {
-      if (e.context != "Right" && e.context != "Left") continue;
-      if (e.label == "Foot Off") {
-        foot(e.time_s, e.context == "Right", proto::FOOT_OFF);
-        continue;
-      }
-      if (e.label != "Foot Strike") continue;
-      proto::PhaseEvent pe = event(e.time_s);
+      if (e.label != "Foot Strike" || (e.context != "Right" && e.context != "Left")) continue;
       if (e.context == "Right") {
-        pe.mutable_stride()->set_stride(stride++);
-        pe.mutable_stride()->set_start_time_s(e.time_s);
-        expected_.push_back({"Stride Start", "Right", e.time_s - start});
-        events.publish(pe);
+        if (!right.empty()) {
+          proto::PhaseEvent pe = event(e.time_s);
+          auto* k = pe.mutable_stride();
+          k->set_stride(static_cast<std::uint32_t>(right.size()));
+          k->set_start_time_s(right.back());
+          k->set_duration_s(e.time_s - right.back());
+          k->set_cadence_steps_per_min(120.0 / k->duration_s());
+          k->set_first_after_acquisition(right.size() == 1);
+          events.publish(pe);
+        }
+        right.push_back(e.time_s);
+        expected_.push_back({"Stride Start", "Right", e.time_s - start, ""});
       } else {
+        proto::PhaseEvent pe = event(e.time_s);
         pe.mutable_keyframe()->set_index(keyframe++);
         pe.mutable_keyframe()->set_time_s(e.time_s);
-        expected_.push_back({"Keyframe", "General", e.time_s - start});
+        expected_.push_back({"Keyframe " + std::to_string(keyframe), "General", e.time_s - start, ""});
         events.publish(pe);
-        foot(e.time_s + 0.001, false, proto::FOOT_STRIKE);
       }
     }
     std::stable_sort(expected_.begin(), expected_.end(), [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
@@ -152,15 +149,38 @@ TEST_F(Export, C3dReadsBackIdenticallyWithTheProjectsReader) {
     }
   }
   EXPECT_GT(valid, 95u * 100u);
-  ASSERT_EQ(back.events.size(), expected_.size());
-  // The file's 4 right and 3 left foot strikes and 5 foot offs: 4 stride starts, 3 key-frames,
-  // 3 left strikes, 5 foot offs.
-  ASSERT_EQ(expected_.size(), 15u);
+  EXPECT_EQ(back.declared_up_axis, 'z') << "POINT:Y_SCREEN from the session's up axis";
+  // The stand-in's stride starts and key-frames, exactly; foot strikes detected from the markers.
+  std::vector<acquisition::RecordingEvent> online, strikes;
+  for (const auto& e : back.events) (e.label == "Foot Strike" ? strikes : online).push_back(e);
+  ASSERT_EQ(expected_.size(), 7u);  // the file's 4 right strikes (stride starts) and 3 left (key-frames)
+  ASSERT_EQ(online.size(), expected_.size());
   for (std::size_t i = 0; i < expected_.size(); ++i) {
-    EXPECT_EQ(back.events[i].label, expected_[i].label);
-    EXPECT_EQ(back.events[i].context, expected_[i].context);
-    EXPECT_NEAR(back.events[i].time_s, expected_[i].time_s, 2e-6) << i;  // float seconds
+    EXPECT_EQ(online[i].label, expected_[i].label);
+    EXPECT_EQ(online[i].context, expected_[i].context);
+    EXPECT_NEAR(online[i].time_s, expected_[i].time_s, 2e-6) << i;  // float seconds
   }
+  // Each detected strike lies near a strike the lab annotated on that foot (the file's own events,
+  // which the detector does not read), and most annotated strikes inside the frames are found.
+  const double start = original_->timeOfRow(0), end = original_->timeOfRow(original_->frameCount() - 1);
+  std::size_t annotated = 0, found = 0;
+  for (const auto& a : original_->events) {
+    if (a.label != "Foot Strike" || a.time_s < start || a.time_s > end) continue;
+    ++annotated;
+    for (const auto& d : strikes)
+      if (d.context == a.context && std::abs(d.time_s - (a.time_s - start)) < 0.05) {
+        ++found;
+        break;
+      }
+  }
+  for (const auto& d : strikes) {
+    double best = 1e9;
+    for (const auto& a : original_->events)
+      if (a.label == "Foot Strike" && a.context == d.context) best = std::min(best, std::abs(d.time_s - (a.time_s - start)));
+    EXPECT_LT(best, 0.05) << d.context << " strike at " << d.time_s;
+  }
+  EXPECT_EQ(annotated, 7u);
+  EXPECT_GE(found, 5u);
 }
 
 TEST_F(Export, C3dStructureCheckedByAnIndependentReader) {
@@ -183,13 +203,22 @@ TEST_F(Export, C3dStructureCheckedByAnIndependentReader) {
   EXPECT_EQ(j["rate"], 30.0);
   EXPECT_FLOAT_EQ(j["scale"].get<float>(), -0.001f);
   EXPECT_EQ(j["units"], nlohmann::json::array({"m"}));
-  EXPECT_EQ(j["groups"], nlohmann::json::array({"ANALOG", "EVENT", "MANUFACTURER", "POINT", "SUBJECTS"}));
+  EXPECT_EQ(j["groups"], nlohmann::json::array({"ANALOG", "EVENT", "EVENT_CONTEXT", "MANUFACTURER", "POINT", "SUBJECTS", "TRIAL"}));
   EXPECT_EQ(j["labels"].get<std::vector<std::string>>(), original_->markers.labels);
-  ASSERT_EQ(j["events"].size(), expected_.size());
-  for (std::size_t i = 0; i < expected_.size(); ++i) {
-    EXPECT_EQ(j["events"][i]["label"], expected_[i].label);
-    EXPECT_EQ(j["events"][i]["context"], expected_[i].context);
-    EXPECT_NEAR(j["events"][i]["time_s"].get<double>(), expected_[i].time_s, 2e-6);
+  EXPECT_EQ(j["descriptions"].size(), original_->markers.labels.size());
+  EXPECT_EQ(j["analog"], 0);
+  EXPECT_EQ(j["analog_per_frame"], 0);
+  EXPECT_EQ(j["analog_rate"], 0.0);
+  EXPECT_EQ(j["screen"], nlohmann::json::array({"+X", "+Z"}));
+  // The same events the project's reader sees, in the same order.
+  const auto back = acquisition::C3dReader::read(out);
+  ASSERT_EQ(j["events"].size(), back.events.size());
+  ASSERT_GT(back.events.size(), expected_.size());
+  for (std::size_t i = 0; i < back.events.size(); ++i) {
+    EXPECT_EQ(j["events"][i]["label"], back.events[i].label);
+    EXPECT_EQ(j["events"][i]["context"], back.events[i].context);
+    EXPECT_EQ(j["events"][i]["description"], back.events[i].description);
+    EXPECT_NEAR(j["events"][i]["time_s"].get<double>(), back.events[i].time_s, 1e-9);
   }
   for (int m = 0; m < original_->markers.markerCount(); ++m) {
     const auto& s = j["frame0"][m];
@@ -215,23 +244,20 @@ TEST_F(Export, TidyCsvHoldsEveryFrameSampleAndEvent) {
   const auto frames = lines(out + "/frames.csv"), events = lines(out + "/events.csv"), phase = lines(out + "/phase.csv");
   const int markers = original_->markers.markerCount();
   ASSERT_EQ(frames.size(), 1u + 95u * markers);
-  EXPECT_EQ(frames[0], "session,epoch,sequence,frame,pass,time_s,receive_s,marker,x,y,z,missing,residual");
+  // The 1.0 columns first, in their order; later columns appended.
+  EXPECT_TRUE(frames[0].starts_with("session,epoch,sequence,frame,pass,time_s,receive_s,marker,x,y,z,missing,residual,"))
+      << frames[0];
   EXPECT_EQ(phase.size(), 1u);  // no online stage ran: header only
-  ASSERT_EQ(events.size(), 1u + 15u);
-  EXPECT_EQ(std::count_if(events.begin(), events.end(), [](const std::string& l) { return l.starts_with("foot,"); }), 8);
-  EXPECT_EQ(std::count_if(events.begin(), events.end(), [](const std::string& l) { return l.ends_with(" off"); }), 5);
+  ASSERT_EQ(events.size(), 1u + 6u);  // 3 strides, 3 key-frames
   EXPECT_TRUE(events[0].starts_with("type,session,sequence,frame,keyframe,stride,time_s"));
-  // The first right foot strike: stride 0, its time exactly as published.
+  // The first stride: stride 1, ended by the second right foot strike, its time exactly as published.
   const auto first_stride = std::find_if(events.begin(), events.end(), [](const std::string& l) { return l.starts_with("stride,"); });
   ASSERT_NE(first_stride, events.end());
-  double t = 0;
+  std::vector<double> right;
   for (const auto& e : original_->events)
-    if (e.label == "Foot Strike" && e.context == "Right") {
-      t = e.time_s;
-      break;
-    }
+    if (e.label == "Foot Strike" && e.context == "Right") right.push_back(e.time_s);
   char want[64];
-  std::snprintf(want, sizeof want, ",0,%.17g,", t);  // stride index, time_s
+  std::snprintf(want, sizeof want, ",1,%.17g,", right.at(1));  // stride index, time_s
   EXPECT_NE(first_stride->find(want), std::string::npos) << *first_stride << " vs " << want;
   // A sample: frame 0, first valid marker, x formatted with 9 significant digits.
   SessionFile f(file_);
@@ -268,7 +294,7 @@ TEST_F(Export, ReplayWithOutputsRepublishesTheRecordedEvents) {
     return out;
   };
   const auto before = eventsOf(file_), after = eventsOf(again);
-  ASSERT_EQ(before.size(), 15u);
+  ASSERT_EQ(before.size(), 6u);
   ASSERT_EQ(after.size(), before.size());
   for (std::size_t i = 0; i < before.size(); ++i) {
     proto::PhaseEvent a = before[i], b = after[i];
@@ -279,7 +305,7 @@ TEST_F(Export, ReplayWithOutputsRepublishesTheRecordedEvents) {
   }
   SessionFile f(again);
   EXPECT_EQ(f.statistics().sessions().at("pig").frames, 95u);
-  EXPECT_EQ(f.statistics().sessions().at("pig").stride_events, 4u);
+  EXPECT_EQ(f.statistics().sessions().at("pig").stride_events, 3u);
   EXPECT_EQ(f.statistics().sessions().at("pig").keyframe_events, 3u);
 }
 
@@ -288,7 +314,7 @@ TEST_F(Export, ReplaySeeksToTheRecordedStartOfAStride) {
   const std::string ep = dir_->endpoint("stride"), again = dir_->file("stride.asr");
   Child recorder({"record", "--from", ep, "--out", again, "--flush-interval", "0.2", "--quiet"}, dir_->file("stride.log"));
   testing::waitForFile(again, 32);
-  ASSERT_EQ(testing::runAspace({"replay", file_, "--publish", ep, "--max", "--start-stride", "1", "--wait-subscriber", "10"},
+  ASSERT_EQ(testing::runAspace({"replay", file_, "--publish", ep, "--max", "--start-stride", "2", "--wait-subscriber", "10"},
                                dir_->file("stride_p.log")), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(250));
   recorder.signal(SIGINT);
@@ -298,7 +324,7 @@ TEST_F(Export, ReplaySeeksToTheRecordedStartOfAStride) {
   ASSERT_FALSE(frames.empty());
   std::vector<double> strikes;
   for (const auto& e : original_->events)
-    if (e.label == "Foot Strike" && e.context == "Right") strikes.push_back(e.time_s);  // stride i = i-th published
+    if (e.label == "Foot Strike" && e.context == "Right") strikes.push_back(e.time_s);  // stride i starts at strike i-1
   const double start = original_->timeOfRow(0);
   const auto first = static_cast<std::uint32_t>(std::ceil((strikes[1] - start) * 30.0 - 1e-9));
   EXPECT_EQ(frames.front().frame(), first);
@@ -318,7 +344,7 @@ TEST_F(Export, EveryRegisteredExporterIsAnOptionAndWritesItsOutput) {
   // The command offers exactly the registry's exporters; each writes what it says it writes.
   std::vector<std::string> names;
   for (const Exporter* e : ExporterRegistry::all()) names.emplace_back(e->name());
-  EXPECT_EQ(names, (std::vector<std::string>{"c3d", "csv", "model"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"c3d", "csv", "mcap", "trc", "mot", "model"}));
   EXPECT_EQ(ExporterRegistry::find("c3d"), ExporterRegistry::all()[0]);
   EXPECT_EQ(ExporterRegistry::find("mp4"), nullptr);
   std::string help;
@@ -326,11 +352,11 @@ TEST_F(Export, EveryRegisteredExporterIsAnOptionAndWritesItsOutput) {
   for (const auto& n : names) EXPECT_NE(help.find("--" + n), std::string::npos) << n << "\n" << help;
   std::string log;
   EXPECT_NE(testing::runAspace({"export", file_}, dir_->file("none.log"), &log), 0);
-  EXPECT_NE(log.find("give at least one of --c3d, --csv, --model"), std::string::npos) << log;
+  EXPECT_NE(log.find("give at least one of --c3d, --csv, --mcap, --trc, --mot, --model"), std::string::npos) << log;
   // Two formats in one call, one summary line each, in registry order.
   const std::string c3d = dir_->file("both.c3d"), csv = dir_->file("both_csv");
   ASSERT_EQ(testing::runAspace({"export", file_, "--csv", csv, "--c3d", c3d}, dir_->file("both.log"), &log), 0) << log;
-  EXPECT_LT(log.find("export: pig -> " + c3d), log.find("export: " + csv + "/{frames,phase,events}.csv")) << log;
+  EXPECT_LT(log.find("export: pig pass 0 -> " + c3d), log.find("export: " + csv + "/{frames,phase,events}.csv")) << log;
   EXPECT_GT(std::filesystem::file_size(c3d), 512u);
   EXPECT_TRUE(std::filesystem::exists(csv + "/events.csv"));
 }

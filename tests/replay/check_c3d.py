@@ -101,6 +101,26 @@ def main(path):
     labels = param("POINT", "LABELS")["value"]
     if len(labels) != points:
         fail(f"{len(labels)} labels for {points} points")
+    descriptions = param("POINT", "DESCRIPTIONS")["value"]
+    if len(descriptions) != points:
+        fail(f"{len(descriptions)} POINT:DESCRIPTIONS for {points} points")
+    # Analog: word 3 = ANALOG:USED x word 10, and ANALOG:RATE = word 10 x POINT:RATE (the manual's
+    # rules, which py-c3d enforces).
+    analog_used = param("ANALOG", "USED")["value"][0]
+    analog_rate = param("ANALOG", "RATE")["value"][0]
+    if analog != analog_used * analog_per:
+        fail(f"header word 3 = {analog}, ANALOG:USED {analog_used} x word 10 {analog_per} = {analog_used * analog_per}")
+    if abs(analog_rate - analog_per * rate) > 1e-6:
+        fail(f"ANALOG:RATE {analog_rate} != header word 10 {analog_per} x POINT:RATE {rate}")
+    screen = None
+    gid = [k for k, v in groups.items() if v == "POINT"][0]
+    if (gid, "X_SCREEN") in params or (gid, "Y_SCREEN") in params:
+        screen = [param("POINT", "X_SCREEN")["value"][0], param("POINT", "Y_SCREEN")["value"][0]]
+        for v in screen:
+            if len(v) != 2 or v[0] not in "+-" or v[1] not in "XYZ":
+                fail(f"POINT:X_SCREEN/Y_SCREEN {screen}: expected two of +X, -X, +Y, ...")
+        if screen[0][1] == screen[1][1]:
+            fail(f"POINT:X_SCREEN and Y_SCREEN name the same axis: {screen}")
     if data_start <= param_block + nblocks - 1:
         fail("data section overlaps the parameter section")
     need = (data_start - 1) * 512 + frames * points * 16
@@ -114,9 +134,23 @@ def main(path):
             fail(f"EVENT:TIMES dims {times['dims']}, expected [2, {ev_used}]")
         ev_labels = param("EVENT", "LABELS")["value"]
         ev_contexts = param("EVENT", "CONTEXTS")["value"]
+        ev_descriptions = param("EVENT", "DESCRIPTIONS")["value"]
+        if not (len(ev_labels) == len(ev_contexts) == len(ev_descriptions) == ev_used):
+            fail(f"EVENT:USED {ev_used}, LABELS {len(ev_labels)}, CONTEXTS {len(ev_contexts)}, DESCRIPTIONS {len(ev_descriptions)}")
+        known_contexts = param("EVENT_CONTEXT", "LABELS")["value"]
+        if param("EVENT_CONTEXT", "USED")["value"][0] != len(known_contexts):
+            fail("EVENT_CONTEXT:USED disagrees with its LABELS")
+        first_t, last_t = (first - 1) / rate, (last - 1) / rate
         for i in range(ev_used):
             t = times["value"][2 * i] * 60.0 + times["value"][2 * i + 1]
-            events.append({"label": ev_labels[i], "context": ev_contexts[i], "time_s": t})
+            if ev_contexts[i] not in known_contexts:
+                fail(f"event {i} context {ev_contexts[i]!r} is not one of EVENT_CONTEXT:LABELS {known_contexts}")
+            if not (first_t - 1e-4 <= t <= last_t + 1e-4):
+                fail(f"event {i} ({ev_labels[i]}) at {t} s, outside the frames [{first_t}, {last_t}] s")
+            events.append({"label": ev_labels[i], "context": ev_contexts[i], "time_s": t, "description": ev_descriptions[i]})
+        keys = [(e["label"], e["context"], round(e["time_s"], 3)) for e in events]
+        if len(set(keys)) != len(keys):
+            fail("an event is stored twice (same label, context and time to the millisecond)")
     # The first frame's samples: x, y, z, word 4 as floats.
     first_frame = []
     base = (data_start - 1) * 512
@@ -126,7 +160,8 @@ def main(path):
     print(json.dumps({"points": points, "analog": analog, "first_frame": first, "last_frame": last, "scale": scale,
                       "rate": rate, "data_start": data_start, "parameter_blocks": nblocks, "processor": processor,
                       "groups": sorted(groups.values()), "labels": labels, "units": param("POINT", "UNITS")["value"],
-                      "events": events, "frame0": first_frame}))
+                      "events": events, "frame0": first_frame, "analog_rate": analog_rate,
+                      "analog_per_frame": analog_per, "screen": screen, "descriptions": descriptions}))
 
 
 if __name__ == "__main__":

@@ -4,6 +4,7 @@
 // misbehaving publisher, restarts of capture and online stage, clean stops on SIGINT / SIGTERM.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <map>
@@ -12,6 +13,7 @@
 #include <zmq.hpp>
 
 #include "OnlineFixture.h"
+#include "common/NodePackages.h"
 #include "aspace/acquisition/FileFrameSource.h"
 #include "aspace/acquisition/RecordingReader.h"
 #include "aspace/stream/Publisher.h"
@@ -61,6 +63,8 @@ TEST(OnlinePipeline, EventsComeInOrderOncePerStrideAndLateJoinersGetStateAtOnce)
   std::vector<int> since_stride;
   bool have_stride = false, tracking_changed = false;
   std::int64_t last_stride = -1;
+  bool expect_first = false, seen_lock = false;  // the listener may join after the first lock
+  int strides_checked = 0;
   for (std::size_t i = 0; i < events.size(); ++i) {
     const json& e = events[i];
     EXPECT_EQ(e["session"], "35_01");
@@ -70,9 +74,17 @@ TEST(OnlinePipeline, EventsComeInOrderOncePerStrideAndLateJoinersGetStateAtOnce)
       ++summaries;
       EXPECT_EQ(e["stride"].get<std::int64_t>(), last_stride);
     }
+    if (e["type"] == "tracking" && e["to"] == "locked") expect_first = true;
     if (e["type"] == "stride") {
+      // Every stride measured from its start to its end; the first after (re)acquisition flagged.
+      EXPECT_GT(e["duration_s"].get<double>(), 0.2) << e.dump();
+      EXPECT_GT(e["cadence_steps_per_min"].get<double>(), 0.0) << e.dump();
+      if (seen_lock) EXPECT_EQ(e["first_after_acquisition"].get<bool>(), expect_first) << e.dump();
+      seen_lock = seen_lock || expect_first;
+      ++strides_checked;
+      expect_first = false;
       const std::int64_t s = e["stride"].get<std::int64_t>();
-      if (last_stride >= 0) {
+      if (last_stride >= 0 && !e["first_after_acquisition"].get<bool>()) {
         EXPECT_EQ(s, last_stride + 1);
       }
       last_stride = s;
@@ -91,6 +103,7 @@ TEST(OnlinePipeline, EventsComeInOrderOncePerStrideAndLateJoinersGetStateAtOnce)
   }
   EXPECT_GE(clean, 3);
   EXPECT_GE(summaries, 5);
+  EXPECT_GE(strides_checked, 5);
 
   // Foot events (wire 1.1): every foot strikes and lifts off in turn (strike, off, strike, ...),
   // and between two strikes of one foot the other foot strikes once. Their times are on the file's
@@ -261,9 +274,15 @@ TEST(OnlinePipeline, RestartsInAnyOrderRecover) {
   EXPECT_EQ(capture->wait(2000), 0);
 }
 
+// The client examples against the live chain, each with the contract from `aspace proto` (no
+// protoc, no build tree): examples/python/subscribe.py (Debian python3-zmq, python3-protobuf) and
+// examples/node/subscribe.js (npm zeromq + protobufjs, installed by `npm ci` from its lock file).
 TEST(OnlinePipeline, PythonSubscriberGetsPhaseStatesAndEventsOfTheLiveStage) {
   const std::string model = aspace::test::subject07Model();
   ASSERT_FALSE(model.empty());
+  const std::string python_dir = std::string(::testing::TempDir()) + "aspace_py_" + std::to_string(::getpid());
+  ChildProcess proto("proto", {kBinary, "proto", "--python", python_dir});
+  ASSERT_EQ(proto.wait(10000), 0) << proto.err();
   const int cap = freePortPair(), onl = freePortPair();
   ChildProcess capture("capture", {kBinary, "capture", aspace::test::kCmu + "35_02.amc", "--publish", ep(cap), "--loop",
                                    "--speed", "2", "--quiet"});
@@ -271,21 +290,89 @@ TEST(OnlinePipeline, PythonSubscriberGetsPhaseStatesAndEventsOfTheLiveStage) {
   ASSERT_TRUE(online.waitForErr("publishing on", 10000)) << online.err();
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the state endpoint has the session by now
   ChildProcess python("python", {"/usr/bin/python3", std::string(ASPACE_SOURCE_DIR) + "/examples/python/subscribe.py",
-                                 ep(onl), "--count", "120", "--timeout", "20", "--proto", ASPACE_PROTO_PYTHON_DIR});
+                                 ep(onl), ep(cap), "--count", "300", "--timeout", "20", "--proto", python_dir});
   ASSERT_EQ(python.wait(30000), 0) << python.err();
+  std::filesystem::remove_all(python_dir);
   const auto out = lines(python.out());
-  int snapshot = 0, phases = 0, keyframes = 0, strides = 0;
+  int snapshot = 0, frames = 0, phases = 0, keyframes = 0, strides = 0;
   for (const auto& l : out) {
     snapshot += l.starts_with("snapshot ");
+    frames += l.starts_with("frame 35_02 ");
     phases += l.starts_with("phase 35_02 ");
     keyframes += l.starts_with("event 35_02 keyframe ");
-    strides += l.starts_with("event 35_02 stride ");
+    if (l.starts_with("event 35_02 stride ")) {
+      ++strides;
+      const auto at = l.find("duration_s=");
+      ASSERT_NE(at, std::string::npos) << l;
+      EXPECT_GT(std::stod(l.substr(at + 11)), 0.2) << l;
+    }
   }
-  EXPECT_EQ(snapshot, 1) << "SessionInfo from the online stage's state endpoint at once\n" << python.out();
-  EXPECT_GE(phases, 90);
+  EXPECT_EQ(snapshot, 2) << "SessionInfo from both state endpoints at once\n" << python.out();
+  EXPECT_GE(frames, 100);
+  EXPECT_GE(phases, 100);
   EXPECT_GE(keyframes, 5);
   EXPECT_GE(strides, 1);
   EXPECT_NE(python.err().find("skipped garbage=0 wrong_schema=0"), std::string::npos) << python.err();
+  online.signal(SIGTERM);
+  EXPECT_EQ(online.wait(2000), 0);
+  capture.signal(SIGTERM);
+  EXPECT_EQ(capture.wait(2000), 0);
+}
+
+TEST(OnlinePipeline, NodeSubscriberGetsEveryFieldOfTheLiveStage) {
+  if (!aspace::test::haveNode()) GTEST_SKIP() << "node and npm are not installed (scripts/install-deps installs them)";
+  std::string why;
+  const std::string modules = aspace::test::nodeModules("examples/node", &why);
+  ASSERT_FALSE(modules.empty()) << why;
+  const std::string model = aspace::test::subject07Model();
+  ASSERT_FALSE(model.empty());
+  const std::string descriptor = std::string(::testing::TempDir()) + "aspace_wire_" + std::to_string(::getpid()) + ".desc";
+  ChildProcess proto("proto", {kBinary, "proto", "--descriptor", descriptor});
+  ASSERT_EQ(proto.wait(10000), 0) << proto.err();
+  const int cap = freePortPair(), onl = freePortPair();
+  ChildProcess capture("capture", {kBinary, "capture", aspace::test::kCmu + "35_02.amc", "--publish", ep(cap), "--loop",
+                                   "--speed", "4", "--quiet"});
+  ChildProcess online("online", {kBinary, "online", "--model", model, "--frames", ep(cap), "--publish", ep(onl)});
+  ASSERT_TRUE(online.waitForErr("publishing on", 10000)) << online.err();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ChildProcess node("node", {"/usr/bin/env", "node", std::string(ASPACE_SOURCE_DIR) + "/examples/node/subscribe.js", ep(onl),
+                             ep(cap), "--descriptor", descriptor, "--json", "--count", "500", "--timeout", "20"},
+                    {"NODE_PATH=" + modules});
+  ASSERT_EQ(node.wait(40000), 0) << node.err();
+  std::filesystem::remove(descriptor);
+  int snapshots = 0, frames = 0, phases = 0, keyframes = 0, strides = 0;
+  std::set<int> keyframe_indices;
+  for (const auto& j : jsonLines(node.out())) {
+    if (j.value("snapshot", false)) {
+      ++snapshots;
+      EXPECT_EQ(j["session"], "35_02");
+      EXPECT_GT(j["labels"].size(), 20u);
+      continue;
+    }
+    EXPECT_EQ(j["schema"]["major"], 1) << j.dump();
+    if (j["kind"] == "frames") {
+      ++frames;
+      EXPECT_EQ(j["xyz"].size(), 3 * j["missing"].size());
+    } else if (j["kind"] == "phase") {
+      ++phases;
+      EXPECT_EQ(j["status"].get<std::string>().rfind("TRACKING_", 0), 0u) << "enum names as in wire.proto";
+      EXPECT_TRUE(j.contains("frame_sequence") && j.contains("pass") && j.contains("aspace")) << j.dump();
+    } else if (j["kind"] == "events" && j.contains("keyframe")) {
+      ++keyframes;
+      ASSERT_TRUE(j["keyframe"].contains("index")) << "defaults included: key-frame 0 has an index" << j.dump();
+      keyframe_indices.insert(j["keyframe"]["index"].get<int>());
+    } else if (j["kind"] == "events" && j.contains("stride")) {
+      ++strides;
+      EXPECT_GT(j["stride"]["duration_s"].get<double>(), 0.2) << j.dump();
+    }
+  }
+  EXPECT_EQ(snapshots, 2) << node.out();
+  EXPECT_GE(frames, 100);
+  EXPECT_GE(phases, 100);
+  EXPECT_GE(keyframes, 5);
+  EXPECT_TRUE(keyframe_indices.count(0)) << "key-frame 0 seen with its index";
+  EXPECT_GE(strides, 1);
+  EXPECT_NE(node.err().find("skipped garbage=0 wrong_schema=0"), std::string::npos) << node.err();
   online.signal(SIGTERM);
   EXPECT_EQ(online.wait(2000), 0);
   capture.signal(SIGTERM);

@@ -14,6 +14,7 @@ struct RecordingEvent {
   std::string label;    ///< e.g. "Foot Strike", "Foot Off"
   std::string context;  ///< e.g. "Right", "Left", "General"
   double time_s = 0.0;
+  std::string description;  ///< C3D EVENT:DESCRIPTIONS ("" when the file has none)
 };
 
 /// One recording, whatever its format, as readers return it.

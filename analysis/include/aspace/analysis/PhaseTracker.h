@@ -58,7 +58,9 @@ struct PhaseTrackerEvent {
   double time_s = 0;             ///< interpolated between frames where it is a crossing
   int keyframe = -1;             ///< for KeyFrame
   std::int64_t stride_index = 0;  ///< stride the event belongs to (completed stride for StrideCompleted)
-  double stride_duration_s = 0;   ///< for StrideCompleted: time since the previous completion (0 if none)
+  /// For StrideCompleted: time since the previous completion while locked; 0 for the first crossing
+  /// since tracking was (re)acquired, which ends a stride whose start was not seen.
+  double stride_duration_s = 0;
 };
 
 class PhaseTracker {

@@ -4,6 +4,8 @@
 // Exporter and adding it to the table in Exporter.cpp.
 //
 // Inputs: a SessionFile and which sessions to export. Outputs: files at the path given.
+#include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -16,6 +18,9 @@ namespace aspace::replay {
 struct ExportRequest {
   std::string session;                ///< single-session formats: "" = the only one recorded
   std::vector<std::string> sessions;  ///< multi-session formats: empty = all
+  /// Per-pass formats (C3D, TRC, MOT): this loop pass only, written to OUT; without it every
+  /// recorded pass is written, to OUT itself when there is one, else OUT-passN.ext each.
+  std::optional<std::uint32_t> pass;
 };
 
 class Exporter {
@@ -27,7 +32,7 @@ class Exporter {
   virtual std::string_view target() const = 0;
   /// One line for `aspace export --help`.
   virtual std::string_view description() const = 0;
-  /// Writes the export to `out`; returns a one-line summary for the user. Throws
+  /// Writes the export to `out`; returns a summary for the user (a line per file written). Throws
   /// std::invalid_argument (nothing to export, unknown session) or std::runtime_error (cannot
   /// write), naming the file.
   virtual std::string write(const SessionFile& file, const ExportRequest& request, const std::string& out) const = 0;

@@ -35,8 +35,9 @@ struct FileIssue {
 class SessionFile {
  public:
   /// Maps and checks `path`. Throws SessionError naming the file when it cannot be opened, is not a
-  /// session file (magic, header CRC) or has an unsupported major version.
-  explicit SessionFile(const std::string& path);
+  /// session file (magic, header CRC) or has an unsupported major version. `name`, when given, is
+  /// what path() and messages call the file (an MCAP file converted in memory is named after it).
+  explicit SessionFile(const std::string& path, const std::string& name = {});
   ~SessionFile();
   SessionFile(const SessionFile&) = delete;
   SessionFile& operator=(const SessionFile&) = delete;
