@@ -1,12 +1,20 @@
 // C3dWriter against the C3D manual's consistency rules, one by one (docs/exports.md lists them),
 // read back with the project's own header and parameter decoders, field by field; then the whole
 // file through C3dReader (samples, events with descriptions, up axis). The rules are what other
-// readers check: py-c3d refuses a file whose word 10 and ANALOG:RATE disagree (it did ours).
+// readers check: py-c3d refuses a file whose word 10 and ANALOG:RATE disagree (it did ours). Each
+// file is then opened by py-c3d (third_party/pyc3d), a reader the project did not write, and what it
+// reads is compared with the recording field by field.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
+
+#include "common/PyC3d.h"
 
 #include "aspace/acquisition/C3dHeader.h"
 #include "aspace/acquisition/C3dParameters.h"
@@ -167,6 +175,69 @@ void expectConformant(const Recording& r) {
   EXPECT_EQ(d.bytes.size() % 512, 0u);
 }
 
+/// py-c3d opens the file without a complaint beyond "no analog data" and reads what was written:
+/// header and parameters, events, and (with `samples`) every coordinate bit for bit.
+void expectPyC3dReads(const Recording& r, bool samples = true) {
+  const auto bytes = C3dWriter::encode(r);
+  const auto path = std::filesystem::temp_directory_path() / ("aspace_c3d_conformance_" + std::to_string(::getpid()) + ".c3d");
+  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  const auto read = aspace::test::readWithPyC3d(path.string(), samples);
+  std::filesystem::remove(path);
+  ASSERT_TRUE(read.ok) << read.error;
+  const auto& j = read.file;
+  const int points = r.markers.markerCount(), frames = r.frameCount();
+  EXPECT_EQ(aspace::test::unexpectedWarnings(j), std::vector<std::string>{});
+  EXPECT_EQ(j["points"], points);
+  EXPECT_EQ(j["frames"], frames);
+  EXPECT_EQ(j["first_frame"], r.first_frame);
+  EXPECT_EQ(j["last_frame"], r.first_frame + frames - 1);
+  EXPECT_EQ(j["frame_numbers"], nlohmann::json::array({r.first_frame, r.first_frame + frames - 1}));
+  EXPECT_EQ(j["rate"], r.rate());
+  EXPECT_EQ(j["scale"].get<float>(), -0.001f);
+  EXPECT_EQ(j["analog_used"], 0);
+  EXPECT_EQ(j["analog_rate"], 0.0);
+  EXPECT_EQ(j["units"], nlohmann::json::array({"m"}));
+  // py-c3d reads POINT:LABELS only, the first 255 labels; the rest are in LABELS2 (C3dReader reads them).
+  const std::size_t first_labels = std::min<std::size_t>(points, 255);
+  EXPECT_EQ(j["labels"].get<std::vector<std::string>>(),
+            std::vector<std::string>(r.markers.labels.begin(), r.markers.labels.begin() + first_labels));
+  EXPECT_EQ(j["descriptions"].size(), first_labels);
+  if (r.declared_up_axis) {
+    const std::string up = std::string("+") + static_cast<char>(std::toupper(r.declared_up_axis));
+    ASSERT_TRUE(j["screen"].is_array());
+    EXPECT_EQ(j["screen"][1], up);
+    EXPECT_NE(j["screen"][0], up);
+  } else {
+    EXPECT_TRUE(j["screen"].is_null());
+  }
+  ASSERT_EQ(j["events"].size(), r.events.size());
+  for (std::size_t i = 0; i < r.events.size(); ++i) {
+    const auto& e = r.events[i];
+    EXPECT_EQ(j["events"][i]["label"], e.label) << i;
+    EXPECT_EQ(j["events"][i]["context"], e.context) << i;
+    EXPECT_EQ(j["events"][i]["description"], e.description.empty() ? e.label : e.description) << i;
+    EXPECT_NEAR(j["events"][i]["time_s"].get<double>(), e.time_s, 1e-5) << i;
+  }
+  // The header's event block: the first 18, labels cut to 4 characters as the format holds them.
+  ASSERT_EQ(j["header_events"].size(), std::min<std::size_t>(r.events.size(), 18));
+  for (std::size_t i = 0; i < j["header_events"].size(); ++i) {
+    EXPECT_EQ(j["header_events"][i]["time_s"].get<float>(), static_cast<float>(r.events[i].time_s)) << i;
+    EXPECT_EQ(j["header_events"][i]["label"], r.events[i].label.substr(0, 4)) << i;
+  }
+  if (!samples) return;
+  ASSERT_EQ(j["xyz"].size(), static_cast<std::size_t>(frames) * points * 3);
+  ASSERT_EQ(j["invalid"].size(), static_cast<std::size_t>(frames) * points);
+  for (int f = 0; f < frames; ++f)
+    for (int m = 0; m < points; ++m) {
+      const std::size_t k = static_cast<std::size_t>(f) * points + m;
+      ASSERT_EQ(j["invalid"][k] == 1, r.markers.isMissing(f, m)) << "frame " << f << " point " << m;
+      if (r.markers.isMissing(f, m)) continue;
+      for (int c = 0; c < 3; ++c)
+        ASSERT_EQ(j["xyz"][3 * k + c].get<double>(), static_cast<float>(r.markers.positions(f, 3 * m + c)))
+            << "frame " << f << " point " << m;
+    }
+}
+
 std::vector<RecordingEvent> gaitEvents() {
   return {{"Foot Strike", "Right", 1.0 + 1 / 60.0, "right heel strike"},
           {"Foot Off", "Left", 1.2, ""},
@@ -196,6 +267,21 @@ TEST(C3dConformance, EveryRuleHoldsBeyond65535Frames) {
   expectConformant(walk(70000, 1, 'z', gaitEvents()));
 }
 
+// The same variants through py-c3d: it asserts rules 2, 3, 4, 6 and 8 when it opens a file and warns
+// on 7, 9 and a data section longer than the frames; then every field it reads is compared.
+TEST(C3dConformance, PyC3dOpensEveryVariantAndReadsWhatWasWritten) {
+  for (char up : {'z', 'y', 'x', '\0'}) {
+    SCOPED_TRACE(std::string("up axis ") + (up ? up : '0'));
+    expectPyC3dReads(walk(60, 12, up, gaitEvents()));
+  }
+  expectPyC3dReads(walk(10, 3, 'z', {}));
+  std::vector<RecordingEvent> many;
+  for (int i = 0; i < 255; ++i) many.push_back({"Keyframe " + std::to_string(i % 6 + 1), "General", 1.0 + i * 0.01, ""});
+  expectPyC3dReads(walk(300, 2, 'y', many));
+  expectPyC3dReads(walk(5, 300, 'z', gaitEvents()));
+  expectPyC3dReads(walk(70000, 1, 'z', gaitEvents()), false);
+}
+
 TEST(C3dConformance, MoreEventsThanTheFormatHoldsAreRefusedNotDropped) {
   std::vector<RecordingEvent> too_many(256, {"Keyframe 1", "General", 1.0, ""});
   try {
@@ -221,9 +307,9 @@ TEST(C3dConformance, ReadsBackFieldByFieldWithTheProjectsReader) {
   for (int f = 0; f < r.frameCount(); ++f)
     for (int m = 0; m < r.markers.markerCount(); ++m) {
       ASSERT_EQ(back.markers.isMissing(f, m), r.markers.isMissing(f, m)) << f << " " << m;
-      if (!r.markers.isMissing(f, m))
-        for (int c = 0; c < 3; ++c)
-          ASSERT_EQ(back.markers.positions(f, 3 * m + c), static_cast<float>(r.markers.positions(f, 3 * m + c)));
+      if (r.markers.isMissing(f, m)) continue;
+      for (int c = 0; c < 3; ++c)
+        ASSERT_EQ(back.markers.positions(f, 3 * m + c), static_cast<float>(r.markers.positions(f, 3 * m + c)));
     }
   ASSERT_EQ(back.events.size(), r.events.size());
   for (std::size_t i = 0; i < r.events.size(); ++i) {

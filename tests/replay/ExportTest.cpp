@@ -11,6 +11,7 @@
 #include <filesystem>
 
 #include "ReplayTestSupport.h"
+#include "common/PyC3d.h"
 #include "aspace/acquisition/C3dReader.h"
 #include "aspace/replay/Exporter.h"
 #include "aspace/replay/SessionExporter.h"
@@ -229,6 +230,48 @@ TEST_F(Export, C3dStructureCheckedByAnIndependentReader) {
       EXPECT_EQ(s[2].get<float>(), frames[0].xyz(3 * m + 2)) << m;
       EXPECT_GE(s[3].get<double>(), 0.0) << m;
     }
+  }
+}
+
+// py-c3d (third_party/pyc3d), a reader the project did not write, opens the export and reads the
+// recorded frames bit for bit, the markers' labels, the up axis and every event.
+TEST_F(Export, PyC3dReadsTheExportAsRecorded) {
+  const std::string out = dir_->file("pig3.c3d");
+  ASSERT_EQ(testing::runAspace({"export", file_, "--c3d", out, "--session", "pig"}, dir_->file("exp3.log")), 0);
+  const auto read = aspace::test::readWithPyC3d(out);
+  ASSERT_TRUE(read.ok) << read.error;
+  const auto& j = read.file;
+  EXPECT_EQ(aspace::test::unexpectedWarnings(j), std::vector<std::string>{});
+  SessionFile f(file_);
+  const auto frames = recordedFrames(f);
+  const int markers = original_->markers.markerCount();
+  ASSERT_EQ(j["frames"], frames.size());
+  EXPECT_EQ(j["points"], markers);
+  EXPECT_EQ(j["first_frame"], 1);
+  EXPECT_EQ(j["rate"], 30.0);
+  EXPECT_EQ(j["labels"].get<std::vector<std::string>>(), original_->markers.labels);
+  EXPECT_EQ(j["screen"], nlohmann::json::array({"+X", "+Z"}));
+  ASSERT_EQ(j["xyz"].size(), frames.size() * markers * 3);
+  for (std::size_t k = 0; k < frames.size(); ++k)
+    for (int m = 0; m < markers; ++m) {
+      const std::size_t i = k * markers + m;
+      ASSERT_EQ(j["invalid"][i] == 1, frames[k].missing(m)) << k << " " << m;
+      if (frames[k].missing(m)) continue;
+      for (int c = 0; c < 3; ++c) ASSERT_EQ(j["xyz"][3 * i + c].get<double>(), frames[k].xyz(3 * m + c)) << k << " " << m;
+    }
+  const auto back = acquisition::C3dReader::read(out);
+  ASSERT_EQ(j["events"].size(), back.events.size());
+  for (std::size_t i = 0; i < back.events.size(); ++i) {
+    EXPECT_EQ(j["events"][i]["label"], back.events[i].label);
+    EXPECT_EQ(j["events"][i]["context"], back.events[i].context);
+    EXPECT_EQ(j["events"][i]["description"], back.events[i].description);
+    EXPECT_NEAR(j["events"][i]["time_s"].get<double>(), back.events[i].time_s, 1e-6);
+  }
+  for (const auto& e : expected_) {  // the online stand-in's events, at their times
+    bool found = false;
+    for (const auto& x : j["events"])
+      found = found || (x["label"] == e.label && x["context"] == e.context && std::abs(x["time_s"].get<double>() - e.time_s) < 2e-6);
+    EXPECT_TRUE(found) << e.label << " at " << e.time_s;
   }
 }
 

@@ -1,6 +1,6 @@
 // Every export of a real looping session (real `aspace capture --loop` -> real `aspace online` ->
 // `aspace record`, subject 35 tracked with a model of subject 07) read back: C3D per loop pass
-// (the project's reader and the independent struct check: samples, numbered key-frames, stride
+// (the project's reader, py-c3d and the struct check: samples, numbered key-frames, stride
 // starts, no duplicates, nothing outside the frames), the wire's strides (none of zero duration,
 // the first after each loop restart flagged), TRC and MOT, MCAP (the project's reader, then
 // @mcap/core and protobufjs from npm, then `aspace replay` of the MCAP file), and CSV row counts.
@@ -23,6 +23,7 @@
 #include "aspace/replay/SessionFile.h"
 #include "aspace/stream/WireCodec.h"
 #include "common/NodePackages.h"
+#include "common/PyC3d.h"
 
 namespace aspace::replay {
 namespace {
@@ -181,6 +182,27 @@ TEST_F(LiveExport, EveryFormatReadsBackAndStridesAreMeasuredOncePerPass) {
                                       dir_.file("s" + suffix + ".c3d"),
                                   &status);
     EXPECT_EQ(status, 0) << check;
+    // py-c3d, a reader the project did not write: the same frames, samples and events.
+    const auto py = aspace::test::readWithPyC3d(dir_.file("s" + suffix + ".c3d"));
+    ASSERT_TRUE(py.ok) << py.error;
+    EXPECT_EQ(aspace::test::unexpectedWarnings(py.file), std::vector<std::string>{});
+    EXPECT_EQ(py.file["frames"], back.frameCount());
+    EXPECT_EQ(py.file["first_frame"], back.first_frame);
+    EXPECT_EQ(py.file["labels"].get<std::vector<std::string>>(), back.markers.labels);
+    ASSERT_EQ(py.file["xyz"].size(), static_cast<std::size_t>(back.frameCount() * back.markers.markerCount() * 3));
+    for (int f = 0; f < back.frameCount(); ++f)
+      for (int m = 0; m < back.markers.markerCount(); ++m) {
+        const std::size_t k = static_cast<std::size_t>(f * back.markers.markerCount() + m);
+        ASSERT_EQ(py.file["invalid"][k] == 1, back.markers.isMissing(f, m));
+        if (back.markers.isMissing(f, m)) continue;
+        for (int c = 0; c < 3; ++c) ASSERT_EQ(py.file["xyz"][3 * k + c].get<double>(), back.markers.positions(f, 3 * m + c));
+      }
+    ASSERT_EQ(py.file["events"].size(), back.events.size());
+    for (std::size_t i = 0; i < back.events.size(); ++i) {
+      EXPECT_EQ(py.file["events"][i]["label"], back.events[i].label);
+      EXPECT_EQ(py.file["events"][i]["context"], back.events[i].context);
+      EXPECT_NEAR(py.file["events"][i]["time_s"].get<double>(), back.events[i].time_s, 1e-6);
+    }
     // TRC: the same samples, turned to Y up.
     const auto t = acquisition::TrcReader::read(dir_.file("s" + suffix + ".trc"));
     ASSERT_EQ(t.frameCount(), back.frameCount());
