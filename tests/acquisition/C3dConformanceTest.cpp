@@ -176,15 +176,9 @@ void expectConformant(const Recording& r) {
 }
 
 /// py-c3d opens the file without a complaint beyond "no analog data" and reads what was written:
-/// header and parameters, events, and (with `samples`) every coordinate bit for bit.
-void expectPyC3dReads(const Recording& r, bool samples = true) {
-  const auto bytes = C3dWriter::encode(r);
-  const auto path = std::filesystem::temp_directory_path() / ("aspace_c3d_conformance_" + std::to_string(::getpid()) + ".c3d");
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  const auto read = aspace::test::readWithPyC3d(path.string(), samples);
-  std::filesystem::remove(path);
-  ASSERT_TRUE(read.ok) << read.error;
-  const auto& j = read.file;
+/// header and parameters, events, and (with `samples`) every coordinate bit for bit. `j` is what
+/// py-c3d read from the file C3dWriter wrote of `r`.
+void expectPyC3dRead(const Recording& r, nlohmann::json j, bool samples) {
   const int points = r.markers.markerCount(), frames = r.frameCount();
   EXPECT_EQ(aspace::test::unexpectedWarnings(j), std::vector<std::string>{});
   EXPECT_EQ(j["points"], points);
@@ -270,16 +264,33 @@ TEST(C3dConformance, EveryRuleHoldsBeyond65535Frames) {
 // The same variants through py-c3d: it asserts rules 2, 3, 4, 6 and 8 when it opens a file and warns
 // on 7, 9 and a data section longer than the frames; then every field it reads is compared.
 TEST(C3dConformance, PyC3dOpensEveryVariantAndReadsWhatWasWritten) {
-  for (char up : {'z', 'y', 'x', '\0'}) {
-    SCOPED_TRACE(std::string("up axis ") + (up ? up : '0'));
-    expectPyC3dReads(walk(60, 12, up, gaitEvents()));
-  }
-  expectPyC3dReads(walk(10, 3, 'z', {}));
+  std::vector<Recording> variants;
+  for (char up : {'z', 'y', 'x', '\0'}) variants.push_back(walk(60, 12, up, gaitEvents()));
+  variants.push_back(walk(10, 3, 'z', {}));
   std::vector<RecordingEvent> many;
   for (int i = 0; i < 255; ++i) many.push_back({"Keyframe " + std::to_string(i % 6 + 1), "General", 1.0 + i * 0.01, ""});
-  expectPyC3dReads(walk(300, 2, 'y', many));
-  expectPyC3dReads(walk(5, 300, 'z', gaitEvents()));
-  expectPyC3dReads(walk(70000, 1, 'z', gaitEvents()), false);
+  variants.push_back(walk(300, 2, 'y', many));
+  variants.push_back(walk(5, 300, 'z', gaitEvents()));
+  variants.push_back(walk(70000, 1, 'z', gaitEvents()));  // read without its samples (long)
+  const auto dir = std::filesystem::temp_directory_path() / ("aspace_c3d_conformance_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::vector<std::string> paths;
+  for (std::size_t i = 0; i < variants.size(); ++i) {
+    paths.push_back((dir / (std::to_string(i) + ".c3d")).string());
+    const auto bytes = C3dWriter::encode(variants[i]);
+    std::ofstream(paths.back(), std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  }
+  const std::string long_file = paths.back();
+  paths.pop_back();
+  const auto read = aspace::test::readWithPyC3d(paths, {long_file});
+  std::filesystem::remove_all(dir);
+  ASSERT_TRUE(read.ok) << read.error;
+  for (std::size_t i = 0; i < variants.size(); ++i) {
+    SCOPED_TRACE("variant " + std::to_string(i) + ": " + std::to_string(variants[i].frameCount()) + " frames, " +
+                 std::to_string(variants[i].markers.markerCount()) + " points, up " +
+                 (variants[i].declared_up_axis ? variants[i].declared_up_axis : '0'));
+    expectPyC3dRead(variants[i], read.files[i], i + 1 < variants.size());
+  }
 }
 
 TEST(C3dConformance, MoreEventsThanTheFormatHoldsAreRefusedNotDropped) {

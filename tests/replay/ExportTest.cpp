@@ -64,7 +64,10 @@ class Export : public ::testing::Test {
       pe.set_time_s(t);
       return pe;
     };
-    for (const auto& e : original_->events) {
+    // The file lists its events by kind and foot, not by time; the stand-in sends them in time order.
+    std::vector<acquisition::RecordingEvent> in_time = original_->events;
+    std::stable_sort(in_time.begin(), in_time.end(), [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
+    for (const auto& e : in_time) {
       if (e.label != "Foot Strike" || (e.context != "Right" && e.context != "Left")) continue;
       if (e.context == "Right") {
         if (!right.empty()) {
@@ -105,6 +108,15 @@ ScratchDir* Export::dir_ = nullptr;
 acquisition::Recording* Export::original_ = nullptr;
 std::string Export::file_;
 std::vector<acquisition::RecordingEvent> Export::expected_;
+
+/// The file's right foot strikes in time order (it lists its events by kind and foot).
+std::vector<double> rightStrikes(const acquisition::Recording& r) {
+  std::vector<double> out;
+  for (const auto& e : r.events)
+    if (e.label == "Foot Strike" && e.context == "Right") out.push_back(e.time_s);
+  std::sort(out.begin(), out.end());
+  return out;
+}
 
 std::vector<proto::MarkerFrame> recordedFrames(const SessionFile& f) {
   std::vector<proto::MarkerFrame> out;
@@ -155,7 +167,7 @@ TEST_F(Export, C3dReadsBackIdenticallyWithTheProjectsReader) {
   std::vector<acquisition::RecordingEvent> online, strikes;
   for (const auto& e : back.events) (e.label == "Foot Strike" ? strikes : online).push_back(e);
   ASSERT_EQ(expected_.size(), 7u);  // the file's 4 right strikes (stride starts) and 3 left (key-frames)
-  ASSERT_EQ(online.size(), expected_.size());
+  ASSERT_EQ(online.size(), expected_.size()) << log;
   for (std::size_t i = 0; i < expected_.size(); ++i) {
     EXPECT_EQ(online[i].label, expected_[i].label);
     EXPECT_EQ(online[i].context, expected_[i].context);
@@ -240,7 +252,7 @@ TEST_F(Export, PyC3dReadsTheExportAsRecorded) {
   ASSERT_EQ(testing::runAspace({"export", file_, "--c3d", out, "--session", "pig"}, dir_->file("exp3.log")), 0);
   const auto read = aspace::test::readWithPyC3d(out);
   ASSERT_TRUE(read.ok) << read.error;
-  const auto& j = read.file;
+  auto j = read.file();
   EXPECT_EQ(aspace::test::unexpectedWarnings(j), std::vector<std::string>{});
   SessionFile f(file_);
   const auto frames = recordedFrames(f);
@@ -296,9 +308,7 @@ TEST_F(Export, TidyCsvHoldsEveryFrameSampleAndEvent) {
   // The first stride: stride 1, ended by the second right foot strike, its time exactly as published.
   const auto first_stride = std::find_if(events.begin(), events.end(), [](const std::string& l) { return l.starts_with("stride,"); });
   ASSERT_NE(first_stride, events.end());
-  std::vector<double> right;
-  for (const auto& e : original_->events)
-    if (e.label == "Foot Strike" && e.context == "Right") right.push_back(e.time_s);
+  const std::vector<double> right = rightStrikes(*original_);
   char want[64];
   std::snprintf(want, sizeof want, ",1,%.17g,", right.at(1));  // stride index, time_s
   EXPECT_NE(first_stride->find(want), std::string::npos) << *first_stride << " vs " << want;
@@ -365,9 +375,7 @@ TEST_F(Export, ReplaySeeksToTheRecordedStartOfAStride) {
   SessionFile f(again);
   const auto frames = recordedFrames(f);
   ASSERT_FALSE(frames.empty());
-  std::vector<double> strikes;
-  for (const auto& e : original_->events)
-    if (e.label == "Foot Strike" && e.context == "Right") strikes.push_back(e.time_s);  // stride i starts at strike i-1
+  const std::vector<double> strikes = rightStrikes(*original_);  // stride i starts at strike i-1
   const double start = original_->timeOfRow(0);
   const auto first = static_cast<std::uint32_t>(std::ceil((strikes[1] - start) * 30.0 - 1e-9));
   EXPECT_EQ(frames.front().frame(), first);

@@ -14,8 +14,9 @@ DESCRIPTIONS, data blocks left unread): an assertion is a refusal (exit status 1
 stderr); warnings are listed, and the test decides which it accepts. Must not run under `python -O`
 (that would switch py-c3d's checks off), so the script refuses it.
 
-  python3 read_c3d_pyc3d.py [--no-samples] FILE.c3d...   (needs numpy: Debian python3-numpy)
-  (--no-samples: xyz and invalid left empty, for long files)
+  python3 read_c3d_pyc3d.py FILE.c3d... [--no-samples FILE.c3d...]   (needs numpy: Debian python3-numpy)
+  (files after --no-samples: xyz and invalid left empty, for long files; one process for many
+  files, as importing numpy is most of the time a small file takes)
 """
 import json
 import os
@@ -87,12 +88,15 @@ def read(path, samples):
 
 
 def main(args):
-    samples = "--no-samples" not in args
-    paths = [a for a in args if a != "--no-samples"]
+    samples, paths = True, 0
+    for a in args:
+        if a == "--no-samples":  # for the files after it
+            samples = False
+            continue
+        print(json.dumps(read(a, samples)), flush=True)
+        paths += 1
     if not paths:
-        sys.exit("usage: read_c3d_pyc3d.py [--no-samples] FILE.c3d...")
-    for path in paths:
-        print(json.dumps(read(path, samples)))
+        sys.exit("usage: read_c3d_pyc3d.py [FILE.c3d...] [--no-samples FILE.c3d...]")
 
 
 if __name__ == "__main__":

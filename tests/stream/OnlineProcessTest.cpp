@@ -320,7 +320,10 @@ TEST(OnlinePipeline, PythonSubscriberGetsPhaseStatesAndEventsOfTheLiveStage) {
 }
 
 TEST(OnlinePipeline, NodeSubscriberGetsEveryFieldOfTheLiveStage) {
-  if (!aspace::test::haveNode()) GTEST_SKIP() << "node and npm are not installed (scripts/install-deps installs them)";
+  if (!aspace::test::haveNode()) {
+    if (aspace::test::underCi()) FAIL() << "node and npm are needed under CI=true (scripts/install-deps installs them)";
+    GTEST_SKIP() << "node and npm are not installed (scripts/install-deps installs them)";
+  }
   std::string why;
   const std::string modules = aspace::test::nodeModules("examples/node", &why);
   ASSERT_FALSE(modules.empty()) << why;
