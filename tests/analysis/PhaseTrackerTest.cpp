@@ -339,21 +339,21 @@ TEST(PhaseTracker, MatchesTheBeliefRecursionWrittenOut) {
 }
 
 // A stride is measured between two phase-0 crossings both seen while locked. After tracking is
-// (re)acquired (at the start, and after confidence was lost to frames far from the cycle) the first
-// crossing ends a stride whose start was not seen: it carries duration 0, never the time since a
-// crossing before the loss; every other completion measures one true stride.
+// (re)acquired (at the start, after confidence was lost coasting without postures, and after a gap
+// longer than max_coast_s) the first crossing ends a stride whose start was not seen: it carries
+// duration 0, never the time since a crossing before the loss; every completion away from the
+// coasting measures one true stride.
 TEST(PhaseTracker, AStrideIsMeasuredOnlyBetweenCrossingsSeenWhileLocked) {
   PhaseTracker tracker(makeReference());
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> junk(-4.0, 4.0);
   std::normal_distribution<double> noise(0.0, 0.01);
   const double hz = 0.9, start = 0.2;
   std::vector<PhaseTrackerEvent> events;
   for (int f = 0; f < 30 * 30; ++f) {
     const double t = f / 30.0;
     Eigen::Vector3d y = cycle(start + hz * t) + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
-    if (t >= 10.0 && t < 16.0) y = Eigen::Vector3d(junk(rng), junk(rng), junk(rng));  // no walker to be seen
-    tracker.update(y.data(), t);
+    if (t >= 20.0 && t < 21.0) continue;  // a gap longer than max_coast_s: the belief starts again
+    tracker.update(t >= 10.0 && t < 16.0 ? nullptr : y.data(), t);  // 10-16 s: no posture, coasting until lost
     for (const auto& e : tracker.events()) events.push_back(e);
   }
   int acquisitions = 0, losses = 0, unmeasured = 0, measured = 0;
@@ -369,14 +369,18 @@ TEST(PhaseTracker, AStrideIsMeasuredOnlyBetweenCrossingsSeenWhileLocked) {
         EXPECT_EQ(e.stride_duration_s, 0.0) << "the first crossing after acquisition at " << e.time_s << " s";
         ++unmeasured;
         first_crossing_pending = false;
+      } else if (e.time_s >= 10.0 && e.time_s < 16.0 + 1.0 / hz) {
+        // Crossings the tracker places coasting before it gives up, and the stride after them:
+        // whatever they measure, never the time across the loss.
+        EXPECT_LT(e.stride_duration_s, 1.0 / hz + 0.05) << "stride ending at " << e.time_s << " s";
       } else {
         EXPECT_NEAR(e.stride_duration_s, 1.0 / hz, 0.05) << "stride ending at " << e.time_s << " s";
         ++measured;
       }
     }
   }
-  ASSERT_GE(losses, 1) << "the junk frames must make the tracker lose confidence";
-  ASSERT_GE(acquisitions, 2);
+  ASSERT_GE(losses, 2) << "coasting must lose confidence, and the gap must reset the belief";
+  ASSERT_GE(acquisitions, 3);
   EXPECT_EQ(unmeasured, acquisitions);
   EXPECT_GE(measured, 15);
 }
