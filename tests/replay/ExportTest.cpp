@@ -199,7 +199,7 @@ TEST_F(Export, C3dReadsBackIdenticallyWithTheProjectsReader) {
 TEST_F(Export, C3dStructureCheckedByAnIndependentReader) {
   const std::string out = dir_->file("pig2.c3d");
   ASSERT_EQ(testing::runAspace({"export", file_, "--c3d", out, "--session", "pig"}, dir_->file("exp2.log")), 0);
-  const std::string cmd = "python3 " + std::string(ASPACE_SOURCE_DIR) + "/tests/replay/check_c3d.py " + out + " 2>&1";
+  const std::string cmd = "/usr/bin/python3 " + std::string(ASPACE_SOURCE_DIR) + "/tests/replay/check_c3d.py " + out + " 2>&1";
   FILE* pipe = ::popen(cmd.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
   std::string text;

@@ -184,7 +184,7 @@ TEST_F(LiveExport, EveryFormatReadsBackAndStridesAreMeasuredOncePerPass) {
       }
     }
     int status = 0;
-    const std::string check = run("python3 " + std::string(ASPACE_SOURCE_DIR) + "/tests/replay/check_c3d.py " +
+    const std::string check = run("/usr/bin/python3 " + std::string(ASPACE_SOURCE_DIR) + "/tests/replay/check_c3d.py " +
                                       dir_.file("s" + suffix + ".c3d"),
                                   &status);
     EXPECT_EQ(status, 0) << check;
