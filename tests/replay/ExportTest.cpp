@@ -42,7 +42,7 @@ class Export : public ::testing::Test {
                                   "--max", "--wait-subscriber", "10", "--quiet"},
                                  dir_->file("cap.log")),
               0);
-    // Stand-in for the online stage, as wire 1.1 sends it: a measured stride between consecutive
+    // Stand-in for the online stage, as wire 1.2 sends it: a measured stride between consecutive
     // right foot strikes of the file (StrideCompleted at the strike that ends it, the first flagged
     // as the first after acquisition) and a key-frame at each left foot strike, each detected on
     // the first 30 Hz frame at or after it.

@@ -113,7 +113,7 @@ TEST_F(LiveExport, EveryFormatReadsBackAndStridesAreMeasuredOncePerPass) {
   bool expect_first = true;
   std::uint32_t pass_seen = 0;
   for (const auto& e : s.events()) {
-    ASSERT_NE(e.frame, RecordedSession::npos) << "a 1.1 event names the frame it was detected on";
+    ASSERT_NE(e.frame, RecordedSession::npos) << "a 1.2 event names the frame it was detected on";
     EXPECT_EQ(e.message.pass(), s.frames()[e.frame].message.pass());
     if (e.message.pass() != pass_seen) expect_first = true;  // the tracker starts again at the seam
     pass_seen = e.message.pass();
@@ -141,7 +141,7 @@ TEST_F(LiveExport, EveryFormatReadsBackAndStridesAreMeasuredOncePerPass) {
 
   // C3D and TRC, one file per pass.
   const double rate = s.rate();
-  std::size_t keyframes = 0, stride_starts = 0;
+  std::size_t keyframes = 0, stride_starts = 0, foot_strikes = 0, foot_offs = 0;
   std::vector<std::string> c3d_files;  // every pass through py-c3d in one process
   for (const auto& pass : s.passes()) c3d_files.push_back(dir_.file("s-pass" + std::to_string(pass.pass) + ".c3d"));
   const auto py_read = aspace::test::readWithPyC3d(c3d_files);
@@ -180,7 +180,11 @@ TEST_F(LiveExport, EveryFormatReadsBackAndStridesAreMeasuredOncePerPass) {
       } else if (e.label == "Stride Start") {
         ++stride_starts;
       } else {
-        EXPECT_EQ(e.label, "Foot Strike");
+        // The online stage's own foot events (wire 1.1), both feet.
+        EXPECT_TRUE(e.label == "Foot Strike" || e.label == "Foot Off") << e.label;
+        EXPECT_TRUE(e.context == "Left" || e.context == "Right") << e.context;
+        ++(e.label == "Foot Off" ? foot_offs : foot_strikes);
+        EXPECT_NE(e.description.find("online stage"), std::string::npos) << "from the wire, not the markers: " << e.description;
       }
     }
     int status = 0;
@@ -251,6 +255,8 @@ TEST_F(LiveExport, EveryFormatReadsBackAndStridesAreMeasuredOncePerPass) {
     }
   }
   EXPECT_GE(keyframes, 10u);
+  EXPECT_GE(foot_strikes, 4u);
+  EXPECT_GE(foot_offs, 4u);
   EXPECT_GE(stride_starts, strides);
 
   // MCAP, by the project's reader: every recorded message, same topic, payload and receive time.
@@ -330,6 +336,19 @@ TEST_F(LiveExport, EveryFormatReadsBackAndStridesAreMeasuredOncePerPass) {
   EXPECT_EQ(rows(csv + "/frames.csv"), std::to_string(counts.frames * counts.markers) + " 0\n");
   EXPECT_EQ(rows(csv + "/phase.csv"), std::to_string(counts.phase_states) + " 0\n");
   EXPECT_EQ(rows(csv + "/events.csv"), std::to_string(counts.events) + " 0\n");
+  // The stage's foot events as CSV rows of type "foot" with their foot and kind.
+  std::size_t wire_feet = 0, csv_feet = 0;
+  for (const auto& e : s.events()) wire_feet += e.message.has_foot() ? 1 : 0;
+  std::ifstream events_csv(csv + "/events.csv");
+  for (std::string line; std::getline(events_csv, line);)
+    if (line.starts_with("foot,")) {
+      ++csv_feet;
+      EXPECT_TRUE(line.find(",left strike,") != std::string::npos || line.find(",right strike,") != std::string::npos ||
+                  line.find(",left off,") != std::string::npos || line.find(",right off,") != std::string::npos)
+          << line;
+    }
+  EXPECT_GT(wire_feet, 0u);
+  EXPECT_EQ(csv_feet, wire_feet);
 }
 
 }  // namespace

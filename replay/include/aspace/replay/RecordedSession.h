@@ -4,7 +4,7 @@
 // stale or repeated numbers dropped) split into loop passes, and the online stage's phase states
 // and events, each matched to the input frame it was computed from.
 //
-// Matching an output to its frame: wire 1.1 outputs say it (frame_sequence); for 1.0 events, the
+// Matching an output to its frame: wire 1.2 outputs say it (frame_sequence); for older events, the
 // last phase state of the same frame number received before the event names it; failing both
 // (events published without phase states), the first recorded frame of that number at or before
 // the event's arrival. An output of a later publisher run, or one whose frame was not recorded, is
