@@ -39,33 +39,33 @@ bool parseIndex(std::string_view body, std::vector<IndexEntry>& out) {
 }
 }  // namespace
 
-SessionFile::SessionFile(const std::string& path) : path_(path) {
+SessionFile::SessionFile(const std::string& path, const std::string& name) : path_(name.empty() ? path : name) {
   {
     // Regular files only, opened without blocking: a FIFO or device is refused, never waited on.
     std::optional<base::RegularFile> file;
     try {
       file.emplace(path);
     } catch (const base::FileError& e) {
-      throw SessionError(path, e.reason());
+      throw SessionError(path_, e.reason());
     }
     size_ = file->size();
     if (size_ > 0) {
       void* m = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, file->fd(), 0);
-      if (m == MAP_FAILED) throw SessionError(path, std::string("cannot map: ") + std::strerror(errno));
+      if (m == MAP_FAILED) throw SessionError(path_, std::string("cannot map: ") + std::strerror(errno));
       data_ = static_cast<const std::uint8_t*>(m);
     }
   }
   try {
     if (size_ < F::kHeaderSize)
-      throw SessionError(path, "expected a " + std::to_string(F::kHeaderSize) + "-byte session header, found " +
+      throw SessionError(path_, "expected a " + std::to_string(F::kHeaderSize) + "-byte session header, found " +
                                    std::to_string(size_) + " bytes");
     if (std::memcmp(data_, F::kMagic, sizeof F::kMagic) != 0)
-      throw SessionError(path, "not an aspace session file (expected magic \\x89ASR\\r\\n\\x1a\\n)");
+      throw SessionError(path_, "not an aspace session file (expected magic \\x89ASR\\r\\n\\x1a\\n)");
     if (Crc32c::of(data_, 28) != F::load<std::uint32_t>(data_ + 28))
-      throw SessionError(path, "session header checksum mismatch (header damaged)");
+      throw SessionError(path_, "session header checksum mismatch (header damaged)");
     const auto major = F::load<std::uint16_t>(data_ + 8);
     if (major != F::kMajor)
-      throw SessionError(path, "session format major " + std::to_string(major) + ", expected " + std::to_string(F::kMajor));
+      throw SessionError(path_, "session format major " + std::to_string(major) + ", expected " + std::to_string(F::kMajor));
     created_unix_ns_ = F::load<std::int64_t>(data_ + 16);
     if (!readFooter()) recover();
   } catch (...) {

@@ -16,6 +16,7 @@ struct RecordingEvent {
   std::string label;    ///< e.g. "Foot Strike", "Foot Off"
   std::string context;  ///< e.g. "Right", "Left", "General"
   double time_s = 0.0;
+  std::string description;  ///< C3D EVENT:DESCRIPTIONS ("" when the file has none)
 };
 
 /// A parameter as the file stores it (C3D: GROUP:NAME, e.g. PROCESSING:LLEGLENGTH, SEG:MARKER_DIAMETER).

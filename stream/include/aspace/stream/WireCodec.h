@@ -31,7 +31,11 @@ struct WireCounters {
 class WireCodec {
  public:
   static constexpr std::uint32_t kMajor = 1;
-  static constexpr std::uint32_t kMinor = 2;  // 1.1: FootEvent; 1.2: LatencyRecord.arrived_ns
+  static constexpr std::uint32_t kMinor = 3;  // 1.1: FootEvent; 1.2: LatencyRecord.arrived_ns;
+                                              // 1.3: pass, frame_sequence, first_after_acquisition (wire.proto)
+  /// First minor whose outputs carry PhaseState.pass and PhaseEvent.frame_sequence/pass: older
+  /// messages lack them (read as 0), so readers must not trust them below this.
+  static constexpr std::uint32_t kMinorWithPass = 3;
 
   /// Sets the schema version field of an outgoing message.
   template <class M>
