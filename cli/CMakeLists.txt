@@ -1,7 +1,7 @@
 # The `aspace` command: one file per subcommand, each registering itself.
 file(GLOB_RECURSE cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 # The offline jobs behind train/compare (also used by the demo, tests and benchmarks) are a library.
-set(job_srcs TrainingJob.cpp ComparisonJob.cpp ModelSummary.cpp Progress.cpp)
+set(job_srcs TrainingJob.cpp ComparisonJob.cpp ModelSummary.cpp Progress.cpp MarkerSetOption.cpp)
 list(TRANSFORM job_srcs PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 list(REMOVE_ITEM cli_srcs ${job_srcs})
 add_library(aspace_cli_jobs STATIC ${job_srcs})

@@ -1,5 +1,6 @@
-// `aspace capture FILE... --publish ENDPOINT` (or `--usb VID:PID`): frame sources onto the bus.
-// Each FILE becomes one session, resampled to --rate and released on an absolute schedule; a USB
+// `aspace capture FILE... --publish ENDPOINT [--marker-set PRESET|FILE] [--source-rate HZ]
+// [--subject NAME]` (or `--usb VID:PID`): frame sources onto the bus. Each FILE (each subject of
+// a multi-subject file) becomes one session, its marker set named in SessionInfo, resampled to --rate and released on an absolute schedule; a USB
 // device is one live session. The sources and the loop that publishes them (SessionInfo at start,
 // every --info-interval seconds and on every device change, kept with the latest frame on the
 // state endpoint for late joiners) live in acquisition/ and stream/CaptureLoop; this file wires them.
@@ -10,11 +11,13 @@
 #include <memory>
 
 #include "Command.h"
+#include "MarkerSetOption.h"
 #include "UsbCaptureOptions.h"
 #include "aspace/acquisition/FileFrameSource.h"
 #include "aspace/acquisition/ReadError.h"
 #include "aspace/acquisition/RecordingReader.h"
 #include "aspace/acquisition/usb/UsbFrameSource.h"
+#include "aspace/analysis/MarkerSetCatalog.h"
 #include "aspace/stream/CaptureLoop.h"
 #include "aspace/stream/Endpoint.h"
 #include "aspace/stream/ShutdownSignal.h"
@@ -39,16 +42,51 @@ struct CaptureOptions {
   double info_interval_s = 1.0;
   int hwm = 10000;
   bool quiet = false;
+  std::string marker_set;
+  double source_rate = 0.0;
+  std::string subject;
 };
 
-/// Session id from a file stem: characters outside [A-Za-z0-9._-] become '_', at most 64.
-std::string sessionFromStem(const std::string& path) {
-  std::string stem = std::filesystem::path(path).stem().string();
-  for (char& c : stem)
+/// A session id: characters outside [A-Za-z0-9._-] become '_', at most 64.
+std::string sessionId(std::string id) {
+  for (char& c : id)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-')) c = '_';
-  if (stem.size() > 64) stem.resize(64);
-  return stem.empty() ? "session" : stem;
+  if (id.size() > 64) id.resize(64);
+  return id.empty() ? "session" : id;
 }
+
+/// Session id from a file stem.
+std::string sessionFromStem(const std::string& path) { return sessionId(std::filesystem::path(path).stem().string()); }
+
+/// A live source whose descriptor names the marker set given on the command line (the device
+/// knows its labels, not the set that reads them).
+class MarkerSetNamingSource : public acquisition::FrameSource, private acquisition::FrameSink {
+ public:
+  MarkerSetNamingSource(std::unique_ptr<acquisition::FrameSource> inner, std::string name, std::string json)
+      : inner_(std::move(inner)), name_(std::move(name)), json_(std::move(json)) {}
+  Timing timing() const override { return inner_->timing(); }
+  std::string name() const override { return inner_->name(); }
+  PumpResult pump(acquisition::FrameSink& sink, int timeout_ms) override {
+    sink_ = &sink;
+    return inner_->pump(*this, timeout_ms);
+  }
+  acquisition::SourceCounters counters() const override { return inner_->counters(); }
+  void stop() override { inner_->stop(); }
+
+ private:
+  void onDescriptor(const proto::SessionInfo& descriptor) override {
+    proto::SessionInfo named = descriptor;
+    named.set_marker_set(name_);
+    named.set_marker_set_json(json_);
+    sink_->onDescriptor(named);
+  }
+  void onFrame(proto::MarkerFrame& frame) override { sink_->onFrame(frame); }
+  void onSourceState(proto::SourceState state, const std::string& detail) override { sink_->onSourceState(state, detail); }
+
+  std::unique_ptr<acquisition::FrameSource> inner_;
+  std::string name_, json_;
+  acquisition::FrameSink* sink_ = nullptr;
+};
 
 /// The run's identity: receivers tell a restarted capture from a late frame by it.
 std::uint64_t newEpoch() {
@@ -92,10 +130,30 @@ int runCapture(const CaptureOptions& o) {
     throw std::invalid_argument("--session given " + std::to_string(o.sessions.size()) + " times for " +
                                 std::to_string(o.files.size()) + " files; give one per FILE or none");
   const std::uint64_t epoch = newEpoch();
+  const MarkerSetSelection selection = selectMarkerSet(o.marker_set);
+  acquisition::ReadOptions read;
+  read.rate_hz = o.source_rate;
+  read.subject = o.subject;
   std::vector<std::unique_ptr<acquisition::FileFrameSource>> sources;
-  for (const auto& file : o.files) {
-    sources.push_back(std::make_unique<acquisition::FileFrameSource>(acquisition::readRecording(file), o.rate));
-    sources.back()->setLooping(o.loop);
+  std::vector<std::string> session_ids;
+  for (std::size_t i = 0; i < o.files.size(); ++i) {
+    const std::string& file = o.files[i];
+    const std::vector<acquisition::Recording> parts = acquisition::readSubjects(file, read);
+    const std::string base = o.sessions.empty() ? sessionFromStem(file) : o.sessions[i];
+    for (const acquisition::Recording& r : parts) {
+      sources.push_back(std::make_unique<acquisition::FileFrameSource>(r, o.rate));
+      sources.back()->setLooping(o.loop);
+      // The set travels with the session: the one given, else the preset chosen here, where every
+      // marker's samples are at hand (the online stage sees labels only).
+      if (selection.set) {
+        sources.back()->setMarkerSet(selection.set->name(), selection.json);
+      } else if (const auto c = analysis::MarkerSetCatalog::choose(r.markers, r.labelKind()); c.set) {
+        sources.back()->setMarkerSet(c.set->name());
+      }
+      session_ids.push_back(parts.size() > 1 ? sessionId(base + "-" + r.subject) : base);
+      if (!o.quiet)
+        for (const auto& w : r.warnings) std::cerr << "capture: warning: " << file << ": " << w << "\n";
+    }
   }
   zmq::context_t context(1);
   StatefulPublisher bus(context, o.publish, stateEndpoint(o), PublisherOptions{o.hwm, 1000});
@@ -103,8 +161,7 @@ int runCapture(const CaptureOptions& o) {
   lo.rate_hz = o.rate, lo.speed = o.speed, lo.max = o.max;
   lo.info_interval_s = o.info_interval_s, lo.wait_subscriber_s = o.wait_subscriber_s;
   CaptureLoop loop(bus, lo, o.quiet ? nullptr : &std::cerr);
-  for (std::size_t i = 0; i < sources.size(); ++i)
-    loop.add(std::move(sources[i]), o.sessions.empty() ? sessionFromStem(o.files[i]) : o.sessions[i], epoch);
+  for (std::size_t i = 0; i < sources.size(); ++i) loop.add(std::move(sources[i]), session_ids[i], epoch);
   return runCaptureLoop(o, loop, bus);
 }
 
@@ -118,7 +175,10 @@ int runUsbCapture(const CaptureOptions& o, const UsbCaptureOptions& usb) {
                                 std::to_string(o.sessions.size()) + " times");
   const auto selector = acquisition::usb::UsbDeviceSelector::parse(usb.device);
   // Opens the device now unless --wait: an absent device fails before anything is bound.
-  auto source = std::make_unique<acquisition::usb::UsbFrameSource>(selector, usb.source);
+  std::unique_ptr<acquisition::FrameSource> source =
+      std::make_unique<acquisition::usb::UsbFrameSource>(selector, usb.source);
+  if (const MarkerSetSelection selection = selectMarkerSet(o.marker_set); selection.set)
+    source = std::make_unique<MarkerSetNamingSource>(std::move(source), selection.set->name(), selection.json);
   std::string session = o.sessions.empty() ? "" : o.sessions[0];
   if (session.empty()) {
     char buf[32];
@@ -153,6 +213,12 @@ std::function<int()> configureCapture(CLI::App& sub) {
   sub.add_option("--info-interval", o->info_interval_s, "Seconds between SessionInfo messages")->default_val(1.0)->check(CLI::PositiveNumber);
   sub.add_option("--hwm", o->hwm, "Send high-water mark, messages per subscriber")->default_val(10000)->check(CLI::Range(1, 10000000));
   sub.add_flag("--quiet", o->quiet, "No progress lines on stderr");
+  sub.add_option("--marker-set", o->marker_set,
+                 "Marker-set preset or JSON file, sent with each session (default: the best preset per file)");
+  sub.add_option("--source-rate", o->source_rate,
+                 "Frame rate of recordings whose files state none (AMC; default 120 Hz with a warning)")
+      ->check(CLI::PositiveNumber);
+  sub.add_option("--subject", o->subject, "Several subjects in a file: replay this one (default: one session each)");
   auto usb = std::make_shared<UsbCaptureOptions>();
   addUsbCaptureOptions(sub, *usb);
   return [o, usb] {

@@ -63,7 +63,11 @@ ASPACE_REGISTER_COMMAND(compare, "compare", "Compare two walkers in a trained aS
                           sub.add_option("--out,-o", args->out, "output directory")->required();
                           sub.add_option("--label-a", args->labels.a, "name of performer A");
                           sub.add_option("--label-b", args->labels.b, "name of performer B");
-                          sub.add_option("--marker-set", args->options.markerSet, "marker-set preset (default: auto per file)");
+                          sub.add_option("--marker-set", args->options.markerSet,
+                                         "marker-set preset or JSON file (default: best preset per file)");
+                          sub.add_option("--rate", args->options.rateHz, "frame rate of trials whose files state none (AMC)")
+                              ->check(CLI::PositiveNumber);
+                          sub.add_option("--subject", args->options.subject, "several subjects in a file: this one");
                           sub.add_option("--alpha", args->options.alpha, "FDR level of the pointwise test")->check(CLI::Range(1e-6, 0.5));
                           sub.add_option("--timing-weight", args->options.timingWeight,
                                          "key-frame matching: weight of the timing prior (0 = aSpace distance only)")

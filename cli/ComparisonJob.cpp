@@ -276,21 +276,36 @@ report::ComparisonResult compareWalkers(const ActionModel& model, const std::vec
                                         const std::string& outDir, const ComparisonOptions& options,
                                         const Progress& progress) {
   if (filesA.empty() || filesB.empty()) throw JobError("each performer needs at least one trial (--a and --b)");
-  PostureVariant variant;
-  if (!variantFromTag(model.variant, variant))
-    throw JobError("model variant '" + model.variant + "' unknown; expected full-body-37 or lower-body-16");
   TrialOptions to;
   to.markerSet = options.markerSet;
+  to.rateHz = options.rateHz;
+  to.subject = options.subject;
   PerformerStrides side[2];
   const std::vector<std::string>* files[2] = {&filesA, &filesB};
-  for (int s = 0; s < 2; ++s) {
-    TrialStrides t = collectStrides(*files[s], to, progress, &variant);
-    side[s].label = s == 0 ? labels.a : labels.b;
-    side[s].files = *files[s];
-    side[s].strides = std::move(t.strides);
-    side[s].skipped = std::move(t.skipped);
-  }
-  report::ComparisonResult r = compareStrides(model, side[0], side[1], options, progress);
+  auto collect = [&](const ActionModel& m) {
+    PostureVariant variant;
+    if (!variantFromTag(m.variant, variant))
+      throw JobError("model variant '" + m.variant + "' unknown; expected full-body-37 or lower-body-16");
+    bool enough = true;
+    for (int s = 0; s < 2; ++s) {
+      TrialStrides t = collectStrides(*files[s], to, progress, &variant);
+      side[s].label = s == 0 ? labels.a : labels.b;
+      side[s].files = *files[s];
+      side[s].strides = std::move(t.strides);
+      side[s].skipped = std::move(t.skipped);
+      enough = enough && side[s].strides.size() >= 2;
+    }
+    return enough;
+  };
+  // The model's variant; when the trials cannot fill it and the model carries its lower-body twin
+  // (recordings without arm or head markers), the twin.
+  const ActionModel* used = &model;
+  if (!collect(model) && model.variant != variantTag(PostureVariant::LowerBody))
+    if (const ActionModel* twin = model.withVariant(variantTag(PostureVariant::LowerBody))) {
+      used = twin;
+      collect(*twin);
+    }
+  report::ComparisonResult r = compareStrides(*used, side[0], side[1], options, progress);
   if (!outDir.empty()) report::ReportWriter::write(r, outDir);
   return r;
 }

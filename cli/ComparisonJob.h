@@ -20,7 +20,9 @@ struct ComparisonLabels {
 };
 
 struct ComparisonOptions {
-  std::string markerSet;     ///< preset for reading the trials; empty = choose per file
+  std::string markerSet;     ///< preset or marker-set JSON file for reading the trials; empty = choose per file
+  double rateHz = 0.0;       ///< trials' rate when their files state none (AMC)
+  std::string subject;       ///< several subjects in a file: this one only
   double alpha = 0.05;       ///< FDR level of the pointwise test
   double dtwBand = 0.1;      ///< Sakoe-Chiba half-width (fraction) of the DTW baseline
   /// Synchroniser timing prior: weight of the squared phase gap to each key-frame's training phase,
@@ -45,7 +47,8 @@ report::ComparisonResult compareStrides(const analysis::ActionModel& model, cons
                                         const PerformerStrides& b, const ComparisonOptions& options = {},
                                         const Progress& progress = {});
 
-/// Reads both performers' trials (in the model's posture variant), compares them and, when outDir
+/// Reads both performers' trials (in the model's posture variant, or in the lower-body twin's when
+/// the trials cannot fill the model's and the model carries one), compares them and, when outDir
 /// is not empty, writes summary.json, curves.csv and report.html there. Throws JobError.
 report::ComparisonResult compareWalkers(const analysis::ActionModel& model, const std::vector<std::string>& filesA,
                                         const std::vector<std::string>& filesB, const ComparisonLabels& labels,

@@ -1,4 +1,4 @@
-// `aspace evaluate --model MODEL TRIAL... [--json]`: runs the online stage's SessionTracker causally
+// `aspace evaluate --model MODEL TRIAL... [--json] [--marker-set PRESET|FILE] [--rate HZ] [--subject NAME]`: runs the online stage's SessionTracker causally
 // over each recording in-process, from its first frame, exactly as it would run live (frames from
 // FileFrameSource at 30 Hz), and scores it (TrialEvaluation) against the file's annotated right foot
 // strikes, else the kinematic truth (VerticalContactDetector): "truth" says which. `--train FILE...`
@@ -13,8 +13,10 @@
 
 #include "AccuracySuite.h"
 #include "Command.h"
+#include "MarkerSetOption.h"
 #include "TrialEvaluation.h"
 #include "WalkerTraining.h"
+#include "aspace/acquisition/RecordingReader.h"
 #include "aspace/model/ModelFile.h"
 
 namespace aspace::cli {
@@ -32,6 +34,9 @@ struct EvaluateOptions {
   std::string trace;  ///< per-frame CSV (for plotting where the phase error comes from)
   TrackerCalibration calibration;
   SuiteOptions suite;  ///< --suite: the accuracy benchmark (AccuracySuite)
+  std::string marker_set;  ///< preset or JSON file; empty: the best preset per recording
+  double rate = 0.0;       ///< recordings' rate when their files state none (AMC)
+  std::string subject;     ///< several subjects in a file: this one only
 };
 
 /// The command line of a suite run as docs/accuracy.md prints it (options that change figures).
@@ -68,17 +73,32 @@ int runEvaluate(const EvaluateOptions& o) {
   int failures = 0;
   double sq = 0, frames = 0;
   std::vector<double> starts;
-  int missed = 0, extra = 0, strikes = 0, order_errors = 0, unscored = 0;
+  int missed = 0, extra = 0, strikes = 0, order_errors = 0, unscored = 0, evaluated = 0;
+  const MarkerSetSelection selection = selectMarkerSet(o.marker_set);
+  acquisition::ReadOptions read;
+  read.rate_hz = o.rate;
+  read.subject = o.subject;
   for (const std::string& trial : o.trials) {
-    json j;
+    std::vector<acquisition::Recording> parts;
     try {
-      j = evaluateTrial(model, trial, o.trace.empty() ? nullptr : &trace_file);
+      parts = acquisition::readSubjects(trial, read);
     } catch (const std::exception& e) {
       const std::string what = e.what();
       std::cerr << "error: " << (what.starts_with(trial) ? what : trial + ": " + what) << "\n";
       ++failures;
       continue;
     }
+    for (const acquisition::Recording& part : parts) {
+    json j;
+    try {
+      j = evaluateRecording(model, part, trialTruth(part), o.trace.empty() ? nullptr : &trace_file, selection.set);
+    } catch (const std::exception& e) {
+      const std::string what = e.what();
+      std::cerr << "error: " << (what.starts_with(trial) ? what : trial + ": " + what) << "\n";
+      ++failures;
+      continue;
+    }
+    ++evaluated;
     if (!j["scored"].get<bool>()) ++unscored;
     if (j["phase_rmse_pct"].get<double>() >= 0) {
       sq += std::pow(j["phase_rmse_pct"].get<double>(), 2) * j["frames_scored"].get<int>();
@@ -100,14 +120,16 @@ int runEvaluate(const EvaluateOptions& o) {
                 << j["missed_strides"].get<int>() << "/" << j["annotated_strikes"].get<int>() << ", extra "
                 << j["extra_strides"].get<int>() << ", acquire "
                 << j["acquire_s"].get<double>() << " s, key-frame order errors "
-                << j["keyframe_order_errors"].get<int>() << " (truth: " << j["truth"].get<std::string>() << ")\n";
+                << j["keyframe_order_errors"].get<int>() << " (truth: " << j["truth"].get<std::string>() << ", "
+                << j["variant"].get<std::string>() << " body)\n";
+    }
     }
   }
   // Over all trials (stderr, so stdout stays one object per trial): frame-weighted RMSE and the
   // median of the per-trial stride-start medians.
   std::sort(starts.begin(), starts.end());
   const json summary = {{"type", "evaluate-summary"},
-                        {"trials", o.trials.size() - failures},
+                        {"trials", evaluated},
                         {"phase_rmse_pct", frames > 0 ? std::sqrt(sq / frames) : -1.0},
                         {"stride_start_error_ms", starts.empty() ? -1.0 : starts[starts.size() / 2]},
                         {"missed_strides", missed},
@@ -127,6 +149,9 @@ std::function<int()> configureEvaluate(CLI::App& sub) {
   sub.add_option("--save-model", o->save_model, "Write the model used to this file");
   sub.add_flag("--json", o->json_lines, "One JSON object per trial");
   sub.add_option("--trace", o->trace, "Write every frame's estimate and truth phase to this CSV file");
+  sub.add_option("--marker-set", o->marker_set, "Marker-set preset or JSON file (default: the best preset per recording)");
+  sub.add_option("--rate", o->rate, "Frame rate of recordings whose files state none (AMC)")->check(CLI::PositiveNumber);
+  sub.add_option("--subject", o->subject, "Several subjects in a file: evaluate this one (default: each)");
   sub.add_option("--likelihood-scale", o->calibration.likelihood_scale, "Tracker likelihood scale (calibrated default)")
       ->check(CLI::PositiveNumber);
   sub.add_option("--min-stride-hz", o->calibration.min_stride_hz, "Speed prior: slowest stride frequency")->check(CLI::PositiveNumber);

@@ -1,4 +1,4 @@
-// aspace inspect FILE... [--json] [--marker-set NAME|FILE] [--up-axis x|y|z]
+// aspace inspect FILE... [--json] [--marker-set NAME|FILE] [--up-axis x|y|z] [--rate HZ] [--subject NAME]
 // Reads each recording and reports its contents plus what the body model makes of it: marker set,
 // missing joints, up axis, posture variant and strides. A file that cannot be read gives
 // "error: FILE: reason" on stderr and exit status 1; the other files are still reported.
@@ -11,6 +11,8 @@
 #include <sstream>
 
 #include "Command.h"
+#include "MarkerSetOption.h"
+#include "MarkerSetReport.h"
 #include "aspace/acquisition/GaitEvents.h"
 #include "aspace/acquisition/MarkerSetFile.h"
 #include "aspace/acquisition/ReadError.h"
@@ -27,12 +29,15 @@ struct InspectOptions {
   bool json = false;
   std::string marker_set;
   std::string up_axis;
+  double rate = 0.0;
+  std::string subject;
 };
 
 nlohmann::json describe(const acquisition::Recording& r, const analysis::TrialAnalysis& a) {
   using nlohmann::json;
   json j;
   j["file"] = r.file;
+  j["subject"] = r.subject;
   j["format"] = r.format;
   if (r.format == "c3d") {
     j["processor"] = r.processor;
@@ -52,6 +57,8 @@ nlohmann::json describe(const acquisition::Recording& r, const analysis::TrialAn
   for (const auto& e : r.events) events.push_back({{"label", e.label}, {"context", e.context}, {"time_s", e.time_s}});
   j["events"] = events;
   j["marker_set"] = a.marker_set.set ? json(a.marker_set.set->name()) : json(nullptr);
+  j["marker_set_resolution"] = resolutionJson(a, r.markers.labels);
+  j["rate_assumed"] = r.rate_assumed;
   json missing = json::array();
   for (int k = 0; k < analysis::kJointCount; ++k)
     if (!a.marker_set.set || !a.marker_set.binding.resolves(k)) missing.push_back(std::string(analysis::jointName(k)));
@@ -73,6 +80,12 @@ nlohmann::json describe(const acquisition::Recording& r, const analysis::TrialAn
                        {"last_frame_30hz", s.last_frame}});
   j["strides"] = strides;
   std::vector<std::string> warnings = r.warnings;
+  for (const auto& w : a.warnings) warnings.push_back(w);
+  if (a.marker_set.set && !a.variant)
+    warnings.push_back("no posture: the joints never give the lower body in one frame; " + markerSetFileHint(r.file));
+  else if (!a.marker_set.set)
+    warnings.push_back("no marker set resolves the pelvis from the " + std::to_string(r.markers.markerCount()) +
+                       " labels; " + markerSetFileHint(r.file));
   const auto declared = analysis::UpAxis::declared(r.declared_up_axis);
   if (declared && a.up_axis_detected && declared->axis != a.up_axis.axis)
     warnings.push_back(std::string("the file declares ") + r.declared_up_axis + " up but the body stands along " +
@@ -91,7 +104,18 @@ void printText(const nlohmann::json& j, std::ostream& out) {
   out << "  up axis     " << (j["up_axis_sign"].get<int>() < 0 ? "-" : "+") << j["up_axis"].get<std::string>() << " ("
       << j["up_axis_source"].get<std::string>() << ")\n";
   out << "  events      " << j["events"].size() << "\n";
-  out << "  marker set  " << (j["marker_set"].is_null() ? std::string("none") : j["marker_set"].get<std::string>()) << "\n";
+  out << "  marker set  " << (j["marker_set"].is_null() ? std::string("none") : j["marker_set"].get<std::string>());
+  const auto& res = j["marker_set_resolution"];
+  if (!res["winner"].is_null()) out << " (" << res["winner"]["resolved"] << " joints)";
+  if (!res["runner_up"].is_null())
+    out << ", runner-up " << res["runner_up"]["name"].get<std::string>() << " (" << res["runner_up"]["resolved"] << ")";
+  out << "\n";
+  if (!res["winner"].is_null())
+    for (const auto& [joint, used] : res["winner"]["joints"].items()) {
+      out << "    " << joint << ":";
+      for (const auto& l : used) out << " " << l.get<std::string>();
+      out << "\n";
+    }
   out << "  missing     ";
   if (j["joints_missing"].empty()) out << "none";
   for (const auto& m : j["joints_missing"]) out << m.get<std::string>() << " ";
@@ -106,39 +130,34 @@ void printText(const nlohmann::json& j, std::ostream& out) {
                   s["source"].get<std::string>().c_str());
     out << line;
   }
+  if (j.contains("warnings"))
+    for (const auto& w : j["warnings"]) out << "  warning     " << w.get<std::string>() << "\n";
 }
 
 int run(const InspectOptions& o) {
   analysis::TrialAnalyser::Options ao;
-  std::optional<analysis::MarkerSet> user_set;
-  if (!o.marker_set.empty()) {
-    ao.marker_set = analysis::MarkerSetCatalog::find(o.marker_set);
-    if (!ao.marker_set) {
-      if (!std::filesystem::exists(o.marker_set)) {
-        std::string names;
-        for (const auto& s : analysis::MarkerSetCatalog::presets()) names += " " + s.name();
-        std::cerr << "error: --marker-set " << o.marker_set << ": neither a preset (" << names.substr(1)
-                  << ") nor an existing file\n";
-        return 1;
-      }
-      user_set = acquisition::MarkerSetFile::read(o.marker_set);  // ReadError -> main prints it
-      ao.marker_set = &*user_set;
-    }
-  }
+  const MarkerSetSelection selection = selectMarkerSet(o.marker_set);  // errors -> main prints them
+  ao.marker_set = selection.set;
+  acquisition::ReadOptions read;
+  read.rate_hz = o.rate;
+  read.subject = o.subject;
   if (!o.up_axis.empty()) ao.up_axis = analysis::UpAxis{o.up_axis == "x" ? 0 : o.up_axis == "y" ? 1 : 2, 1};
   nlohmann::json all = nlohmann::json::array();
   int status = 0;
   for (const auto& file : o.files) {
     try {
-      const acquisition::Recording r = acquisition::readRecording(file);
-      analysis::TrialAnalyser::Options per_file = ao;
-      per_file.declared_up_axis = r.declared_up_axis;
-      const auto a = analysis::TrialAnalyser(per_file).analyse(r.markers, r.timeOfRow(0), acquisition::footStrikeTimes(r, true));
-      nlohmann::json j = describe(r, a);
-      if (o.json)
-        all.push_back(std::move(j));
-      else
-        printText(j, std::cout);
+      for (const acquisition::Recording& r : acquisition::readSubjects(file, read)) {
+        analysis::TrialAnalyser::Options per_file = ao;
+        per_file.declared_up_axis = r.declared_up_axis;
+        per_file.label_kind = r.labelKind();
+        const auto a =
+            analysis::TrialAnalyser(per_file).analyse(r.markers, r.timeOfRow(0), acquisition::footStrikeTimes(r, true));
+        nlohmann::json j = describe(r, a);
+        if (o.json)
+          all.push_back(std::move(j));
+        else
+          printText(j, std::cout);
+      }
     } catch (const acquisition::ReadError& e) {
       std::cerr << "error: " << e.what() << "\n";
       status = 1;
@@ -159,6 +178,9 @@ ASPACE_REGISTER_COMMAND(inspect, "inspect", "Describe recordings: format, marker
                           sub.add_option("files", o->files, "Recordings (C3D, TRC, AMC, BVH)")->required();
                           sub.add_flag("--json", o->json, "One JSON object per file (an array for several)");
                           sub.add_option("--marker-set", o->marker_set, "Preset name or JSON marker-set file");
+                          sub.add_option("--rate", o->rate, "Frame rate when the file states none (AMC) or states it wrongly")
+                              ->check(CLI::PositiveNumber);
+                          sub.add_option("--subject", o->subject, "Several subjects in a file: only this one");
                           sub.add_option("--up-axis", o->up_axis, "Vertical axis of the lab (default: detected)")
                               ->check(CLI::IsMember({"x", "y", "z"}));
                           return [o] { return run(*o); };

@@ -47,6 +47,7 @@ json toJson(const WireMessage& message, std::int64_t now_ns) {
          {"labels", std::vector<std::string>(info->labels().begin(), info->labels().end())},
          {"rate_hz", info->rate_hz()}, {"units", info->units()}, {"up_axis", info->up_axis()},
          {"subject", info->subject()}, {"marker_set", info->marker_set()},
+         {"marker_set_file", !info->marker_set_json().empty()},
          {"source_rate_hz", info->source_rate_hz()}, {"frame_count", info->frame_count()},
          {"looping", info->looping()}, {"epoch", info->epoch()}};
   } else if (auto* f = std::get_if<proto::MarkerFrame>(&message)) {

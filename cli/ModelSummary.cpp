@@ -42,6 +42,12 @@ nlohmann::json modelSummaryJson(const analysis::ActionModel& model) {
     skipped.push_back(e);
   }
   j["skipped"] = skipped;
+  json variants = json::array();
+  for (const auto& v : model.variants)
+    variants.push_back({{"variant", v.variant}, {"dimension", v.dimension()}, {"m", v.m},
+                        {"explained_variance", v.aspace().explainedVariance()}, {"keyframes", v.keyFrameCount()},
+                        {"strides_used", v.stridesUsed}});
+  j["variants"] = variants;
   return j;
 }
 
@@ -71,6 +77,11 @@ void printModelSummary(const analysis::ActionModel& model, std::ostream& out) {
                     100 * h->phase, 100 * h->sd, h->strides);
     else
       std::snprintf(line, sizeof line, "%s heel %s: unknown (no heel-%s observations online)\n", side, what, what);
+    out << line;
+  }
+  for (const auto& v : model.variants) {
+    std::snprintf(line, sizeof line, "carries variant %s (n = %d): m = %d, explained variance %.4f, %d key-frames\n",
+                  v.variant.c_str(), v.dimension(), v.m, v.aspace().explainedVariance(), v.keyFrameCount());
     out << line;
   }
   for (const auto& s : model.skipped)

@@ -1,6 +1,7 @@
-// `aspace train TRIAL... --out MODEL [--variance 0.95] [--marker-set NAME] [--variant full|lower]
-// [--json]`: pools the strides of all trials, trains the action model (aSpace, key-frames,
-// p-action) and saves it as a model file; prints its summary (text or JSON).
+// `aspace train TRIAL... --out MODEL [--variance 0.95] [--marker-set PRESET|FILE] [--variant full|lower]
+// [--rate HZ] [--subject NAME] [--json]`: pools the strides of all trials (each subject of a
+// multi-subject file is a trial), trains the action model (aSpace, key-frames, p-action; a
+// full-body model carries its lower-body twin) and saves it as a model file; prints its summary.
 #include <iostream>
 
 #include "Command.h"
@@ -37,7 +38,8 @@ int runTrain(const TrainArgs& args) {
     for (const auto& t : result.trials)
       trials.push_back({{"file", t.file}, {"usable", t.usable}, {"error", t.error}, {"marker_set", t.markerSet},
                         {"variant", t.variant}, {"stride_source", t.strideSource}, {"rate_hz", t.rateHz},
-                        {"frames", t.frames}, {"strides", t.strides}});
+                        {"frames", t.frames}, {"strides", t.strides}, {"subject", t.subject},
+                        {"joints_resolved", t.jointsResolved}, {"warnings", t.warnings}});
     j["trials"] = trials;
     std::cout << j.dump(2) << "\n";
   } else {
@@ -57,7 +59,15 @@ ASPACE_REGISTER_COMMAND(train, "train", "Train an action model (aSpace, key-fram
                           sub.add_option("--variance", args->options.varianceThreshold,
                                          "explained variance that fixes m")
                               ->check(CLI::Range(0.01, 1.0));
-                          sub.add_option("--marker-set", args->options.markerSet, "marker-set preset (default: auto per file)");
+                          sub.add_option("--marker-set", args->options.markerSet,
+                                         "marker-set preset or JSON file (default: best preset per file)");
+                          sub.add_option("--rate", args->options.rateHz,
+                                         "frame rate of recordings whose files state none (AMC; default 120 with a warning)")
+                              ->check(CLI::PositiveNumber);
+                          sub.add_option("--subject", args->options.subject,
+                                         "several subjects in a file: train on this one (default: each subject)");
+                          sub.add_flag("!--no-lower-twin", args->options.lowerBodyTwin,
+                                       "a full-body model does not carry its lower-body twin");
                           sub.add_option("--variant", args->options.variant, "full or lower (default: full if every trial fills it)")
                               ->check(CLI::IsMember({"full", "lower"}));
                           sub.add_flag("--json", args->json, "print the summary as JSON");

@@ -6,6 +6,8 @@
 #include <cctype>
 #include <optional>
 
+#include "MarkerSetOption.h"
+#include "aspace/acquisition/GaitEvents.h"
 #include "aspace/acquisition/ReadError.h"
 #include "aspace/acquisition/RecordingReader.h"
 #include "aspace/analysis/ActionModelTrainer.h"
@@ -17,52 +19,46 @@ namespace {
 
 using analysis::PostureVariant;
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
-
-// Right foot-strike times from the file's events (C3D EVENT "Foot Strike" / "Right").
-std::vector<double> rightStrikes(const acquisition::Recording& r) {
-  std::vector<double> times;
-  for (const auto& e : r.events)
-    if (lower(e.label) == "foot strike" && lower(e.context) == "right") times.push_back(e.time_s);
-  return times;
-}
-
 struct Analysed {
   TrialReport report;
   analysis::TrialAnalysis analysis;
   double t0 = 0;  ///< file time of posture row 0
 };
 
-Analysed analyseFile(const std::string& file, const analysis::MarkerSet* set) {
+Analysed analyseRecording(const acquisition::Recording& rec, const analysis::MarkerSet* set, bool split) {
   Analysed out;
-  out.report.file = file;
-  acquisition::Recording rec;
-  try {
-    rec = acquisition::readRecording(file);
-  } catch (const std::exception& e) {
-    out.report.error = std::string("unreadable: ") + e.what();
-    return out;
-  }
+  out.report.file = rec.file;
+  out.report.subject = split ? rec.subject : std::string();
   out.report.rateHz = rec.rate();
+  out.report.warnings = rec.warnings;
   analysis::TrialAnalyser::Options o;
   o.marker_set = set;
   o.declared_up_axis = rec.declared_up_axis;
+  o.label_kind = rec.labelKind();
   out.t0 = rec.timeOfRow(0);
-  out.analysis = analysis::TrialAnalyser(o).analyse(rec.markers, out.t0, rightStrikes(rec));
+  // The file's right foot strikes, as inspect and evaluate read them (GaitEvents: C3D EVENT
+  // "Foot Strike"/"Right" in any case and padding, and Motion Analysis RHS header events).
+  const std::vector<double> strikes = acquisition::footStrikeTimes(rec, true);
+  out.analysis = analysis::TrialAnalyser(o).analyse(rec.markers, out.t0, strikes);
   const auto& a = out.analysis;
+  for (const auto& w : a.warnings) out.report.warnings.push_back(w);
   if (!a.marker_set.set) {
     out.report.error = "no marker set: none of the presets resolves the pelvis from its " +
-                       std::to_string(rec.markers.markerCount()) + " labels";
+                       std::to_string(rec.markers.markerCount()) +
+                       " labels; write a marker-set file (aspace marker-set suggest FILE --out SET.json) and give it "
+                       "with --marker-set";
     return out;
   }
   out.report.markerSet = a.marker_set.set->name();
+  out.report.jointsResolved = a.marker_set.resolved;
   if (!a.variant) {
+    std::string missing;
+    for (analysis::Joint j : a.marker_set.binding.missingJoints())
+      missing += (missing.empty() ? "" : ", ") + std::string(analysis::jointName(analysis::index(j)));
     out.report.error = "no posture: marker set " + out.report.markerSet + " resolves " +
                        std::to_string(a.marker_set.resolved) +
-                       " joints but never all 7 lower-body joints (pelvis, hips, knees, ankles) in one frame";
+                       " joints but never all 7 lower-body joints (pelvis, hips, knees, ankles) in one frame" +
+                       (missing.empty() ? std::string() : " (missing: " + missing + ")");
     return out;
   }
   out.report.variant = std::string(analysis::BodyModel::variantName(*a.variant));
@@ -71,12 +67,28 @@ Analysed analyseFile(const std::string& file, const analysis::MarkerSet* set) {
   out.report.strideSource = a.strides.empty() ? "" : a.strides.front().source;
   if (a.strides.empty()) {
     out.report.error = "no stride: fewer than two right foot strikes " +
-                       std::string(rightStrikes(rec).size() >= 2 ? "0.5-2.5 s apart in the file's events"
-                                                                  : "detected in " + std::to_string(a.postures.frameCount()) +
-                                                                        " frames at 30 Hz");
+                       std::string(strikes.size() >= 2 ? "0.5-2.5 s apart in the file's events"
+                                                       : "detected in " + std::to_string(a.postures.frameCount()) +
+                                                             " frames at 30 Hz");
     return out;
   }
   out.report.usable = true;
+  return out;
+}
+
+std::vector<Analysed> analyseFile(const std::string& file, const analysis::MarkerSet* set,
+                                  const acquisition::ReadOptions& read) {
+  std::vector<acquisition::Recording> recs;
+  try {
+    recs = acquisition::readSubjects(file, read);
+  } catch (const std::exception& e) {
+    Analysed out;
+    out.report.file = file;
+    out.report.error = std::string("unreadable: ") + e.what();
+    return {std::move(out)};
+  }
+  std::vector<Analysed> out;
+  for (const auto& r : recs) out.push_back(analyseRecording(r, set, recs.size() > 1 || !read.subject.empty()));
   return out;
 }
 
@@ -102,15 +114,16 @@ bool variantFromTag(const std::string& tag, PostureVariant& out) {
 
 TrialStrides collectStrides(const std::vector<std::string>& files, const TrialOptions& options,
                             const Progress& progress, const PostureVariant* forced) {
-  const analysis::MarkerSet* set = nullptr;
-  if (!options.markerSet.empty()) {
-    set = analysis::MarkerSetCatalog::find(options.markerSet);
-    if (!set) {
-      std::string known;
-      for (const auto& p : analysis::MarkerSetCatalog::presets()) known += (known.empty() ? "" : ", ") + p.name();
-      throw JobError("--marker-set '" + options.markerSet + "' is not a preset; expected one of " + known);
-    }
+  MarkerSetSelection selection;
+  try {
+    selection = selectMarkerSet(options.markerSet);
+  } catch (const std::exception& e) {
+    throw JobError(e.what());  // "--marker-set X: neither a preset ... " or "FILE: reason"
   }
+  const analysis::MarkerSet* set = selection.set;
+  acquisition::ReadOptions read;
+  read.rate_hz = options.rateHz;
+  read.subject = options.subject;
   std::optional<PostureVariant> wanted;
   if (forced) {
     wanted = *forced;
@@ -126,7 +139,7 @@ TrialStrides collectStrides(const std::vector<std::string>& files, const TrialOp
   analysed.reserve(files.size());
   for (size_t i = 0; i < files.size(); ++i) {
     if (progress) progress("read", static_cast<int>(i), static_cast<int>(files.size()), files[i]);
-    analysed.push_back(analyseFile(files[i], set));
+    for (auto& a : analyseFile(files[i], set, read)) analysed.push_back(std::move(a));
   }
   if (progress) progress("read", static_cast<int>(files.size()), static_cast<int>(files.size()), "");
 
@@ -175,7 +188,7 @@ TrialStrides collectStrides(const std::vector<std::string>& files, const TrialOp
       const auto& span = a.analysis.strides[k];
       const int F = span.last_frame - span.first_frame + 1;
       analysis::Stride s;
-      s.source = r.file;
+      s.source = r.subject.empty() ? r.file : r.file + "#" + r.subject;
       s.postures.resize(F, static_cast<Eigen::Index>(names.size()));
       s.valid.resize(F);
       for (int f = 0; f < F; ++f) {
@@ -229,6 +242,32 @@ TrainingResult trainFromFiles(const std::vector<std::string>& files, const Train
     if (t.usable && std::find(result.model.markerSets.begin(), result.model.markerSets.end(), t.markerSet) ==
                         result.model.markerSets.end())
       result.model.markerSets.push_back(t.markerSet);
+  if (options.lowerBodyTwin && collected.variant == PostureVariant::FullBody) {
+    // The lower-body twin: the same strides, the lower-body columns (lower ⊂ full, by entry name).
+    const std::vector<std::string> full = postureNames(PostureVariant::FullBody);
+    const std::vector<std::string> lowerNames = postureNames(PostureVariant::LowerBody);
+    std::vector<analysis::Stride> strides;
+    for (const analysis::Stride& f : collected.strides) {
+      analysis::Stride s = f;
+      s.postures.resize(f.postures.rows(), static_cast<Eigen::Index>(lowerNames.size()));
+      for (std::size_t c = 0; c < lowerNames.size(); ++c)
+        s.postures.col(static_cast<Eigen::Index>(c)) =
+            f.postures.col(std::find(full.begin(), full.end(), lowerNames[c]) - full.begin());
+      strides.push_back(std::move(s));
+    }
+    to.variant = variantTag(PostureVariant::LowerBody);
+    to.dimensionNames = lowerNames;
+    analysis::ActionModelTrainer twin(to);
+    twin.compute(strides);
+    if (twin.info() == analysis::ActionModelTrainer::Status::Ok) {
+      analysis::ActionModel lowerModel = twin.model();
+      lowerModel.markerSets = result.model.markerSets;
+      for (const auto& s : collected.skipped) lowerModel.skipped.push_back({-1, s.file, s.reason});
+      result.model.variants.push_back(std::move(lowerModel));
+    } else {
+      result.skipped.push_back({"(lower-body twin)", "not trained: " + twin.message()});
+    }
+  }
   return result;
 }
 

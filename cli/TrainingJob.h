@@ -21,20 +21,28 @@ class JobError : public std::runtime_error {
 };
 
 struct TrialOptions {
-  std::string markerSet;  ///< preset name (MarkerSetCatalog); empty = choose per file
+  std::string markerSet;  ///< preset name (MarkerSetCatalog) or marker-set JSON file; empty = choose per file
+  double rateHz = 0.0;    ///< recordings' rate when their files state none (AMC); 0 = the files'
+  std::string subject;    ///< several subjects in a file: this one only; empty = each as a trial
   std::string variant;    ///< "full", "lower", or empty = full when every trial fills it, else lower
 };
 
 struct TrainingOptions : TrialOptions {
   double varianceThreshold = 0.95;
+  /// A full-body model also trains its lower-body twin on the same strides and carries it
+  /// (ActionModel::variants), so recordings without arm or head markers can be tracked with it.
+  bool lowerBodyTwin = true;
 };
 
 /// What one input file gave.
 struct TrialReport {
   std::string file;
+  std::string subject;     ///< the subject when the file holds several (or --subject): one report each
   bool usable = false;
   std::string error;       ///< why the whole file is unusable (empty when usable)
-  std::string markerSet;   ///< preset used
+  std::string markerSet;   ///< marker set used (preset or user set name)
+  int jointsResolved = 0;  ///< body-model joints it resolves
+  std::vector<std::string> warnings;  ///< what the reader and the analysis assumed
   std::string variant;     ///< "full" / "lower": the richest the file fills
   std::string strideSource;  ///< "events" (file's foot strikes) or "detected"
   double rateHz = 0.0;     ///< file's rate

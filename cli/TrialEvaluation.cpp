@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "aspace/acquisition/FileFrameSource.h"
 #include "aspace/acquisition/GaitEvents.h"
 #include "aspace/acquisition/RecordingReader.h"
+#include "aspace/analysis/MarkerSetCatalog.h"
 #include "aspace/analysis/SampleStatistics.h"
 #include "aspace/analysis/SessionTracker.h"
 #include "aspace/analysis/TrialAnalyser.h"
@@ -136,11 +138,22 @@ TrialTruth trialTruth(const acquisition::Recording& rec) {
   return t;
 }
 
-TrackerRun runTracker(const std::shared_ptr<const OnlineModel>& model, const acquisition::Recording& recording) {
+TrackerRun runTracker(const std::shared_ptr<const OnlineModel>& model, const acquisition::Recording& recording,
+                      const MarkerSet* given) {
   const acquisition::FileFrameSource source(recording, 30.0);
-  SessionTracker tracker(model, source.resampled().labels, recording.declared_up_axis, source.rate());
+  // As capture does: the given set, else the preset chosen offline with every marker's samples at
+  // hand. Labels alone may still fit a preset when their markers never have a sample (inspect says
+  // "none" then): refused here as well, so evaluate never tracks what inspect cannot resolve.
+  const MarkerSet* set = given ? given : MarkerSetCatalog::choose(recording.markers, recording.labelKind()).set;
+  if (!set)
+    throw std::invalid_argument("no marker-set preset resolves the pelvis from the markers with samples (" +
+                                std::to_string(recording.markers.markerCount()) +
+                                " labels); write a marker-set file (aspace marker-set suggest FILE --out SET.json) "
+                                "and give it with --marker-set");
+  SessionTracker tracker(model, source.resampled().labels, recording.declared_up_axis, source.rate(), set);
   TrackerRun run;
   run.marker_set = tracker.markerSetName();
+  run.variant = std::string(BodyModel::variantName(tracker.model().variant));
   run.frames = source.framesPerPass();
   run.track.keyframe_count = static_cast<int>(model->reference.keyframe_phase.size());
   proto::MarkerFrame frame;
@@ -197,9 +210,9 @@ json evaluateTrial(const std::shared_ptr<const OnlineModel>& model, const std::s
 }
 
 json evaluateRecording(const std::shared_ptr<const OnlineModel>& model, const acquisition::Recording& recording,
-                       const TrialTruth& truth, std::ostream* trace) {
+                       const TrialTruth& truth, std::ostream* trace, const MarkerSet* marker_set) {
   const std::string& path = recording.file;
-  const TrackerRun run = runTracker(model, recording);
+  const TrackerRun run = runTracker(model, recording, marker_set);
   const int keyframes = static_cast<int>(model->reference.keyframe_phase.size());
 
   json by_truth = json::object();
@@ -239,6 +252,9 @@ json evaluateRecording(const std::shared_ptr<const OnlineModel>& model, const ac
   j["truth"] = primary;
   j["frames"] = run.frames;
   j["marker_set"] = run.marker_set;
+  j["subject"] = recording.subject;
+  j["variant"] = run.variant;
+  j["warnings"] = recording.warnings;
   j["stride_events"] = run.track.completion_times_s.size();
   j["heel_observations"] = run.heel_observations;
   j["by_truth"] = by_truth;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "aspace/acquisition/Recording.h"
+#include "aspace/analysis/MarkerSet.h"
 #include "aspace/analysis/OnlineModel.h"
 #include "aspace/analysis/PhaseAccuracy.h"
 #include "aspace/analysis/PhaseTracker.h"
@@ -43,11 +44,16 @@ struct TrackerRun {
   std::vector<double> detected_strikes[2], detected_offs[2];  ///< the tracker's foot events, [0] right
   std::vector<analysis::PhaseEstimate> estimates;              ///< every frame (for --trace)
   std::string marker_set;
+  std::string variant;  ///< the posture variant tracked (the model's, or its lower-body twin)
   int frames = 0;
   std::uint64_t heel_observations = 0;
 };
 
-TrackerRun runTracker(const std::shared_ptr<const analysis::OnlineModel>& model, const acquisition::Recording& recording);
+/// `marker_set` null: the preset chosen offline with every marker's samples at hand, as capture
+/// does; throws std::invalid_argument when none resolves the pelvis, or when the labels cannot give
+/// the model's posture (the message names the missing joints and what would serve).
+TrackerRun runTracker(const std::shared_ptr<const analysis::OnlineModel>& model, const acquisition::Recording& recording,
+                      const analysis::MarkerSet* marker_set = nullptr);
 
 /// The metrics of one run against one truth (JSON field names of `aspace evaluate --json`).
 nlohmann::json scoreAgainst(const TrackerRun& run, const std::vector<double>& truth_strikes, int keyframe_count);
@@ -58,8 +64,10 @@ nlohmann::json scoreAgainst(const TrackerRun& run, const std::vector<double>& tr
 nlohmann::json evaluateTrial(const std::shared_ptr<const analysis::OnlineModel>& model, const std::string& path,
                              std::ostream* trace);
 /// The same on a recording already read and its truth.
+/// Adds "subject", "variant" and "warnings" (the reader's). `marker_set` as for runTracker.
 nlohmann::json evaluateRecording(const std::shared_ptr<const analysis::OnlineModel>& model,
-                                 const acquisition::Recording& recording, const TrialTruth& truth, std::ostream* trace);
+                                 const acquisition::Recording& recording, const TrialTruth& truth, std::ostream* trace,
+                                 const analysis::MarkerSet* marker_set = nullptr);
 
 /// Header of the --trace CSV.
 extern const char* const kTraceHeader;

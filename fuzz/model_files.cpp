@@ -1,6 +1,8 @@
 // libFuzzer target for the two user-supplied files that are not recordings. Byte 0 picks the parser:
 //   even -> model::ModelFile::decode (the .aspace model file, then OnlineModel::fromActionModel on
-//           what it accepts, as `aspace online` would), odd -> acquisition::MarkerSetFile::parse.
+//           what it accepts, as `aspace online` would), odd -> acquisition::MarkerSetFile::parse,
+//           and the input's lines as a recording's labels: LabelNormaliser and every preset's
+//           scoring (MarkerSetCatalog::rank), and the parsed set bound to them.
 // ModelFileError / ReadError / std::invalid_argument (a model the online stage cannot use) are the
 // expected answers to bad input; any other exception, crash, hang or sanitizer report is a bug.
 #include <cstddef>
@@ -8,9 +10,13 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <algorithm>
+#include <vector>
 
 #include "aspace/acquisition/MarkerSetFile.h"
 #include "aspace/acquisition/ReadError.h"
+#include "aspace/analysis/LabelNormaliser.h"
+#include "aspace/analysis/MarkerSetCatalog.h"
 #include "aspace/model/ModelFile.h"
 #include "aspace/analysis/OnlineModel.h"
 
@@ -29,8 +35,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const std::invalid_argument&) {
     }
   } else {
+    std::vector<std::string> labels;
+    for (std::size_t at = 0; at <= bytes.size() && labels.size() < 256;) {
+      const std::size_t end = std::min(bytes.find('\n', at), bytes.size());
+      labels.emplace_back(bytes.substr(at, end - at));
+      (void)aspace::analysis::LabelNormaliser::parse(labels.back());
+      at = end + 1;
+    }
+    const aspace::analysis::LabelIndex index(labels);
+    (void)aspace::analysis::MarkerSetCatalog::rank(index);
     try {
-      (void)aspace::acquisition::MarkerSetFile::parse(bytes, "fuzz.json");
+      const auto set = aspace::acquisition::MarkerSetFile::parse(bytes, "fuzz.json");
+      (void)set.bind(index);
     } catch (const aspace::acquisition::ReadError&) {
     }
   }

@@ -1,5 +1,7 @@
 #include "aspace/acquisition/AmcReader.h"
 
+#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
@@ -24,6 +26,31 @@ bool isFrameLine(const std::vector<std::string_view>& tokens) {
 }
 
 std::vector<std::string_view> tokensOf(std::string_view line) { return splitWhitespace(line); }
+
+// The rate stated in a header comment: "# Frame Rate: 200.000 fps" (Vicon Blade, BodyLanguage),
+// "#FrameRate 120", "# frames per second = 60", "# Samples per second: 100". 0 when none is stated.
+double commentRate(std::string_view line) {
+  std::string l;
+  for (char c : line) l.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+  std::size_t at = std::string::npos, len = 0;
+  for (std::string_view key : {"frame rate", "framerate", "frame-rate", "frames per second", "samples per second",
+                               "sample rate", "samplerate"})
+    if ((at = l.find(key)) != std::string::npos) {
+      len = key.size();
+      break;
+    }
+  if (at == std::string::npos) return 0.0;
+  std::size_t i = at + len;
+  while (i < l.size() && (l[i] == ' ' || l[i] == '\t' || l[i] == ':' || l[i] == '=')) ++i;
+  std::size_t end = i;
+  while (end < l.size() && (std::isdigit(static_cast<unsigned char>(l[end])) || l[end] == '.')) ++end;
+  if (end == i) return 0.0;
+  try {
+    return std::stod(l.substr(i, end - i));
+  } catch (const std::exception&) {
+    return 0.0;
+  }
+}
 
 std::string formatNumber(double v) {
   char buffer[32];
@@ -70,7 +97,7 @@ Recording AmcReader::parse(std::string_view amc_text, const std::string& name, c
 
   // Header up to the first frame number.
   bool degrees = skeleton.anglesInDegrees();
-  double rate = kDefaultRateHz;
+  double rate = 0.0;  // 0: the file states none
   std::size_t i = 0;
   for (; i < lines.size(); ++i) {
     const auto t = tokensOf(lines.line(i));
@@ -79,7 +106,9 @@ Recording AmcReader::parse(std::string_view amc_text, const std::string& name, c
     if (t[0][0] == '#') {
       if (t.size() >= 3 && t[0] == "#" && equalsIgnoreCase(t[1], "rate")) rate = lines.toDouble(i, t[2], "the rate hint");
       else if (t.size() >= 2 && equalsIgnoreCase(t[0], "#rate")) rate = lines.toDouble(i, t[1], "the rate hint");
-      if (!(rate > 0.0)) lines.fail(i, "expected a positive rate, found " + formatNumber(rate));
+      else if (const double stated = commentRate(lines.line(i)); stated != 0.0) rate = stated;
+      else continue;
+      if (!(rate > 0.0) || !std::isfinite(rate)) lines.fail(i, "expected a positive rate, found " + formatNumber(rate));
       continue;
     }
     if (t[0][0] != ':') lines.fail(i, "expected a frame number or a :KEYWORD header line, found " + quoted(t[0]));
@@ -92,6 +121,12 @@ Recording AmcReader::parse(std::string_view amc_text, const std::string& name, c
     }
   }
   const std::size_t firstFrameLine = i;
+  if (rate == 0.0) {
+    rate = kDefaultRateHz;
+    rec.rate_assumed = true;
+    rec.warnings.push_back("no frame rate in the file (no '# Frame Rate: N fps' comment or :SAMPLES-PER-SECOND); " +
+                           formatNumber(kDefaultRateHz) + " Hz assumed (the CMU rate); give --rate to set it");
+  }
 
   // Count frames before allocating: storage follows what the file holds.
   std::size_t frameCount = 0;

@@ -369,6 +369,7 @@ Recording C3dReader::read(std::span<const std::uint8_t> bytes, const std::string
   if (times && !times->numbers.empty()) {
     std::vector<std::string> ev_labels = params.strings("EVENT", "LABELS");
     std::vector<std::string> ev_contexts = params.strings("EVENT", "CONTEXTS");
+    std::vector<std::string> ev_subjects = params.strings("EVENT", "SUBJECTS");
     const double used_events = params.number("EVENT", "USED", -1);
     // TIMES is (2, USED); some writers (BTK-rewritten FunctionalWalk.c3d) store it flat as 2*USED values.
     const bool two_rows = (times->dims.size() >= 2 && times->dims[0] == 2) ||
@@ -381,6 +382,7 @@ Recording C3dReader::read(std::span<const std::uint8_t> bytes, const std::string
       e.time_s = two_rows ? times->numbers[2 * i] * 60.0 + times->numbers[2 * i + 1] : times->numbers[i];
       e.label = i < ev_labels.size() ? ev_labels[i] : std::string();
       e.context = i < ev_contexts.size() ? ev_contexts[i] : std::string();
+      e.subject = i < ev_subjects.size() ? ev_subjects[i] : std::string();
       rec.events.push_back(std::move(e));
     }
   } else {

@@ -51,7 +51,8 @@ proto::SessionInfo FileFrameSource::sessionInfo(const std::string& session, bool
   info.set_units("m");
   if (up_axis_ != 0) info.set_up_axis(std::string(1, up_axis_));
   info.set_subject(subject_);
-  info.set_marker_set("");  // recordings do not name their marker set
+  info.set_marker_set(marker_set_);  // recordings do not name theirs: the capture chooses or is told
+  info.set_marker_set_json(marker_set_json_);
   info.set_source_rate_hz(source_rate_hz_);
   info.set_frame_count(static_cast<std::uint64_t>(framesPerPass()));
   info.set_looping(looping);

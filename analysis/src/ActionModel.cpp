@@ -2,6 +2,13 @@
 
 namespace aspace::analysis {
 
+const ActionModel* ActionModel::withVariant(const std::string& variant_tag) const {
+  if (variant == variant_tag) return this;
+  for (const ActionModel& v : variants)
+    if (v.variant == variant_tag) return &v;
+  return nullptr;
+}
+
 ASpace ActionModel::aspace() const {
   return ASpace::fromParts(mean, eigenvectors, eigenvalues, m, varianceThreshold, postureCount);
 }

@@ -64,6 +64,10 @@ std::shared_ptr<const OnlineModel> OnlineModel::fromActionModel(const ActionMode
     }
     out->limb_entries.back().push_back(i);
   }
+  if (out->variant == PostureVariant::FullBody)
+    for (const ActionModel& v : model.variants)
+      if (postureVariantOf(v.variant) == PostureVariant::LowerBody)
+        out->lower_body = fromActionModel(v, calibration, frame_rate_hz);
   return out;
 }
 

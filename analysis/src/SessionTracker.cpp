@@ -12,11 +12,38 @@ std::string joinJoints(const std::vector<Joint>& joints) {
   for (Joint j : joints) s += (s.empty() ? "" : ", ") + std::string(jointName(index(j)));
   return s;
 }
+
+MarkerSetChoice bindLabels(const std::vector<std::string>& labels, const MarkerSet* marker_set) {
+  return marker_set ? MarkerSetCatalog::use(*marker_set, labels) : MarkerSetCatalog::choose(labels);
+}
+
+// The model's own variant when the labels give its posture, else the lower-body twin it carries
+// when they give that; otherwise the error says what is missing and what would serve.
+std::shared_ptr<const OnlineModel> modelFor(std::shared_ptr<const OnlineModel> model,
+                                            const std::vector<std::string>& labels, const MarkerSet* marker_set) {
+  const MarkerSetChoice choice = bindLabels(labels, marker_set);
+  if (choice.set == nullptr)
+    throw std::invalid_argument("no marker-set preset matches the session's " + std::to_string(labels.size()) +
+                                " labels (not even the pelvis resolves); write a marker-set file for them "
+                                "(aspace marker-set suggest FILE --out SET.json) and give it with --marker-set");
+  const auto& b = choice.binding;
+  if (model->variant == PostureVariant::FullBody ? b.coversFullBody() : b.coversLowerBody()) return model;
+  if (model->variant == PostureVariant::FullBody && b.coversLowerBody() && model->lower_body) return model->lower_body;
+  std::string serve;
+  if (b.coversLowerBody())
+    serve = "; the model carries no lower-body variant: train one with `aspace train TRIALS --variant lower`";
+  else
+    serve = "; a marker-set file can name the markers for them (aspace marker-set suggest FILE --out SET.json, "
+            "then --marker-set SET.json)";
+  throw std::invalid_argument("marker set '" + b.setName() + "' on the session's labels cannot give the " +
+                              std::string(BodyModel::variantName(model->variant)) +
+                              "-body posture the model needs; missing joints: " + joinJoints(b.missingJoints()) + serve);
+}
 }  // namespace
 
 SessionTracker::SessionTracker(std::shared_ptr<const OnlineModel> model, const std::vector<std::string>& labels,
-                               char declared_up_axis, double rate_hz)
-    : model_(std::move(model)),
+                               char declared_up_axis, double rate_hz, const MarkerSet* marker_set)
+    : model_(modelFor(std::move(model), labels, marker_set)),
       declared_up_axis_(UpAxis::declared(declared_up_axis)),
       rate_hz_(rate_hz),
       tracker_(model_->tracker_tables ? PhaseTracker(model_->tracker_tables)
@@ -25,17 +52,7 @@ SessionTracker::SessionTracker(std::shared_ptr<const OnlineModel> model, const s
                      ? StrideDeviation(model_->reference_posture_rows)
                      : StrideDeviation(model_->reference_postures)) {
   if (!(rate_hz > 0)) throw std::invalid_argument("session rate " + std::to_string(rate_hz) + " Hz, expected > 0");
-  MarkerSetChoice choice = MarkerSetCatalog::choose(labels);
-  if (choice.set == nullptr)
-    throw std::invalid_argument("no marker-set preset matches the session's " + std::to_string(labels.size()) +
-                                " labels (not even the pelvis resolves)");
-  const bool covers = model_->variant == PostureVariant::FullBody ? choice.binding.coversFullBody()
-                                                                 : choice.binding.coversLowerBody();
-  if (!covers)
-    throw std::invalid_argument("marker set '" + choice.binding.setName() + "' on the session's labels cannot give the " +
-                                std::string(BodyModel::variantName(model_->variant)) +
-                                "-body posture the model needs; missing joints: " +
-                                joinJoints(choice.binding.missingJoints()));
+  MarkerSetChoice choice = bindLabels(labels, marker_set);
   binding_ = std::move(choice.binding);
   marker_set_ = binding_.setName();
   marker_count_ = binding_.markerCount();

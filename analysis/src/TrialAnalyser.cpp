@@ -18,8 +18,23 @@ const char* TrialAnalysis::upAxisSourceName() const {
 TrialAnalysis TrialAnalyser::analyse(const MarkerSequence& markers, double t0,
                                      const std::vector<double>& right_strike_events) const {
   TrialAnalysis out;
-  out.marker_set = options_.marker_set ? MarkerSetCatalog::use(*options_.marker_set, markers)
-                                       : MarkerSetCatalog::choose(markers);
+  {
+    const auto present = MarkerSet::presentMarkers(markers);
+    const LabelIndex labels(markers.labels, &present);
+    if (options_.marker_set) {
+      out.marker_set_ranking.push_back(MarkerSetCatalog::score(*options_.marker_set, labels));
+    } else {
+      out.marker_set_ranking = MarkerSetCatalog::rank(labels, options_.label_kind);
+    }
+    const MarkerSetScore& first = out.marker_set_ranking.front();
+    // A given set is used whatever it resolves; a preset only when it is eligible.
+    if (options_.marker_set || first.eligible) {
+      out.marker_set.set = first.set;
+      out.marker_set.binding = first.binding;
+      out.marker_set.resolved = first.resolved;
+      for (const auto& n : first.binding.notes()) out.warnings.push_back(n);
+    }
+  }
   // The same order as online (SessionTracker): what the caller says, else the data, else the file.
   UpAxisDetector d;
   const auto declared = UpAxis::declared(options_.declared_up_axis);
@@ -33,6 +48,8 @@ TrialAnalysis TrialAnalyser::analyse(const MarkerSequence& markers, double t0,
   } else if (declared) {
     out.up_axis = *declared;
     out.up_axis_source = TrialAnalysis::UpAxisSource::Declared;
+  } else if (out.marker_set.set) {
+    out.warnings.push_back("up axis: the joints do not show which way is up and the file declares none; +y assumed");
   }
   if (!out.marker_set.set) return out;
   const MarkerSetBinding& b = out.marker_set.binding;

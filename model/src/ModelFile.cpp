@@ -71,12 +71,9 @@ analysis::HeelPeakPhase toHeelPeak(const proto::ModelHeelPeak& in, const std::st
   h.strides = static_cast<int>(std::min<std::uint32_t>(in.strides(), 1u << 30));
   return h;
 }
-}  // namespace
-
-std::string ModelFile::encode(const analysis::ActionModel& model) {
-  proto::ActionModelFile file;
-  file.mutable_version()->set_major(kMajorVersion);
-  file.mutable_version()->set_minor(kMinorVersion);
+void fillFile(const analysis::ActionModel& model, proto::ActionModelFile& file) {
+  file.mutable_version()->set_major(ModelFile::kMajorVersion);
+  file.mutable_version()->set_minor(ModelFile::kMinorVersion);
   file.set_variant(model.variant);
   for (const auto& n : model.dimensionNames) file.add_dimension_names(n);
   putVector(model.mean, file.mutable_mean());
@@ -111,6 +108,15 @@ std::string ModelFile::encode(const analysis::ActionModel& model) {
     out->set_reason(s.reason);
   }
   for (const auto& s : model.markerSets) file.add_marker_sets(s);
+  for (const auto& v : model.variants) fillFile(v, *file.add_variants());
+}
+
+analysis::ActionModel fromFile(const proto::ActionModelFile& file, const std::string& name);
+}  // namespace
+
+std::string ModelFile::encode(const analysis::ActionModel& model) {
+  proto::ActionModelFile file;
+  fillFile(model, file);
   std::string payload;
   if (!file.SerializeToString(&payload)) throw ModelFileError("(model)", "protobuf serialisation failed");
   std::string bytes(kMagic, 8);
@@ -143,7 +149,11 @@ analysis::ActionModel ModelFile::decode(const std::string& bytes, const std::str
   if (file.version().major() != kMajorVersion)
     throw ModelFileError(name, "schema major version " + std::to_string(file.version().major()) +
                                    ", this reader understands major " + std::to_string(kMajorVersion));
+  return fromFile(file, name);
+}
 
+namespace {
+analysis::ActionModel fromFile(const proto::ActionModelFile& file, const std::string& name) {
   analysis::ActionModel model;
   model.variant = file.variant();
   model.dimensionNames.assign(file.dimension_names().begin(), file.dimension_names().end());
@@ -196,8 +206,17 @@ analysis::ActionModel ModelFile::decode(const std::string& bytes, const std::str
   model.leftHeelPeak = toHeelPeak(file.left_heel_peak(), "left_heel_peak", name);
   model.rightHeelTrough = toHeelPeak(file.right_heel_trough(), "right_heel_trough", name);
   model.leftHeelTrough = toHeelPeak(file.left_heel_trough(), "left_heel_trough", name);
+  for (int i = 0; i < file.variants_size(); ++i) {
+    const std::string field = name + ": variants[" + std::to_string(i) + "]";
+    const auto& v = file.variants(i);
+    if (v.variants_size() > 0) throw ModelFileError(field, "a variant carries variants of its own (one level only)");
+    if (v.variant() == file.variant() || model.withVariant(v.variant()))
+      throw ModelFileError(field, "variant '" + v.variant() + "' given twice");
+    model.variants.push_back(fromFile(v, field));
+  }
   return model;
 }
+}  // namespace
 
 void ModelFile::save(const analysis::ActionModel& model, const std::string& path) {
   const std::string bytes = encode(model);

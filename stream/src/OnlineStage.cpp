@@ -5,6 +5,7 @@
 #include <sstream>
 #include <thread>
 
+#include "aspace/acquisition/SessionMarkerSet.h"
 #include "aspace/stream/Endpoint.h"
 #include "aspace/stream/MonotonicClock.h"
 #include "aspace/stream/ShutdownSignal.h"
@@ -102,7 +103,8 @@ void OnlineStage::onSessionInfo(const proto::SessionInfo& info) {
   }
   Session& s = *it->second;
   const bool same = s.has_info && s.info.epoch() == info.epoch() && s.info.labels_size() == info.labels_size() &&
-                    std::equal(s.info.labels().begin(), s.info.labels().end(), info.labels().begin());
+                    std::equal(s.info.labels().begin(), s.info.labels().end(), info.labels().begin()) &&
+                    s.info.marker_set() == info.marker_set() && s.info.marker_set_json() == info.marker_set_json();
   s.info = info;
   s.has_info = true;
   s.pass_duration_s = info.rate_hz() > 0 && info.frame_count() > 0 ? info.frame_count() / info.rate_hz() : 0;
@@ -116,7 +118,10 @@ void OnlineStage::onSessionInfo(const proto::SessionInfo& info) {
   std::vector<std::string> labels(info.labels().begin(), info.labels().end());
   const char up = info.up_axis().size() == 1 ? info.up_axis()[0] : 0;
   try {
-    s.tracker = std::make_unique<analysis::SessionTracker>(model_, labels, up, info.rate_hz() > 0 ? info.rate_hz() : 30.0);
+    // The set the capture chose offline (with every marker's samples at hand) or was given.
+    const auto set = acquisition::sessionMarkerSet(info);
+    s.tracker = std::make_unique<analysis::SessionTracker>(model_, labels, up, info.rate_hz() > 0 ? info.rate_hz() : 30.0,
+                                                           set.get());
     s.unusable.clear();
     s.xyz.assign(static_cast<std::size_t>(s.tracker->markerCount()) * 3, NAN);
   } catch (const std::exception& e) {

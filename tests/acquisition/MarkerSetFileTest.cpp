@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
 #include "aspace/acquisition/ReadError.h"
 #include "aspace/acquisition/RecordingReader.h"
 #include "aspace/analysis/MarkerSetCatalog.h"
@@ -57,7 +60,7 @@ TEST(MarkerSetFile, ErrorsNameTheFileAndTheProblem) {
   EXPECT_EQ(message(R"({"name": "x"})"), "set.json: expected an object \"joints\" mapping joint names to marker lists");
   EXPECT_NE(message(R"({"name": "x", "joints": {"knee": "LKNE"}})").find("unknown joint \"knee\""), std::string::npos);
   EXPECT_EQ(message(R"({"name": "x", "joints": {"head": [{"A": -1}]}})"),
-            "set.json: joint \"head\": expected a finite weight >= 0 for \"A\", found -1");
+            "set.json: joint \"head\": expected weights with a positive sum, found -1");
   EXPECT_EQ(message(R"({"name": "x", "joints": {"head": [{"A": 0}]}})"),
             "set.json: joint \"head\": expected weights with a positive sum, found 0");
   EXPECT_EQ(message(R"({"name": "x", "joints": {"head": 3}})"),
@@ -67,4 +70,57 @@ TEST(MarkerSetFile, ErrorsNameTheFileAndTheProblem) {
   EXPECT_EQ(message(R"({"name": "x", "joints": {"head": []}})"),
             "set.json: joint \"head\": expected at least one marker in an alternative, found none");
   EXPECT_THROW(MarkerSetFile::read("/nonexistent/set.json"), ReadError);
+}
+
+TEST(MarkerSetFile, ContradictionsNameTheEntry) {
+  auto message = [](const std::string& text) {
+    try {
+      MarkerSetFile::parse(text, "set.json");
+    } catch (const ReadError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message(R"({"name": "x", "joints": {"left_knee": "KNE", "right_knee": ["KNE"]}})"),
+            "set.json: label \"KNE\" maps to two joints: left_knee and right_knee");
+  EXPECT_EQ(message(R"({"name": "x", "joints": {"left_knee": "RKNE"}})"),
+            "set.json: joint \"left_knee\": every label of the alternative is a right-side marker (RKNE) for a left joint");
+  EXPECT_EQ(message(R"({"name": "x", "joints": {"pelvis": ["LASI", "RASI", "L.ASI"]}})"),
+            "set.json: joint \"pelvis\": label \"L.ASI\" given twice in one alternative (as \"LASI\")");
+  EXPECT_EQ(message(R"({"name": "x", "joints": {"head": "A", "head": "B"}})"),
+            "set.json: key \"head\" given twice in one object");
+  EXPECT_EQ(message(R"({"name": "", "joints": {}})"), "set.json: expected a non-empty \"name\"");
+  EXPECT_EQ(message(R"({"name": "x", "kind": "bones", "joints": {}})"),
+            "set.json: \"kind\": expected markers, bone-ends or joint-origins, found \"bones\"");
+  EXPECT_EQ(message(R"({"name": "x", "joints": {"head": ""}})"),
+            "set.json: joint \"head\": expected a marker label, found the empty label \"\"");
+  // An extrapolation (negative weight, positive sum) is a definition, not a contradiction.
+  EXPECT_EQ(message(R"({"name": "x", "joints": {"left_hip": {"LTH1": 1.5, "LSK1": -0.5}}})"), "no error");
+}
+
+TEST(MarkerSetFile, WritesWhatItReads) {
+  const auto* pig = aspace::analysis::MarkerSetCatalog::find("plug-in-gait");
+  ASSERT_NE(pig, nullptr);
+  const std::string text = MarkerSetFile::write(*pig, {{"candidates", nlohmann::json::object()}});
+  const auto back = MarkerSetFile::parse(text, "pig.json");
+  EXPECT_EQ(back.name(), "plug-in-gait");
+  for (int j = 0; j < aspace::analysis::kLandmarkCount; ++j) {
+    const auto joint = static_cast<Joint>(j);
+    ASSERT_EQ(back.definitions(joint).size(), pig->definitions(joint).size()) << j;
+    for (std::size_t a = 0; a < pig->definitions(joint).size(); ++a) {
+      // Objects are written sorted by label: compare as sets of (label, weight).
+      auto sorted = [](aspace::analysis::MarkerSet::Definition d) {
+        std::sort(d.begin(), d.end(), [](const auto& x, const auto& y) { return x.label < y.label; });
+        return d;
+      };
+      const auto x = sorted(back.definitions(joint)[a]), y = sorted(pig->definitions(joint)[a]);
+      ASSERT_EQ(x.size(), y.size());
+      for (std::size_t k = 0; k < x.size(); ++k) {
+        EXPECT_EQ(x[k].label, y[k].label);
+        EXPECT_DOUBLE_EQ(x[k].weight, y[k].weight);
+      }
+    }
+  }
+  const auto cmu = MarkerSetFile::parse(MarkerSetFile::write(*aspace::analysis::MarkerSetCatalog::find("cmu-asf"), {}), "c");
+  EXPECT_EQ(cmu.kind(), aspace::analysis::LabelKind::BoneEnds);
 }

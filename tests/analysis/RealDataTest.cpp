@@ -87,14 +87,33 @@ TEST(RealData, MarkerSetAutoPickPerWalkingFile) {
     EXPECT_EQ(BodyModel::variantName(*a.variant), e.variant);
     EXPECT_GT(a.postures.validCount(), 0);
   }
-  // Cluster-only marker sets (technical triads, no anatomical landmarks) fit no preset.
-  EXPECT_EQ(analyse(readData("c3d/c3d.org/sample01/Eb015pi.c3d")).marker_set.set, nullptr);
-  // MAC sample: knee and ankle markers are labelled but never valid: reported missing.
+  // Technical clusters only (no anatomical landmark): the clusters preset's approximate joints,
+  // said in the warnings.
+  for (const char* file : {"c3d/c3d.org/sample01/Eb015pi.c3d", "c3d/c3d.org/sample02/pc_real.c3d"}) {
+    SCOPED_TRACE(file);
+    const TrialAnalysis c = analyse(readData(file));
+    ASSERT_NE(c.marker_set.set, nullptr);
+    EXPECT_EQ(c.marker_set.set->name(), "clusters");
+    EXPECT_EQ(c.marker_set.resolved, 7);
+    ASSERT_TRUE(c.variant.has_value());
+    EXPECT_EQ(*c.variant, PostureVariant::LowerBody);
+    EXPECT_GT(c.postures.validCount(), 0);
+    ASSERT_FALSE(c.warnings.empty());
+    EXPECT_NE(c.warnings[0].find("clusters: "), std::string::npos) << c.warnings[0];
+  }
+  // MAC sample: knee and ankle markers are labelled but never valid; the wand triads stand in
+  // (an approximation, warned), the head is missing: lower body.
   const TrialAnalysis mac = analyse(readData("c3d/c3d.org/sample06/MACsample.c3d"));
   ASSERT_NE(mac.marker_set.set, nullptr);
+  EXPECT_EQ(mac.marker_set.set->name(), "helen-hayes");
   const auto missing = mac.marker_set.binding.missingJoints();
-  EXPECT_EQ(missing.size(), 5u);  // knees, ankles, head
-  EXPECT_FALSE(mac.variant.has_value());
+  ASSERT_EQ(missing.size(), 1u);
+  EXPECT_EQ(missing[0], Joint::Head);
+  ASSERT_TRUE(mac.variant.has_value());
+  EXPECT_EQ(*mac.variant, PostureVariant::LowerBody);
+  bool warned = false;
+  for (const auto& w : mac.warnings) warned = warned || w.find("wand triads") != std::string::npos;
+  EXPECT_TRUE(warned);
 }
 
 TEST(RealData, PosturesInvariantToRotationAboutVerticalAndHorizontalTranslation) {

@@ -13,10 +13,12 @@ namespace aspace::acquisition {
 
 /// Reads an ASF skeleton + AMC motion (CMU and Vicon/Blade dialects) and computes joint positions by
 /// forward kinematics; each bone's distal end becomes a marker labelled with the bone name, plus
-/// "root" for the root position. Rate: 120 Hz unless the file says otherwise (CMU data are 120 Hz).
+/// "root" for the root position. Rate: `:SAMPLES-PER-SECOND N`, `# rate N`, or a header comment
+/// such as `# Frame Rate: 200.000 fps` (Vicon Blade / BodyLanguage); when the file states none,
+/// 120 Hz (the CMU rate) with Recording::rate_assumed set and a warning.
 class AmcReader {
  public:
-  /// Rate used when the AMC states none (`# rate N` or `:SAMPLES-PER-SECOND N` state one).
+  /// Rate used when the AMC states none.
   static constexpr double kDefaultRateHz = 120.0;
 
   /// `asf_path` empty: the .asf beside the AMC with the same stem, or the CMU subject stem

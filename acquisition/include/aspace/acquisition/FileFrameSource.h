@@ -34,6 +34,12 @@ class FileFrameSource : public FrameSource {
   // FrameSource: the descriptor first, then frame 0, 1, ... of pass 0 (and of every next pass when
   // looping); Ended after the last frame of a pass that does not loop.
   void setLooping(bool looping) { looping_ = looping; }
+  /// The marker set SessionInfo names (wire 1.2): a preset's name, or a user set's name with the
+  /// JSON text of its file. Default: none (the receiver chooses from the labels).
+  void setMarkerSet(std::string name, std::string json = {}) {
+    marker_set_ = std::move(name);
+    marker_set_json_ = std::move(json);
+  }
   Timing timing() const override { return Timing::Recorded; }
   std::string name() const override { return file_; }
   PumpResult pump(FrameSink& sink, int timeout_ms) override;
@@ -48,6 +54,7 @@ class FileFrameSource : public FrameSource {
   std::string format_;
   char up_axis_ = 0;
   double source_rate_hz_ = 0.0;
+  std::string marker_set_, marker_set_json_;
   // Cursor of pump().
   proto::MarkerFrame frame_;
   bool looping_ = false;

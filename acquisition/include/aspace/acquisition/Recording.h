@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "aspace/analysis/MarkerSequence.h"
+#include "aspace/analysis/MarkerSet.h"
 
 namespace aspace::acquisition {
 
@@ -14,6 +15,7 @@ struct RecordingEvent {
   std::string label;    ///< e.g. "Foot Strike", "Foot Off"
   std::string context;  ///< e.g. "Right", "Left", "General"
   double time_s = 0.0;
+  std::string subject;  ///< C3D EVENT:SUBJECTS: whose event it is ("" = not said)
 };
 
 /// One recording, whatever its format, as readers return it.
@@ -30,8 +32,18 @@ struct Recording {
   std::string manufacturer;
   /// Up axis the file declares ('x','y','z') or 0 when it does not say.
   char declared_up_axis = 0;
-  /// Problems the reader tolerated (e.g. header frame count disagreeing with data).
+  /// Problems the reader tolerated (e.g. header frame count disagreeing with data) and what it
+  /// assumed (a rate the file does not state).
   std::vector<std::string> warnings;
+  /// The file states no rate: markers.rate_hz is the reader's default (ReadOptions::rate_hz sets it).
+  bool rate_assumed = false;
+
+  /// What the labels are: skin markers, or a skeleton's bone ends (AMC) or joint origins (BVH).
+  analysis::LabelKind labelKind() const {
+    return format == "amc" ? analysis::LabelKind::BoneEnds
+           : format == "bvh" ? analysis::LabelKind::JointOrigins
+                             : analysis::LabelKind::Markers;
+  }
 
   double rate() const { return markers.rate_hz; }
   int frameCount() const { return markers.frameCount(); }

@@ -58,6 +58,12 @@ struct ActionModel {
   int stridesUsed = 0;
   std::vector<SkippedStride> skipped;
 
+  /// Models of other posture variants trained on the same strides (model file 1.4): a full-body
+  /// model carries its lower-body twin. Empty in older files; a variant has none of its own.
+  std::vector<ActionModel> variants;
+  /// This model or one of its variants with posture layout `variant_tag` ("lower-body-16"), or null.
+  const ActionModel* withVariant(const std::string& variant_tag) const;
+
   int dimension() const { return static_cast<int>(mean.size()); }
   int keyFrameCount() const { return static_cast<int>(keyFrames.size()); }
   ASpace aspace() const;

@@ -22,6 +22,17 @@ class MarkerSetBinding {
                    int marker_count);
 
   const std::string& setName() const { return set_name_; }
+  /// Terms matched by landmark (a synonym or another spelling) rather than literally.
+  int synonymTerms() const { return synonym_terms_; }
+  /// What the matching noticed and chose (two labels for one landmark, one marker for two
+  /// joints), for warnings.
+  const std::vector<std::string>& notes() const { return notes_; }
+  void setMatchReport(int synonym_terms, std::vector<std::string> notes) {
+    synonym_terms_ = synonym_terms;
+    notes_ = std::move(notes);
+  }
+  /// The alternatives of a joint whose labels are all present, in the order they are tried.
+  const std::vector<Alternative>& alternatives(int joint) const { return joints_[static_cast<size_t>(joint)]; }
   int markerCount() const { return marker_count_; }
   /// True when at least one alternative of the joint has all its labels present.
   bool resolves(int joint) const { return !joints_[static_cast<size_t>(joint)].empty(); }
@@ -44,6 +55,8 @@ class MarkerSetBinding {
   std::string set_name_;
   std::array<std::vector<Alternative>, kLandmarkCount> joints_{};
   int marker_count_ = 0;
+  int synonym_terms_ = 0;
+  std::vector<std::string> notes_;
 };
 
 }  // namespace aspace::analysis

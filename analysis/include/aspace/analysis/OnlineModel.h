@@ -38,6 +38,9 @@ struct OnlineModel {
   double heel_trough_sd = 0;
   /// Foot events: strike = heel peak + strike_delay_s, foot off = heel trough + foot_off_delay_s.
   double strike_delay_s = 0, foot_off_delay_s = 0;
+  /// A full-body model's lower-body twin (ActionModel::variants, model file 1.4), for sessions
+  /// whose labels give no arms or head; null when the model carries none.
+  std::shared_ptr<const OnlineModel> lower_body;
 
   int dimension() const { return static_cast<int>(mean.size()); }
   int m() const { return static_cast<int>(projection.rows()); }

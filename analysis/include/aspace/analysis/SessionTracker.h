@@ -37,13 +37,15 @@ struct FootEvent {
 
 class SessionTracker {
  public:
-  /// Binds the best marker-set preset to `labels`. The up axis is found by UpAxisRule from the
+  /// Binds `marker_set` (or, when null, the best preset) to `labels`. When they cannot give the
+  /// model's full-body posture but give the lower body and the model carries its lower-body twin
+  /// (OnlineModel::lower_body), that one is tracked (model() says which). The up axis is found by UpAxisRule from the
   /// first frame where a top joint and a foot are visible; `declared_up_axis` ('x', 'y', 'z', or 0
   /// when the source does not say) is used until then, and reported when the data contradict it
   /// (upAxisConflict()), so a wrong declaration never bends the postures. Throws
   /// std::invalid_argument naming what is missing when the labels cannot give the model's posture.
   SessionTracker(std::shared_ptr<const OnlineModel> model, const std::vector<std::string>& labels,
-                 char declared_up_axis, double rate_hz);
+                 char declared_up_axis, double rate_hz, const MarkerSet* marker_set = nullptr);
 
   /// One frame: `xyz` holds markerCount() * 3 values in metres (NaN = missing), or nullptr when
   /// the frame never arrived. Times must increase; gaps are bridged by the tracker.

@@ -16,6 +16,11 @@ namespace aspace::analysis {
 
 struct TrialAnalysis {
   MarkerSetChoice marker_set;             ///< set == nullptr: no preset fits, nothing below is computed
+  /// Every preset scored on the labels, best first (MarkerSetCatalog::rank); only the given set
+  /// when the caller named one.
+  std::vector<MarkerSetScore> marker_set_ranking;
+  /// What was assumed or approximated (ambiguous labels, a set's approximations, an assumed axis).
+  std::vector<std::string> warnings;
   UpAxis up_axis{};
   bool up_axis_detected = false;          ///< up_axis_source == Detected
   enum class UpAxisSource { Given, Detected, Declared, Assumed };
@@ -33,6 +38,7 @@ class TrialAnalyser {
  public:
   struct Options {
     const MarkerSet* marker_set = nullptr;  ///< nullptr: MarkerSetCatalog::choose
+    LabelKind label_kind = LabelKind::Any;  ///< what the labels are (presets of another kind are not chosen)
     std::optional<UpAxis> up_axis;          ///< empty: detect
     char declared_up_axis = 0;              ///< the file's declaration ('x','y','z'; 0 = none): used
                                             ///< when detection cannot decide

@@ -16,7 +16,7 @@ namespace aspace::model {
 class ModelFile {
  public:
   static constexpr std::uint32_t kMajorVersion = 1;
-  static constexpr std::uint32_t kMinorVersion = 3;
+  static constexpr std::uint32_t kMinorVersion = 4;
   static constexpr char kMagic[9] = "ASPCMODL";
 
   /// Writes atomically (temporary file then rename). Throws ModelFileError.

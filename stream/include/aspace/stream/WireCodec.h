@@ -31,7 +31,7 @@ struct WireCounters {
 class WireCodec {
  public:
   static constexpr std::uint32_t kMajor = 1;
-  static constexpr std::uint32_t kMinor = 1;  // 1.1: FootEvent
+  static constexpr std::uint32_t kMinor = 2;  // 1.1: FootEvent; 1.2: SessionInfo.marker_set_json
 
   /// Sets the schema version field of an outgoing message.
   template <class M>
