@@ -117,7 +117,10 @@ TEST(AmcReader, Cmu07_06Golden) {
   EXPECT_EQ(r.markers.markerCount(), 31);  // root + 30 bones
   EXPECT_EQ(r.markers.labels[0], "root");
   EXPECT_NE(r.markers.indexOf("lhipjoint"), -1);  // dummy bone without dof still has an end
-  EXPECT_TRUE(r.warnings.empty());
+  // CMU AMC files state no rate: 120 Hz is assumed, and said.
+  EXPECT_TRUE(r.rate_assumed);
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("120 Hz assumed"), std::string::npos) << r.warnings[0];
   EXPECT_EQ((r.markers.missing != 0).count(), 0);
   // Root = the AMC translation (root position 0 0 0): frame 1 "root 7.5514 15.923 -40.3324 ...".
   EXPECT_DOUBLE_EQ(r.markers.position(0, 0).x(), 7.5514 * kUnit);

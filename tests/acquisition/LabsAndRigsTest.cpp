@@ -147,6 +147,7 @@ TEST(LabsAndRigs, NexusSubjectPrefixesAndTwoSubjectsInOneC3d) {
   const auto before = analyse(pig);
   // z up -> y up: (x, y, z) -> (x, z, -y).
   Recording nexus = aspace::testing::relabelled(pig, [](const std::string& l) { return "Walker:" + l; });
+  nexus.subject = "Walker";  // Nexus names the subject in SUBJECTS:NAMES as in the prefix
   for (int f = 0; f < nexus.frameCount(); ++f)
     for (int m = 0; m < nexus.markers.markerCount(); ++m)
       if (!nexus.markers.isMissing(f, m)) {

@@ -116,17 +116,23 @@ TEST(SessionTracker, AllocatesNothingPerFrameAndCoastsWhenFramesAreMissing) {
 TEST(SessionTracker, LabelsThatCannotGiveTheFullBodyAreAClearError) {
   const auto m = model07();
   ASSERT_TRUE(m);
-  // Joint centres without arms: the full-body model needs them.
+  ASSERT_TRUE(m->lower_body) << "aspace train stores the lower-body twin of a full-body model";
+  // Joint centres without arms: the full-body model tracks them with its lower-body twin ...
   const auto rec =
       acquisition::readRecording(std::string(ASPACE_DATA_DIR) + "/trc/opensim/dataWithBlanksForMissingMarkers.trc");
+  const SessionTracker twin(m, rec.markers.labels, 0, 30.0);
+  EXPECT_EQ(twin.model().variant, PostureVariant::LowerBody);
+  // ... and a model without the twin says what is missing and which train would serve.
+  auto alone = std::make_shared<OnlineModel>(*m);
+  alone->lower_body.reset();
   try {
-    SessionTracker tracker(m, rec.markers.labels, 0, 30.0);
+    SessionTracker tracker(alone, rec.markers.labels, 0, 30.0);
     FAIL() << "expected an error";
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()),
               "marker set 'opensim-joint-centres' on the session's labels cannot give the full-body posture the model "
               "needs; missing joints: left_shoulder, right_shoulder, left_elbow, right_elbow, left_wrist, right_wrist, "
-              "head");
+              "head; the model carries no lower-body variant: train one with `aspace train TRIALS --variant lower`");
   }
   try {
     SessionTracker tracker(m, {"a", "b", "c"}, 0, 30.0);

@@ -168,7 +168,7 @@ TEST(LabsCommand, SuggestWritesAStarterFileThatReadsBack) {
 TEST(LabsCommand, BadMarkerSetFilesAreErrorsNamingTheEntry) {
   const std::string bad = temp("bad_set.json");
   std::ofstream(bad) << R"({"name": "bad", "joints": {"left_knee": "KNEE", "right_knee": "KNEE"}})";
-  for (const std::string cmd : {"inspect", "train", "evaluate --model " + cmuModel()}) {
+  for (const std::string& cmd : std::vector<std::string>{"inspect", "train", "evaluate --model " + cmuModel()}) {
     const auto r = runAspace(cmd + " --marker-set " + bad + " " + data("c3d/btk/Gait.c3d") +
                                  (cmd == "train" ? " -o " + temp("bad.aspace") : ""),
                              "labs_b1");
