@@ -77,7 +77,7 @@ std::string shortLab(std::string lab) {
 
 // The denominator of the targets: the activity in SOURCES.md mentions walking ("walking",
 // "treadmill walking", "stands, then walks", "Start Walk Stop"); "same recording as X" / "same
-// trial as X" takes X's activity (X named by its file stem).
+// trial as X" takes X's activity (X named by its file stem); "not walking-specific" is not walking.
 bool isWalking(const std::string& activity, const std::map<std::string, Source>& sources) {
   const std::string a = lowerOf(activity);
   for (const char* same : {"same recording as ", "same trial as "})
@@ -90,7 +90,7 @@ bool isWalking(const std::string& activity, const std::map<std::string, Source>&
           return isWalking(src.activity, sources);
       }
     }
-  return a.find("walk") != std::string::npos;
+  return a.find("walk") != std::string::npos && a.find("not walk") == std::string::npos;
 }
 
 std::vector<std::string> recordingsUnder(const std::string& dir) {

@@ -145,7 +145,9 @@ TEST(LabsCommand, UnknownLabelsNeedAFileAndWorkWithOneOnEveryCommand) {
                                  " --b " + lab.c3d + " -o " + temp("cmp"),
                              "labs_u6");
   ASSERT_EQ(cmp.status, 0) << cmp.err;
-  EXPECT_GE(json::parse(cmp.out)["a"]["strides_synchronised"].get<int>(), 2) << cmp.out.substr(0, 400);
+  const auto c = json::parse(cmp.out);
+  EXPECT_EQ(c["variant"], "full-body-37");
+  EXPECT_EQ(c["performers"]["a"]["strides_synchronised"].get<int>(), 2) << cmp.out.substr(0, 400);
 }
 
 TEST(LabsCommand, SuggestWritesAStarterFileThatReadsBack) {
