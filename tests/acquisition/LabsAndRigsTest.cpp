@@ -168,20 +168,8 @@ TEST(LabsAndRigs, NexusSubjectPrefixesAndTwoSubjectsInOneC3d) {
   EXPECT_EQ(splitSubjects(back).front().subject, "Walker");
 
   // Two subjects: the same walk as "A:..." and, 2 m aside, "B:...".
-  Recording two = aspace::testing::relabelled(pig, [](const std::string& l) { return "A:" + l; });
+  const Recording two = aspace::testing::twoSubjects(pig);
   const int n = pig.markers.markerCount();
-  two.markers.labels.resize(2 * static_cast<std::size_t>(n));
-  two.markers.positions.conservativeResize(Eigen::NoChange, 6 * n);
-  two.markers.missing.conservativeResize(Eigen::NoChange, 2 * n);
-  two.markers.residual.resize(0, 0);
-  for (int m = 0; m < n; ++m) {
-    two.markers.labels[static_cast<std::size_t>(n + m)] = "B:" + pig.markers.labels[static_cast<std::size_t>(m)];
-    two.markers.missing.col(n + m) = pig.markers.missing.col(m);
-    for (int f = 0; f < pig.frameCount(); ++f) {
-      const Eigen::Vector3d p = pig.markers.position(f, m) + Eigen::Vector3d(0, 2.0, 0);
-      two.markers.positions.block<1, 3>(f, 3 * (n + m)) = p.transpose();
-    }
-  }
   const std::string both = tempPath("two.c3d");
   C3dWriter::write(two, both);
   const auto parts = readSubjects(both);

@@ -102,4 +102,23 @@ acquisition::Recording relabelled(acquisition::Recording r, F rename) {
   return r;
 }
 
+/// Two subjects in one recording, as Nexus writes a trial of two labelled subjects: `r`'s markers
+/// as "A:label" and the same walk `offset_m` aside (lab y) as "B:label".
+inline acquisition::Recording twoSubjects(const acquisition::Recording& r, double offset_m = 2.0) {
+  acquisition::Recording two = relabelled(r, [](const std::string& l) { return "A:" + l; });
+  const int n = r.markers.markerCount();
+  two.subject.clear();
+  two.markers.labels.resize(2 * static_cast<std::size_t>(n));
+  two.markers.positions.conservativeResize(Eigen::NoChange, 6 * n);
+  two.markers.missing.conservativeResize(Eigen::NoChange, 2 * n);
+  two.markers.residual.resize(0, 0);
+  for (int m = 0; m < n; ++m) {
+    two.markers.labels[static_cast<std::size_t>(n + m)] = "B:" + r.markers.labels[static_cast<std::size_t>(m)];
+    two.markers.missing.col(n + m) = r.markers.missing.col(m);
+    two.markers.positions.middleCols(3 * (n + m), 3) = r.markers.positions.middleCols(3 * m, 3);
+    two.markers.positions.col(3 * (n + m) + 1).array() += offset_m;
+  }
+  return two;
+}
+
 }  // namespace aspace::testing

@@ -1,14 +1,18 @@
 // A user marker set travels with its session (SessionInfo.marker_set_json, wire 1.2): the real
 // `aspace capture --marker-set FILE`, `aspace online` and `aspace listen` over loopback track a
-// recording whose labels no preset knows (CMU 35_01 with every bone renamed B00, B01, ...).
+// recording whose labels no preset knows (CMU 35_01 with every bone renamed B00, B01, ...); and
+// a file of two subjects is two sessions.
 #include <gtest/gtest.h>
 
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "OnlineFixture.h"
+#include "aspace/acquisition/C3dWriter.h"
+#include "aspace/acquisition/RecordingReader.h"
 #include "aspace/acquisition/TextParsing.h"
 #include "common/Relabel.h"
 
@@ -76,5 +80,45 @@ TEST(MarkerSetSession, AUserSetTravelsWithItsSessionToTheOnlineStage) {
   online.signal(SIGINT);
   EXPECT_EQ(capture.wait(5000), 0);
   EXPECT_EQ(online.wait(5000), 0);
+  std::filesystem::remove_all(dir);
+}
+
+// Two labelled subjects in one C3D (PiG_Motion-FlatFoot-Full.c3d as "A:..." and "B:...", made by
+// the test): the real `aspace capture` publishes one session per subject, each with its own
+// markers and the preset it chose; `--subject B` publishes that one only.
+TEST(MarkerSetSession, TwoSubjectsInOneFileAreTwoSessions) {
+  const std::string dir = std::string(::testing::TempDir()) + "aspace_two_subjects_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  const auto pig = aspace::acquisition::readRecording(std::string(ASPACE_DATA_DIR) + "/c3d/btk/PiG_Motion-FlatFoot-Full.c3d");
+  aspace::acquisition::C3dWriter::write(aspace::testing::twoSubjects(pig), dir + "/two.c3d");
+  for (const std::string subject : {"", "B"}) {
+    SCOPED_TRACE("--subject '" + subject + "'");
+    const int cap = freePortPair();
+    ChildProcess listen("listen", {ASPACE_BINARY, "listen", ep(cap), "--json", "--count", "40", "--timeout", "20"});
+    std::vector<std::string> args{ASPACE_BINARY, "capture", dir + "/two.c3d", "--publish", ep(cap), "--speed", "4", "--loop", "--quiet"};
+    if (!subject.empty()) args.insert(args.end(), {"--subject", subject});
+    ChildProcess capture("capture", args);
+    ASSERT_EQ(listen.wait(30000), 0) << listen.err() << capture.err();
+    std::map<std::string, int> frames;
+    std::map<std::string, json> infos;
+    for (const auto& line : lines(listen.out())) {
+      if (!line.starts_with("{")) continue;
+      const json j = json::parse(line);
+      if (j["type"] == "session") infos[j["session"].get<std::string>()] = j;
+      if (j["type"] == "frame") ++frames[j["session"].get<std::string>()];
+    }
+    const std::vector<std::string> expected =
+        subject.empty() ? std::vector<std::string>{"two-A", "two-B"} : std::vector<std::string>{"two"};
+    EXPECT_EQ(infos.size(), expected.size());
+    for (const auto& s : expected) {
+      ASSERT_TRUE(infos.count(s)) << s << "\n" << listen.out().substr(0, 600);
+      EXPECT_EQ(infos[s]["marker_set"], "plug-in-gait");
+      EXPECT_EQ(infos[s]["subject"], subject.empty() ? s.substr(4) : subject);
+      EXPECT_EQ(infos[s]["labels"].size(), static_cast<std::size_t>(pig.markers.markerCount()));
+      EXPECT_GT(frames[s], 0) << s;
+    }
+    capture.signal(SIGINT);
+    EXPECT_EQ(capture.wait(5000), 0);
+  }
   std::filesystem::remove_all(dir);
 }
