@@ -159,12 +159,15 @@ TEST(CompareJob, LabWalkersOfDifferentMarkerSetsInALowerBodyModel) {
   const cli::TrainingResult t = cli::trainFromFiles(files, {});
   EXPECT_EQ(t.model.variant, "lower-body-16");
   EXPECT_EQ(t.model.markerSets.size(), 6u);
-  EXPECT_EQ(t.model.stridesUsed, 16);
+  EXPECT_EQ(t.model.stridesUsed, 17);
   EXPECT_EQ(t.model.m, 7);
   EXPECT_EQ(t.model.keyFrameCount(), 5);
   ASSERT_EQ(t.trials.size(), files.size());
-  EXPECT_FALSE(t.trials[2].usable);  // MACsample: never a full lower body in one frame
-  EXPECT_NE(t.trials[2].error.find("never all 7 lower-body joints"), std::string::npos) << t.trials[2].error;
+  // MACsample: knee and ankle markers labelled but never sampled; helen-hayes places them from the
+  // thigh and shank wands (docs/body-model.md, approximations), so it gives its stride.
+  EXPECT_TRUE(t.trials[2].usable) << t.trials[2].error;
+  EXPECT_EQ(t.trials[2].markerSet, "helen-hayes");
+  EXPECT_EQ(t.trials[2].strides, 1);
   EXPECT_EQ(t.trials[6].markerSet, "plug-in-gait");
   EXPECT_EQ(t.trials[6].strideSource, "events");
 

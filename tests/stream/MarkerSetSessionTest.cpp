@@ -94,10 +94,12 @@ TEST(MarkerSetSession, TwoSubjectsInOneFileAreTwoSessions) {
   for (const std::string subject : {"", "B"}) {
     SCOPED_TRACE("--subject '" + subject + "'");
     const int cap = freePortPair();
-    ChildProcess listen("listen", {ASPACE_BINARY, "listen", ep(cap), "--json", "--count", "40", "--timeout", "20"});
-    std::vector<std::string> args{ASPACE_BINARY, "capture", dir + "/two.c3d", "--publish", ep(cap), "--speed", "4", "--loop", "--quiet"};
+    std::vector<std::string> args{ASPACE_BINARY, "capture", dir + "/two.c3d", "--publish", ep(cap), "--speed", "4", "--loop"};
     if (!subject.empty()) args.insert(args.end(), {"--subject", subject});
     ChildProcess capture("capture", args);
+    // Publishing first, so the listener's state snapshot holds every session's SessionInfo.
+    ASSERT_TRUE(capture.waitForErr("capture: publishing", 15000)) << capture.err();
+    ChildProcess listen("listen", {ASPACE_BINARY, "listen", ep(cap), "--json", "--count", "40", "--timeout", "20"});
     ASSERT_EQ(listen.wait(30000), 0) << listen.err() << capture.err();
     std::map<std::string, int> frames;
     std::map<std::string, json> infos;
