@@ -188,14 +188,19 @@ TEST(ModelFile, ChecksumAndContentsAreChecked) {
   }
   aspace::proto::ActionModelFile file;
   ASSERT_TRUE(file.ParseFromString(good.substr(16)));
-  EXPECT_EQ(file.version().minor(), 4u);
-  auto old = file;  // 1.2 and 1.3 files have no checksum and still load
-  for (int minor : {2, 3}) {
+  EXPECT_EQ(file.version().minor(), ModelFile::kMinorVersion);
+  EXPECT_EQ(ModelFile::kMinorVersion, 5u);
+  auto old = file;  // 1.0 to 1.3 files have no checksum and still load
+  for (int minor : {0, 1, 2, 3}) {
     old.mutable_version()->set_minor(minor);
     EXPECT_NO_THROW(ModelFile::decode(wrap(old, false), "old.aspm")) << minor;
   }
-  EXPECT_EQ(expectError(wrap(file, false)),
+  old.mutable_version()->set_minor(4);  // 1.4: the checksum, no variants
+  EXPECT_NO_THROW(ModelFile::decode(wrap(old), "old.aspm"));
+  EXPECT_EQ(expectError(wrap(old, false)),
             "checksum missing: a model file of version 1.4 ends with its CRC-32C (the file is damaged)");
+  EXPECT_EQ(expectError(wrap(file, false)),
+            "checksum missing: a model file of version 1.5 ends with its CRC-32C (the file is damaged)");
   auto nanMean = file;
   nanMean.set_mean(0, std::nan(""));
   EXPECT_EQ(expectError(wrap(nanMean)), "mean: expected finite values, found nan at value 0");
@@ -205,4 +210,34 @@ TEST(ModelFile, ChecksumAndContentsAreChecked) {
   auto skew = file;
   skew.mutable_eigenvectors()->set_values(1, skew.eigenvectors().values(1) + 0.1);
   EXPECT_EQ(expectError(wrap(skew)).rfind("eigenvectors: expected an orthonormal basis", 0), 0u);
+}
+
+TEST(ModelFile, VariantsRoundTripAfterTheChecksumFieldOfVersion14) {
+  // 1.5 stores variants in field 23; field 22 stays 1.4's checksum, still the payload's last 6
+  // bytes, so a 1.4 reader checks the file as before and skips the variants as an unknown field.
+  ActionModel model = trained();
+  ActionModel twin = trained();
+  twin.variant = "lower-body-12";
+  twin.mean *= 0.5;
+  model.variants.push_back(twin);
+  const std::string bytes = ModelFile::encode(model);
+  EXPECT_EQ(bytes.substr(bytes.size() - 6, 2), "\xB5\x01");
+  aspace::proto::ActionModelFile file;
+  ASSERT_TRUE(file.ParseFromString(bytes.substr(16)));
+  ASSERT_EQ(file.variants_size(), 1);
+  EXPECT_EQ(file.variants(0).payload_crc32c(), 0u) << "the file's checksum covers its variants";
+  EXPECT_EQ(file.GetDescriptor()->FindFieldByName("variants")->number(), 23);
+  EXPECT_EQ(file.GetDescriptor()->FindFieldByName("payload_crc32c")->number(), 22);
+  const ActionModel back = ModelFile::decode(bytes, "variants.aspm");
+  ASSERT_EQ(back.variants.size(), 1u);
+  EXPECT_EQ(back.variants[0].variant, "lower-body-12");
+  EXPECT_TRUE(bitEqual(back.variants[0].mean, twin.mean));
+  EXPECT_EQ(back.withVariant("lower-body-12"), &back.variants[0]);
+  // One level only, each variant once.
+  auto nested = file;
+  *nested.mutable_variants(0)->add_variants() = file.variants(0);
+  EXPECT_EQ(expectError(wrap(nested)), "a variant carries variants of its own (one level only)");
+  auto twice = file;
+  *twice.add_variants() = file.variants(0);
+  EXPECT_EQ(expectError(wrap(twice)), "variant 'lower-body-12' given twice");
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "aspace/analysis/MarkerSequence.h"
+#include "aspace/analysis/MarkerSet.h"
 
 namespace aspace::acquisition {
 
@@ -17,6 +18,7 @@ struct RecordingEvent {
   std::string context;  ///< e.g. "Right", "Left", "General"
   double time_s = 0.0;
   std::string description;  ///< C3D EVENT:DESCRIPTIONS ("" when the file has none)
+  std::string subject;      ///< C3D EVENT:SUBJECTS: whose event it is ("" = not said)
 };
 
 /// A parameter as the file stores it (C3D: GROUP:NAME, e.g. PROCESSING:LLEGLENGTH, SEG:MARKER_DIAMETER).
@@ -68,7 +70,8 @@ struct Recording {
   std::string manufacturer;
   /// Up axis the file declares ('x','y','z') or 0 when it does not say.
   char declared_up_axis = 0;
-  /// Problems the reader tolerated (e.g. header frame count disagreeing with data).
+  /// Problems the reader tolerated (e.g. header frame count disagreeing with data) and what it
+  /// assumed (a rate the file does not state).
   std::vector<std::string> warnings;
   /// Every parameter the file stores (C3D); empty for formats without parameters.
   std::vector<RecordingParameter> parameters;
@@ -76,6 +79,16 @@ struct Recording {
   PointQuantities quantities;
   /// Skeleton formats only: segment orientations per frame (empty for marker formats).
   SegmentOrientations orientations;
+
+  /// The file states no rate: markers.rate_hz is the reader's default (ReadOptions::rate_hz sets it).
+  bool rate_assumed = false;
+
+  /// What the labels are: skin markers, or a skeleton's bone ends (AMC) or joint origins (BVH).
+  analysis::LabelKind labelKind() const {
+    return format == "amc" ? analysis::LabelKind::BoneEnds
+           : format == "bvh" ? analysis::LabelKind::JointOrigins
+                             : analysis::LabelKind::Markers;
+  }
 
   double rate() const { return markers.rate_hz; }
   int frameCount() const { return markers.frameCount(); }

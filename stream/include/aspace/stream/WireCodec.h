@@ -31,8 +31,9 @@ struct WireCounters {
 class WireCodec {
  public:
   static constexpr std::uint32_t kMajor = 1;
-  static constexpr std::uint32_t kMinor = 3;  // 1.1: FootEvent; 1.2: LatencyRecord.arrived_ns;
-                                              // 1.3: pass, frame_sequence, first_after_acquisition (wire.proto)
+  static constexpr std::uint32_t kMinor = 4;  // 1.1: FootEvent; 1.2: LatencyRecord.arrived_ns;
+                                              // 1.3: pass, frame_sequence, first_after_acquisition;
+                                              // 1.4: SessionInfo.marker_set_json (wire.proto)
   /// First minor whose outputs carry PhaseState.pass and PhaseEvent.frame_sequence/pass: older
   /// messages lack them (read as 0), so readers must not trust them below this.
   static constexpr std::uint32_t kMinorWithPass = 3;
