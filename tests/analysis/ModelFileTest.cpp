@@ -233,11 +233,19 @@ TEST(ModelFile, VariantsRoundTripAfterTheChecksumFieldOfVersion14) {
   EXPECT_EQ(back.variants[0].variant, "lower-body-12");
   EXPECT_TRUE(bitEqual(back.variants[0].mean, twin.mean));
   EXPECT_EQ(back.withVariant("lower-body-12"), &back.variants[0]);
-  // One level only, each variant once.
+  // One level only, each variant once; the error names the variant.
+  auto refusal = [](const std::string& bytes) {
+    try {
+      ModelFile::decode(bytes, "bad.aspm");
+    } catch (const ModelFileError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
   auto nested = file;
   *nested.mutable_variants(0)->add_variants() = file.variants(0);
-  EXPECT_EQ(expectError(wrap(nested)), "a variant carries variants of its own (one level only)");
+  EXPECT_EQ(refusal(wrap(nested)), "bad.aspm: variants[0]: a variant carries variants of its own (one level only)");
   auto twice = file;
   *twice.add_variants() = file.variants(0);
-  EXPECT_EQ(expectError(wrap(twice)), "variant 'lower-body-12' given twice");
+  EXPECT_EQ(refusal(wrap(twice)), "bad.aspm: variants[1]: variant 'lower-body-12' given twice");
 }
