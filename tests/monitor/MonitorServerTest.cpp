@@ -254,9 +254,11 @@ TEST(MonitorServer, ABrowserThatNeverReadsIsDroppedWhileOthersAndTheBusCarryOn) 
   done = true;
   reader.join();
   EXPECT_EQ(s["clients"]["connected"], 1);  // the reading page
-  // 20 sessions x 30 Hz kept flowing into the monitor (at least half the nominal rate on a loaded
-  // machine), and its subscription lost nothing.
-  EXPECT_GT(static_cast<double>(s["bus"]["decoded"].get<std::uint64_t>() - decoded_before), 0.5 * 600 * seconds);
+  // The 20 sessions kept flowing into the monitor and its subscription lost nothing. The rate floor is
+  // 1 Hz per session, not the nominal 30: under the sanitizers on a loaded CI machine the capture itself
+  // published only ~100 frames/s in all. A wait on the stalled page shows as the reading page's gap
+  // below; frames dropped at the subscriber's high-water mark show as sequence gaps (lost).
+  EXPECT_GT(static_cast<double>(s["bus"]["decoded"].get<std::uint64_t>() - decoded_before), 20.0 * seconds);
   EXPECT_EQ(s["bus"]["lost"].get<std::uint64_t>() - lost_before, 0u) << s.dump();
   EXPECT_GT(updates.load(), 10);
   // Waiting on the stalled page would show as a pause of the whole write timeout (1.5 s).
