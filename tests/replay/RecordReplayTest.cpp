@@ -214,6 +214,14 @@ TEST(Record, SigkillAtRandomMomentsLosesAtMostTheFlushInterval) {
   constexpr double kPeriodNs = 1e9 / 30.0;
   std::mt19937 rng(20261213);
   std::uniform_int_distribution<int> delay_ms(350, 1300);
+  // A process start as this machine does it now (a sanitizer build under load takes ~0.5 s to reach
+  // main): part of the time a recorder needs before anything of it can be on disk.
+  std::int64_t start_ns = 0;
+  for (int k = 0; k < 2; ++k) {
+    const std::int64_t t0 = MonotonicClock::nowNs();
+    ASSERT_EQ(runAspace({"record", "--help"}, dir.file("help.log")), 0);
+    start_ns = std::max(start_ns, MonotonicClock::nowNs() - t0);
+  }
   int trials = 0, with_frames = 0;
   std::uint64_t recovered_total = 0;
   for (int trial = 0; trial < 24; ++trial) {
@@ -232,8 +240,9 @@ TEST(Record, SigkillAtRandomMomentsLosesAtMostTheFlushInterval) {
     const auto frames = framesOf(f);
     if (frames.empty()) {
       // Nothing recovered is only acceptable when the recorder had not been up for an interval
-      // plus ZeroMQ's connect time (reconnect interval 100 ms).
-      EXPECT_LT(kill_ns - started, kIntervalNs + 300'000'000) << "trial " << trial << ": nothing recovered";
+      // plus ZeroMQ's connect time (reconnect interval 100 ms) after its start.
+      EXPECT_LT(kill_ns - started, kIntervalNs + 300'000'000 + 2 * start_ns)
+          << "trial " << trial << ": nothing recovered (a process start takes " << start_ns / 1'000'000 << " ms here)";
       continue;
     }
     ++with_frames;
