@@ -91,6 +91,7 @@ int runOnline(OnlineCommandOptions& o) {
                           {"send_failures", stage.publisherCounters().send_failures},
                           {"subscriptions", stage.publisherCounters().distinct_subscriptions},
                           {"peer_drops", stage.publisherCounters().peer_drops},
+                          {"peers_cut", stage.publisherCounters().peers_cut},
                           {"garbage", w.garbage},
                           {"input_disconnects", stage.inputDisconnects()},
                           {"wrong_schema", w.wrong_schema}};

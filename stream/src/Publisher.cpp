@@ -23,6 +23,13 @@ Publisher::Publisher(zmq::context_t& context, std::string_view endpoint, Publish
     throw std::runtime_error("cannot bind publisher to " + address + ": " + e.what());
   }
   endpoint_ = socket_.get(zmq::sockopt::last_endpoint);
+  if (endpoint_.starts_with("tcp://")) {
+    PeerBudget budget;
+    budget.per_peer_bytes = WireLimits::kMaxPeerBytes;
+    budget.all_peers_bytes = WireLimits::kMaxAllPeersBytes;
+    budget.refill_bytes_per_s = WireLimits::kPeerRefillBytesPerSecond;
+    guard_ = std::make_unique<PeerGuard>(context, socket_, std::stoi(endpoint_.substr(endpoint_.rfind(':') + 1)), budget);
+  }
 }
 
 bool Publisher::sendRaw(std::string_view topic, std::string_view payload) {

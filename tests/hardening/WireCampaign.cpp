@@ -346,40 +346,63 @@ TEST(WireCampaign, HundredMegabytePayloadsAndSubscriptionsAreCutOff) {
 }
 
 TEST(WireCampaign, FloodsOfDistinctSubscriptionsAreBounded) {
-  // Before: 200 k distinct subscriptions took the online stage to 2 GB.
+  // Before: 200 k distinct subscriptions took the online stage to 2 GB; then, with a cap on the
+  // distinct subscriptions the application had seen, to 331 MB, and every peer was dropped: ZeroMQ
+  // had stored the whole flood before the first notice reached the application. Now the flooding
+  // peer alone is cut once it has sent its byte budget (PeerGuard), and comes back round after round.
   Stage stage;
+  const Walk walk;
+  // An honest subscriber, connected before the flood, is served all along and loses nothing.
+  stream::Subscriber honest(stage.context);
+  honest.subscribe("phase/");
+  honest.connect(ep(stage.publish_port));
+  ASSERT_TRUE(send(*stage.feed, walk.info("walk", 7)));
+  stream::Envelope env;
+  int k = 0;
+  bool joined = false;
+  for (; k < 150 && !joined; ++k) {
+    ASSERT_TRUE(send(*stage.feed, walk.frame(k, "walk", 7, k)));
+    joined = honest.receive(env, 20) == stream::ReceiveStatus::Message;
+  }
+  ASSERT_TRUE(joined) << stage.process->err();
+  while (honest.receive(env, 100) == stream::ReceiveStatus::Message) {
+  }
+  int sent_frames = 0, received = 0;
+  auto feed = [&] {
+    ASSERT_TRUE(send(*stage.feed, walk.frame(k, "walk", 7, k)));
+    ++k;
+    ++sent_frames;
+    while (honest.receive(env, 0) == stream::ReceiveStatus::Message) ++received;
+  };
   const int n = count(200000, 40000);
-  int sent = 0;
-  for (int round = 0; sent < n && round < 50; ++round) {  // the stage hangs up past its cap: come back
+  int sent = 0, rounds = 0;
+  for (; sent < n && rounds < 400; ++rounds) {  // the stage cuts the flooding peer: it comes back
     RawSubscriber hostile(stage.publish_port);
     for (; sent < n; ++sent) {
       char prefix[80];
       std::snprintf(prefix, sizeof prefix, "phase/%08d-%052d", sent, sent);
       if (!hostile.subscribe(prefix)) break;
+      if (sent % 2000 == 0) feed();
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // connected while the stage reads them
+    feed();
   }
   EXPECT_EQ(sent, n);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  const long flooded_rss = peakRssKb(stage.process->pid());
-  // An honest subscriber still gets the phase of a session (frames keep coming: should a last drop
-  // of every peer catch it too, it reconnects within 100 ms).
-  stream::Subscriber honest(stage.context);
-  honest.subscribe("phase/");
-  honest.connect(ep(stage.publish_port));
-  const Walk walk;
-  ASSERT_TRUE(send(*stage.feed, walk.info("walk", 7)));
-  bool got = false;
-  stream::Envelope env;
-  for (int k = 0; k < 150 && !got; ++k) {
-    ASSERT_TRUE(send(*stage.feed, walk.frame(k, "walk", 7, k)));
-    got = honest.receive(env, 20) == stream::ReceiveStatus::Message;
+  for (int i = 0; i < 10; ++i) {
+    feed();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  EXPECT_TRUE(got) << stage.process->err();
+  while (honest.receive(env, 300) == stream::ReceiveStatus::Message) ++received;
+  EXPECT_EQ(received, sent_frames) << "the honest subscriber lost phase states during the flood";
+  const long flooded_rss = peakRssKb(stage.process->pid());
   long rss = 0;
   const json stats = stage.stop(&rss);
-  EXPECT_GE(stats["peer_drops"].get<int>(), n > 16384 ? 1 : 0) << stats.dump();
+  // Each cut peer had sent at most its budget and what arrived in one check interval.
+  EXPECT_GE(stats["peers_cut"].get<int>(), 1) << stats.dump();
+  EXPECT_EQ(stats["peer_drops"].get<int>(), 0) << "every peer was dropped, the honest one too: " << stats.dump();
   EXPECT_LE(stats["subscriptions"].get<int>(), 16384) << stats.dump();
+  EXPECT_NE(stage.process->err().find("publisher: cut peer 127.0.0.1:"), std::string::npos) << stage.process->err();
+  std::fprintf(stderr, "distinct subscriptions %d in %d rounds: %d peers cut, peak RSS %.1f MB\n", n, rounds,
+               stats["peers_cut"].get<int>(), double(rss) / 1024);
   EXPECT_LE(flooded_rss, kOnlineRssKb);
   EXPECT_LE(rss, kOnlineRssKb);
   note("wire distinct subscriptions", rss <= kOnlineRssKb, rss);

@@ -3,13 +3,17 @@
 // [topic, payload]. Sending never blocks: at the high-water mark ZeroMQ drops per subscriber, so a
 // slow subscriber cannot slow the pipeline; receivers see such drops as sequence gaps. What peers
 // send it is bounded: a subscription longer than WireLimits::kMaxSubscriptionBytes disconnects
-// that peer, and more than WireLimits::kMaxSubscriptions distinct ones drop every peer.
+// that peer; on tcp:// a PeerGuard cuts the one peer that sends more than WireLimits::kMaxPeerBytes
+// (all peers together: kMaxAllPeersBytes), so a flood of subscriptions is never stored; and more
+// than WireLimits::kMaxSubscriptions distinct ones held at once drop every peer (the backstop).
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <unordered_set>
 #include <zmq.hpp>
 
+#include "aspace/stream/PeerGuard.h"
 #include "aspace/stream/Topic.h"
 #include "aspace/stream/WireCodec.h"
 
@@ -27,6 +31,7 @@ struct PublisherCounters {
   std::uint64_t unsubscriptions = 0;
   std::uint64_t distinct_subscriptions = 0;  ///< prefixes some peer holds now
   std::uint64_t peer_drops = 0;     ///< times every peer was dropped for holding too many subscriptions
+  std::uint64_t peers_cut = 0;      ///< peers cut, alone, for sending beyond their byte budget (PeerGuard)
 };
 
 class Publisher {
@@ -60,17 +65,21 @@ class Publisher {
   const std::string& lastPayload() const { return payload_buffer_; }
   /// The address actually bound (resolves port 0).
   const std::string& endpoint() const { return endpoint_; }
-  const PublisherCounters& counters() const { return counters_; }
+  const PublisherCounters& counters() const {
+    if (guard_) counters_.peers_cut = guard_->peersCut();
+    return counters_;
+  }
   zmq::socket_t& socket() { return socket_; }
 
  private:
   void dropPeers();  // unbind and bind again: every connection and its subscriptions go
   zmq::socket_t socket_;
   std::string endpoint_;
-  PublisherCounters counters_;
+  mutable PublisherCounters counters_;
   std::unordered_set<std::string> subscribed_;  // distinct prefixes (XPUB tells the first and the last)
   std::string topic_buffer_;
   std::string payload_buffer_;
+  std::unique_ptr<PeerGuard> guard_;  // after socket_: stops before the socket closes
 };
 
 }  // namespace aspace::stream

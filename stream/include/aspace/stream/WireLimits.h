@@ -19,11 +19,24 @@ struct WireLimits {
   static constexpr std::uint64_t kMaxSnapshotBytes = 256ull << 20;
   /// Largest frame of a snapshot request a state server accepts (["SNAPSHOT", session]).
   static constexpr std::int64_t kMaxRequestBytes = 256;
-  /// Distinct subscriptions a publisher lets its peers hold. ZeroMQ's XPUB keeps every
-  /// subscription of every peer and does not tell the application which peer sent one, so the cap
-  /// cannot be per peer: beyond it the publisher drops every connection (each subscriber reconnects
-  /// and subscribes again within ~100 ms; what it missed shows as a gap). Legitimate use is a few
-  /// prefixes per subscriber: 4 per session for 2000 per-session listeners is 8000.
+  /// Bytes of subscriptions (and anything else) one TCP peer of a publisher may send beyond its
+  /// refill before it alone is cut (PeerGuard): ZeroMQ stores what a peer sends before the
+  /// application can judge it, about 28 bytes of trie per byte received for long distinct
+  /// prefixes, so this is what bounds a flood. An honest subscriber sends its handshake (~100 B)
+  /// and a few prefixes; a relay holding 8000 per-session prefixes sends ~160 kB.
+  static constexpr std::uint64_t kMaxPeerBytes = 256 << 10;
+  /// The same for all the peers connected at once, together (many peers each within its budget).
+  /// 2000 per-session listeners send ~320 kB; 1 MiB of long distinct prefixes is ~30 MB of trie.
+  static constexpr std::uint64_t kMaxAllPeersBytes = 1 << 20;
+  /// Credit a connection earns per second it stays connected, so that heartbeats and the
+  /// occasional resubscription of a long-lived subscriber never add up to its budget.
+  static constexpr std::uint64_t kPeerRefillBytesPerSecond = 64;
+  /// Distinct subscriptions a publisher lets its peers hold, together: the backstop for peers that
+  /// stay within their byte budgets (a slow trickle over hours, or ipc:// peers, which PeerGuard
+  /// does not see). XPUB does not tell the application which peer sent a subscription, so beyond
+  /// this the publisher drops every connection (each subscriber reconnects and subscribes again
+  /// within ~100 ms; what it missed shows as a gap). Legitimate use is a few prefixes per
+  /// subscriber: 4 per session for 2000 per-session listeners is 8000.
   static constexpr std::size_t kMaxSubscriptions = 16384;
 };
 
