@@ -99,6 +99,10 @@ void PeerGuard::run(zmq::socket_t events) {
     // Shut down, never close: the descriptor is ZeroMQ's, which sees the end of the stream, drops
     // the connection's pipe and with it every subscription the peer holds.
     if (stillThePeer(peers[i], port_)) {
+      // Linger 0: when ZeroMQ closes it, the peer gets a reset at once (its sends fail), not a
+      // half-closed stream it could go on writing into until its buffers fill.
+      const linger abort{1, 0};
+      ::setsockopt(peers[i].fd, SOL_SOCKET, SO_LINGER, &abort, sizeof abort);
       ::shutdown(peers[i].fd, SHUT_RDWR);
       cut_.fetch_add(1, std::memory_order_relaxed);
       ++cut_since_log;

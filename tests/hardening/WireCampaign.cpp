@@ -97,6 +97,9 @@ class RawSubscriber {
     addr.sin_family = AF_INET;
     addr.sin_port = htons(static_cast<std::uint16_t>(port));
     addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    const timeval limit{5, 0};  // a peer that stops reading must fail the test, not hang it
+    ::setsockopt(fd_, SOL_SOCKET, SO_SNDTIMEO, &limit, sizeof limit);
+    ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &limit, sizeof limit);
     if (::connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) return;
     unsigned char greeting[64] = {0xFF, 0, 0, 0, 0, 0, 0, 0, 1, 0x7F, 3, 0, 'N', 'U', 'L', 'L'};
     put(greeting, sizeof greeting);
@@ -387,17 +390,37 @@ TEST(WireCampaign, FloodsOfDistinctSubscriptionsAreBounded) {
     feed();
   }
   EXPECT_EQ(sent, n);
+  // Many peers at once, each within its own budget (700 prefixes, 50 kB), 14 of them 700 kB together:
+  // beyond the budget of all peers (512 KiB), while the prefixes, 9800, stay below the distinct
+  // cap (16384) even before any peer is cut, so what acts is the guard, not the backstop.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  {
+    std::vector<std::unique_ptr<RawSubscriber>> crowd;
+    for (int p = 0; p < 14; ++p) {
+      crowd.push_back(std::make_unique<RawSubscriber>(stage.publish_port));
+      for (int i = 0; i < 700; ++i) {
+        char prefix[80];
+        std::snprintf(prefix, sizeof prefix, "phase/%04d-%08d-%052d", p, i, i);
+        if (!crowd.back()->subscribe(prefix)) break;
+      }
+      feed();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
   for (int i = 0; i < 10; ++i) {
     feed();
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  while (honest.receive(env, 300) == stream::ReceiveStatus::Message) ++received;
-  EXPECT_EQ(received, sent_frames) << "the honest subscriber lost phase states during the flood";
+  // The stage works through the flood's backlog on its own thread: what it owes comes late, not lost.
+  for (const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+       received < sent_frames && std::chrono::steady_clock::now() < until;)
+    if (honest.receive(env, 200) == stream::ReceiveStatus::Message) ++received;
   const long flooded_rss = peakRssKb(stage.process->pid());
   long rss = 0;
   const json stats = stage.stop(&rss);
+  EXPECT_EQ(received, sent_frames) << "the honest subscriber lost phase states during the flood: " << stats.dump() << stage.process->err().substr(0, 3000);
   // Each cut peer had sent at most its budget and what arrived in one check interval.
-  EXPECT_GE(stats["peers_cut"].get<int>(), 1) << stats.dump();
+  EXPECT_GE(stats["peers_cut"].get<int>(), rounds) << "the flooding peer of every round but the last, and some of the crowd: " << stats.dump();
   EXPECT_EQ(stats["peer_drops"].get<int>(), 0) << "every peer was dropped, the honest one too: " << stats.dump();
   EXPECT_LE(stats["subscriptions"].get<int>(), 16384) << stats.dump();
   EXPECT_NE(stage.process->err().find("publisher: cut peer 127.0.0.1:"), std::string::npos) << stage.process->err();

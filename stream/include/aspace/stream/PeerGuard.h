@@ -22,7 +22,7 @@ struct PeerBudget {
   std::uint64_t per_peer_bytes = 0;    ///< what one peer may send beyond its refill
   std::uint64_t all_peers_bytes = 0;   ///< what the peers connected at once may send, together
   std::uint64_t refill_bytes_per_s = 0;  ///< credit a connection earns per second it stays (heartbeats, churn)
-  std::chrono::milliseconds check_interval{10};  ///< how often each peer's count is read
+  std::chrono::milliseconds check_interval{5};  ///< how often each peer's count is read
 };
 
 class PeerGuard {

@@ -26,8 +26,9 @@ struct WireLimits {
   /// and a few prefixes; a relay holding 8000 per-session prefixes sends ~160 kB.
   static constexpr std::uint64_t kMaxPeerBytes = 256 << 10;
   /// The same for all the peers connected at once, together (many peers each within its budget).
-  /// 2000 per-session listeners send ~320 kB; 1 MiB of long distinct prefixes is ~30 MB of trie.
-  static constexpr std::uint64_t kMaxAllPeersBytes = 1 << 20;
+  /// 2000 per-session listeners send ~320 kB; 512 KiB of long distinct prefixes is ~15 MB of trie
+  /// and ~7500 prefixes, well below kMaxSubscriptions, so the backstop below is not what acts.
+  static constexpr std::uint64_t kMaxAllPeersBytes = 512 << 10;
   /// Credit a connection earns per second it stays connected, so that heartbeats and the
   /// occasional resubscription of a long-lived subscriber never add up to its budget.
   static constexpr std::uint64_t kPeerRefillBytesPerSecond = 64;
