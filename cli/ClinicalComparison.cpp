@@ -8,7 +8,6 @@
 #include "ClinicalRecording.h"
 #include "aspace/analysis/FootOffDetector.h"
 #include "aspace/analysis/StrideComparison.h"
-#include "aspace/analysis/WelchTest.h"
 
 namespace aspace::cli {
 namespace {
@@ -74,16 +73,6 @@ report::EventTiming timing(const std::vector<double>& percents) {
   for (double p : percents) v += (p - e.meanPercent) * (p - e.meanPercent);
   e.sdPercent = e.strides > 1 ? std::sqrt(v / (e.strides - 1)) : 0.0;
   return e;
-}
-
-// Two-sided critical value of Student's t (P(|T| > t) = alpha) by bisection.
-double criticalT(double df, double alpha) {
-  double lo = 0.0, hi = 1000.0;
-  for (int i = 0; i < 100; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (analysis::WelchTest::twoSidedP(mid, df) > alpha ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
 }
 
 std::string planeOf(const std::string& channel) { return channel.substr(channel.rfind('_') + 1); }
@@ -195,7 +184,7 @@ ClinicalAccumulator::ClinicalAccumulator(const analysis::ActionModel& model) : m
   keyStrides_.assign(keyFramePercent_.size(), 0);
 }
 
-void ClinicalAccumulator::add(const ClinicalStride& stride, const analysis::Synchroniser& sync) {
+void ClinicalAccumulator::add(const ClinicalStride& stride, const analysis::Synchroniser& sync, int trial) {
   const int F = static_cast<int>(stride.angles.rows());
   if (F < 2 || sync.info() != analysis::Synchroniser::Status::Ok) return;
   ++strides_;
@@ -208,7 +197,10 @@ void ClinicalAccumulator::add(const ClinicalStride& stride, const analysis::Sync
     interpolateRow(stride.angles, phi * (F - 1), samples.row(i));
   }
   for (int c = 0; c < kClinicalChannelCount; ++c)
-    if (samples.col(c).allFinite()) curves_[static_cast<std::size_t>(c)].push_back(samples.col(c));
+    if (samples.col(c).allFinite()) {
+      curves_[static_cast<std::size_t>(c)].push_back(samples.col(c));
+      trials_[static_cast<std::size_t>(c)].push_back(trial);
+    }
   const auto percent = [&](double phase, std::vector<double>& into) {
     if (std::isfinite(phase)) into.push_back(map_.percentOf(sync.warp(phase)));
   };
@@ -284,11 +276,11 @@ report::ClinicalComparison compareClinical(const ClinicalAccumulator& a, const C
       if (v.size() > 1) sd = (sd / static_cast<double>(v.size() - 1)).cwiseSqrt();
       else sd.setZero();
     };
-    if (ca.size() < 2 || cb.size() < 2) {
+    if (ca.empty() || cb.empty()) {
       meanSd(ca, curve.meanA, curve.sdA);
       meanSd(cb, curve.meanB, curve.sdB);
       curve.note = ca.empty() && cb.empty() ? "not available for either performer"
-                   : "fewer than 2 strides with this angle (" + std::to_string(ca.size()) + " / " + std::to_string(cb.size()) + ")";
+                   : "no stride with this angle on one side (" + std::to_string(ca.size()) + " / " + std::to_string(cb.size()) + ")";
       out.curves.push_back(std::move(curve));
       continue;
     }
@@ -312,7 +304,8 @@ report::ClinicalComparison compareClinical(const ClinicalAccumulator& a, const C
     o.alpha = alpha;
     o.angular = {false};
     analysis::StrideComparison cmp(o);
-    if (cmp.compute(xa, xb, {curve.name}).info() != analysis::StrideComparison::Status::Ok) {
+    if (cmp.compute(xa, xb, {curve.name}, a.trials()[static_cast<std::size_t>(c)], b.trials()[static_cast<std::size_t>(c)]).info() !=
+        analysis::StrideComparison::Status::Ok) {
       curve.note = "comparison failed";
       out.curves.push_back(std::move(curve));
       continue;
@@ -333,18 +326,10 @@ report::ClinicalComparison compareClinical(const ClinicalAccumulator& a, const C
     curve.maxDifferencePercent = out.percent(worst);  // sample i sits at i % of the cycle
     curve.rangeA = d.rangeA;
     curve.rangeB = d.rangeB;
-    curve.lower.resize(U);
-    curve.upper.resize(U);
-    const double na = static_cast<double>(ca.size()), nb = static_cast<double>(cb.size());
-    for (int i = 0; i < U; ++i) {
-      const double va = d.sdA(i) * d.sdA(i), vb = d.sdB(i) * d.sdB(i);
-      const double se = std::sqrt(va / na + vb / nb);
-      const double df = analysis::WelchTest::compute(d.meanA(i), va, static_cast<int>(na), d.meanB(i), vb, static_cast<int>(nb))
-                            .degreesOfFreedom;
-      const double t = se > 0 && std::isfinite(df) && df > 0 ? criticalT(df, 0.05) : 0.0;
-      curve.lower(i) = d.difference(i) - t * se;
-      curve.upper(i) = d.difference(i) + t * se;
-    }
+    // The interval of the difference: resampling trials (none when the comparison is descriptive).
+    curve.lower = d.differenceLow;
+    curve.upper = d.differenceHigh;
+    if (!cmp.inference().computed) curve.note = cmp.inference().reason;
     out.curves.push_back(std::move(curve));
   }
   out.computed = any;

@@ -53,11 +53,14 @@ class ClinicalAccumulator {
  public:
   static constexpr int kSamples = 101;
   explicit ClinicalAccumulator(const analysis::ActionModel& model);
-  void add(const ClinicalStride& stride, const analysis::Synchroniser& sync);
+  /// trial: the stride's trial (file) index, the unit of inference.
+  void add(const ClinicalStride& stride, const analysis::Synchroniser& sync, int trial = 0);
   /// The performer's summary (event timing, key-frame postures, models, what was unavailable).
   report::ClinicalPerformer performer() const;
   /// Per channel: the curves (kSamples values each) of the strides where it is known throughout.
   const std::array<std::vector<Eigen::VectorXd>, analysis::kClinicalChannelCount>& curves() const { return curves_; }
+  /// Per channel: the trial of each of those curves.
+  const std::array<std::vector<int>, analysis::kClinicalChannelCount>& trials() const { return trials_; }
   int strides() const { return strides_; }
 
  private:
@@ -65,6 +68,7 @@ class ClinicalAccumulator {
   std::vector<double> keyFramePercent_;
   int strides_ = 0;
   std::array<std::vector<Eigen::VectorXd>, analysis::kClinicalChannelCount> curves_;
+  std::array<std::vector<int>, analysis::kClinicalChannelCount> trials_;
   std::vector<double> rightOff_, leftOff_, leftStrike_;
   std::set<std::string> models_, sources_, unavailable_;
   std::vector<Eigen::Matrix<double, 3, analysis::kLandmarkCount>> keySum_;
@@ -72,8 +76,9 @@ class ClinicalAccumulator {
   std::vector<int> keyStrides_;
 };
 
-/// The two performers compared channel by channel (Welch t per sample, Benjamini-Hochberg at alpha,
-/// 95 % interval of the difference).
+/// The two performers compared channel by channel, trials as units (StrideComparison: permutation of
+/// the maximum statistic over the curve, trial-bootstrap 95 % interval of the difference), or
+/// descriptively with fewer than 3 trials per performer.
 report::ClinicalComparison compareClinical(const ClinicalAccumulator& a, const ClinicalAccumulator& b, double alpha);
 
 }  // namespace aspace::cli

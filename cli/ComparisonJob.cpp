@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
 
 #include "aspace/analysis/ActionModelTrainer.h"
 #include "aspace/analysis/CurveBand.h"
@@ -41,6 +43,7 @@ struct Aligned {
   std::vector<Eigen::MatrixXd> syncY, syncX;      // per stride: 100 x m, 100 x n
   std::vector<Eigen::MatrixXd> linearY, linearX;  // per stride: 101 x m, 101 x n
   std::vector<Stride> used;
+  std::vector<int> trials;                        // per used stride: index of its trial (file)
   Eigen::MatrixXd projections;                    // valid postures of the used strides, first 3 coords
 };
 
@@ -55,6 +58,7 @@ Aligned alignPerformer(const ActionModel& model, const ASpace& space, const Perf
   LinearTimeNormaliser lin;
   const int n = model.dimension();
   std::vector<Eigen::RowVectorXd> points;
+  std::map<std::string, int> trialOf;  // the stride's file is its trial
   int index = 0;
   for (const Stride& s : in.strides) {
     const std::string where = s.source + " stride " + std::to_string(index++);
@@ -75,12 +79,13 @@ Aligned alignPerformer(const ActionModel& model, const ASpace& space, const Perf
       out.skipped.push_back({where, "linear time normalisation failed"});
       continue;
     }
-    if (withClinical) clinical.add(in.clinical[static_cast<std::size_t>(index - 1)], sync);
+    if (withClinical) clinical.add(in.clinical[static_cast<std::size_t>(index - 1)], sync, trialOf.emplace(s.source, static_cast<int>(trialOf.size())).first->second);
     al.syncY.push_back(sync.samples());
     al.syncX.push_back(space.backProjectRows(sync.samples()));
     al.linearY.push_back(lin.samples());
     al.linearX.push_back(space.backProjectRows(lin.samples()));
     al.used.push_back(s);
+    al.trials.push_back(trialOf.emplace(s.source, static_cast<int>(trialOf.size())).first->second);
     for (int f = 0; f < y.rows(); ++f)
       if (s.isValid(f)) points.push_back(y.row(f).head(std::min<int>(3, static_cast<int>(y.cols()))));
   }
@@ -148,9 +153,10 @@ Eigen::VectorXd phasePercent(const ActionModel& model, int U) {
   return out;
 }
 
-StrideComparison::Options comparisonOptions(const std::vector<std::string>& names, double alpha) {
+StrideComparison::Options comparisonOptions(const std::vector<std::string>& names, double alpha, bool intervals = true) {
   StrideComparison::Options o;
   o.alpha = alpha;
+  if (!intervals) o.bootstrap = 0;  // the alignment baselines report shares, not intervals
   for (const auto& name : names) {
     o.angular.push_back(name != "u");
     o.limbs.push_back(name.substr(0, name.find('.')));
@@ -162,6 +168,19 @@ double meanShare(const StrideComparison& c) {
   double share = 0.0;
   for (const auto& d : c.dimensions()) share += d.significantShare;
   return c.dimensions().empty() ? 0.0 : share / c.dimensions().size();
+}
+
+// One synchronised curve (U samples at s = i / U, cyclic) resampled on 0, 1, ..., 100 % of the cycle.
+Eigen::MatrixXd onPercentGrid(const Eigen::MatrixXd& curve, const GaitCycleMap& map) {
+  const Eigen::Index U = curve.rows();
+  Eigen::MatrixXd out(101, curve.cols());
+  for (int i = 0; i <= 100; ++i) {
+    const double x = map.phaseOf(i) * static_cast<double>(U);
+    const auto k = static_cast<Eigen::Index>(std::floor(x)) % U;
+    const double w = x - std::floor(x);
+    out.row(i) = (1.0 - w) * curve.row(k) + w * curve.row((k + 1) % U);
+  }
+  return out;
 }
 
 std::string skippedSummary(const report::Performer& p) {
@@ -221,21 +240,49 @@ report::ComparisonResult compareStrides(const ActionModel& model, const Performe
     if (progress) progress("synchronise", side, 2, p.label);
     al[side] = alignPerformer(model, space, *in[side], p, options, clinical[side]);
     p.stridesSynchronised = static_cast<int>(al[side].used.size());
+    p.trials = al[side].trials.empty() ? 0 : *std::max_element(al[side].trials.begin(), al[side].trials.end()) + 1;
     p.postureProjections = al[side].projections;
-    if (p.stridesSynchronised < 2)
+    // One stride compares (force-plate trials often hold one): no band and no test, said so.
+    if (p.stridesSynchronised < 1)
       throw JobError("performer " + p.label + ": " + std::to_string(p.stridesSynchronised) + " of " +
-                     std::to_string(p.stridesFound) + " strides synchronise to the model, expected at least 2" +
+                     std::to_string(p.stridesFound) + " strides synchronise to the model, expected at least 1" +
                      skippedSummary(p));
-    ownPAction(model, space, al[side].used, p, options.timingWeight);
+    if (p.stridesSynchronised < 2)
+      p.ownPActionNote = "not built: one synchronised stride (the stride itself is the performer's curve)";
+    else
+      ownPAction(model, space, al[side].used, p, options.timingWeight);
   }
   if (progress) progress("compare", 0, 3, "");
 
   // Key-frame synchronisation: the main result.
   StrideComparison main(comparisonOptions(names, options.alpha));
-  if (main.compute(al[0].syncX, al[1].syncX, names).info() != StrideComparison::Status::Ok)
+  if (main.compute(al[0].syncX, al[1].syncX, names, al[0].trials, al[1].trials).info() != StrideComparison::Status::Ok)
     throw JobError("comparison failed on the synchronised curves (non-finite values or shape mismatch)");
   r.dimensions = main.dimensions();
   r.ranking = main.limbRanking();
+  r.rankingByOffset = main.limbRankingByOffset();
+  r.rankingByShape = main.limbRankingByShape();
+  r.inference = main.inference();
+  if (!r.inference.computed) {
+    // Name the performers in the reason.
+    std::string& why = r.inference.reason;
+    const auto at = why.find("A has ");
+    if (at != std::string::npos) why.replace(at, 2, r.a.label + " ");
+    const auto bt = why.find(", B ");
+    if (bt != std::string::npos) why.replace(bt, 4, ", " + r.b.label + " ");
+  }
+  // Curves on 0..100 % (101 samples), each stride resampled there first.
+  {
+    const GaitCycleMap map(model);
+    std::vector<Eigen::MatrixXd> pctCurves[2];
+    for (int side = 0; side < 2; ++side)
+      for (const auto& c : al[side].syncX) pctCurves[side].push_back(onPercentGrid(c, map));
+    StrideComparison::Options o = comparisonOptions(names, options.alpha);
+    o.minTrials = std::numeric_limits<int>::max();  // means and SDs only
+    StrideComparison pct(o);
+    if (pct.compute(pctCurves[0], pctCurves[1], names).info() == StrideComparison::Status::Ok)
+      for (const auto& d : pct.dimensions()) r.percentCurves.push_back({d.meanA, d.sdA, d.meanB, d.sdB});
+  }
   // Clinical angles over the same synchronised cycle (a separate block of the result).
   if (a.clinical.empty() || b.clinical.empty()) {
     r.clinical.note = "no clinical angles were computed for these strides";
@@ -249,13 +296,15 @@ report::ComparisonResult compareStrides(const ActionModel& model, const Performe
                        const std::vector<Eigen::MatrixXd>& xB) {
     report::Alignment out;
     out.method = method;
+    // A single stride leaves no spread to measure.
     CurveBand bandA, bandB;
-    out.residualVarianceA = bandA.compute(yA).residualVariance();
-    out.residualVarianceB = bandB.compute(yB).residualVariance();
-    StrideComparison c(comparisonOptions(names, options.alpha));
-    if (c.compute(xA, xB, names).info() == StrideComparison::Status::Ok) {
+    out.residualVarianceA = bandA.compute(yA).info() == CurveBand::Status::Ok ? bandA.residualVariance() : std::nan("");
+    out.residualVarianceB = bandB.compute(yB).info() == CurveBand::Status::Ok ? bandB.residualVariance() : std::nan("");
+    StrideComparison c(comparisonOptions(names, options.alpha, false));
+    if (c.compute(xA, xB, names, al[0].trials, al[1].trials).info() == StrideComparison::Status::Ok) {
       out.meanSignificantShare = meanShare(c);
       out.ranking = c.limbRanking();
+      out.inference = c.inference().computed;
     }
     return out;
   };

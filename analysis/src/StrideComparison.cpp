@@ -4,83 +4,174 @@
 #include <cmath>
 #include <map>
 
-#include "aspace/analysis/CurveBand.h"
-#include "aspace/analysis/WelchTest.h"
+#include "aspace/analysis/CurvePermutationTest.h"
+#include "aspace/analysis/TrialBootstrap.h"
 
 namespace aspace::analysis {
+namespace {
+
+// Mean and sample SD (n − 1; 0 with one curve) of curves of one shape; false when not finite.
+bool meanSd(const std::vector<Eigen::MatrixXd>& curves, Eigen::MatrixXd& mean, Eigen::MatrixXd& sd) {
+  mean = Eigen::MatrixXd::Zero(curves[0].rows(), curves[0].cols());
+  for (const auto& c : curves) {
+    if (!c.allFinite()) return false;
+    mean += c;
+  }
+  mean /= static_cast<double>(curves.size());
+  sd = Eigen::MatrixXd::Zero(mean.rows(), mean.cols());
+  if (curves.size() < 2) return true;
+  for (const auto& c : curves) sd += (c - mean).cwiseAbs2();
+  sd = (sd / static_cast<double>(curves.size() - 1)).cwiseSqrt();
+  return true;
+}
+
+// Curves grouped by trial: each trial's mean curve (scaled to output units) and stride count.
+void trialMeans(const std::vector<Eigen::MatrixXd>& curves, const std::vector<int>& trials, const Eigen::RowVectorXd& scale,
+                std::vector<Eigen::MatrixXd>& means, std::vector<int>& counts) {
+  std::map<int, std::size_t> slot;
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    const int key = trials.empty() ? static_cast<int>(i) : trials[i];
+    auto it = slot.find(key);
+    if (it == slot.end()) {
+      it = slot.emplace(key, means.size()).first;
+      means.push_back(Eigen::MatrixXd::Zero(curves[i].rows(), curves[i].cols()));
+      counts.push_back(0);
+    }
+    means[it->second] += curves[i];
+    ++counts[it->second];
+  }
+  for (std::size_t j = 0; j < means.size(); ++j)
+    means[j] = (means[j] / static_cast<double>(counts[j])).array().rowwise() * scale.array();
+}
+
+}  // namespace
 
 StrideComparison& StrideComparison::compute(const std::vector<Eigen::MatrixXd>& curvesA,
                                             const std::vector<Eigen::MatrixXd>& curvesB,
-                                            const std::vector<std::string>& names) {
+                                            const std::vector<std::string>& names, const std::vector<int>& trialsA,
+                                            const std::vector<int>& trialsB) {
   dimensions_.clear();
   ranking_.clear();
-  if (curvesA.size() < 2 || curvesB.size() < 2) {
+  byOffset_.clear();
+  byShape_.clear();
+  inference_ = Inference{};
+  if (curvesA.empty() || curvesB.empty()) {
     status_ = Status::TooFewStrides;
     return *this;
   }
-  CurveBand bandA, bandB;
-  bandA.compute(curvesA);
-  bandB.compute(curvesB);
-  for (const CurveBand* b : {&bandA, &bandB}) {
-    if (b->info() == CurveBand::Status::NonFinite) { status_ = Status::NonFinite; return *this; }
-    if (b->info() != CurveBand::Status::Ok) { status_ = Status::ShapeMismatch; return *this; }
-  }
-  const Eigen::Index U = bandA.mean().rows(), n = bandA.mean().cols();
-  if (bandB.mean().rows() != U || bandB.mean().cols() != n) {
-    status_ = Status::ShapeMismatch;
-    return *this;
-  }
+  const Eigen::Index U = curvesA[0].rows(), n = curvesA[0].cols();
+  for (const auto* set : {&curvesA, &curvesB})
+    for (const auto& c : *set)
+      if (c.rows() != U || c.cols() != n || U == 0) {
+        status_ = Status::ShapeMismatch;
+        return *this;
+      }
   if (static_cast<Eigen::Index>(names.size()) != n ||
       (!options_.angular.empty() && static_cast<Eigen::Index>(options_.angular.size()) != n) ||
-      (!options_.limbs.empty() && static_cast<Eigen::Index>(options_.limbs.size()) != n)) {
+      (!options_.limbs.empty() && static_cast<Eigen::Index>(options_.limbs.size()) != n) ||
+      (!trialsA.empty() && trialsA.size() != curvesA.size()) || (!trialsB.empty() && trialsB.size() != curvesB.size())) {
     status_ = Status::NamesMismatch;
     return *this;
   }
-  const int nA = static_cast<int>(curvesA.size()), nB = static_cast<int>(curvesB.size());
+  Eigen::MatrixXd meanA, sdA, meanB, sdB;
+  if (!meanSd(curvesA, meanA, sdA) || !meanSd(curvesB, meanB, sdB)) {
+    status_ = Status::NonFinite;
+    return *this;
+  }
+  Eigen::RowVectorXd scale(n);
+  for (Eigen::Index d = 0; d < n; ++d) scale(d) = options_.angular.empty() || options_.angular[d] ? 180.0 / M_PI : 1.0;
+
+  // The design: trials are the units of inference.
+  std::vector<Eigen::MatrixXd> unitsA, unitsB;
+  std::vector<int> countA, countB;
+  trialMeans(curvesA, trialsA, scale, unitsA, countA);
+  trialMeans(curvesB, trialsB, scale, unitsB, countB);
+  Inference& inf = inference_;
+  inf.trialsA = static_cast<int>(unitsA.size());
+  inf.trialsB = static_cast<int>(unitsB.size());
+  inf.stridesA = static_cast<int>(curvesA.size());
+  inf.stridesB = static_cast<int>(curvesB.size());
+  inf.bands = curvesA.size() >= 2 && curvesB.size() >= 2;
+  CurvePermutationTest test({options_.alpha, options_.permutations, options_.seed});
+  TrialBootstrap boot({options_.bootstrap, 1.0 - options_.alpha, options_.seed});
+  if (inf.trialsA < options_.minTrials || inf.trialsB < options_.minTrials) {
+    inf.reason = "descriptive only: A has " + std::to_string(inf.trialsA) + " trial(s), B " + std::to_string(inf.trialsB) +
+                 "; inference (permutation over trials, trial bootstrap) needs at least " +
+                 std::to_string(options_.minTrials) + " trials per performer" +
+                 (inf.bands ? "" : "; one stride on a side: no SD band");
+  } else if (test.compute(unitsA, unitsB).info() != CurvePermutationTest::Status::Ok) {
+    inf.reason = "descriptive only: the permutation test failed on the trial means";
+  } else {
+    inf.computed = true;
+    inf.permutations = test.permutations();
+    inf.exhaustive = test.exhaustive();
+    inf.smallestP = 1.0 / test.permutations();
+    inf.overallThreshold = test.overallThreshold();
+    inf.overallPValue = test.overallPValue();
+    if (options_.bootstrap > 1 && boot.compute(unitsA, countA, unitsB, countB).info() == TrialBootstrap::Status::Ok)
+      inf.bootstrapResamples = options_.bootstrap;
+  }
+
   dimensions_.resize(n);
   for (Eigen::Index d = 0; d < n; ++d) {
     Dimension& out = dimensions_[d];
     out.name = names[d];
     out.limb = options_.limbs.empty() ? names[d] : options_.limbs[d];
     out.angular = options_.angular.empty() || options_.angular[d];
-    const double scale = out.angular ? 180.0 / M_PI : 1.0;
-    out.meanA = bandA.mean().col(d) * scale;
-    out.meanB = bandB.mean().col(d) * scale;
-    out.sdA = bandA.sd().col(d) * scale;
-    out.sdB = bandB.sd().col(d) * scale;
+    out.meanA = meanA.col(d) * scale(d);
+    out.meanB = meanB.col(d) * scale(d);
+    out.sdA = sdA.col(d) * scale(d);
+    out.sdB = sdB.col(d) * scale(d);
     out.difference = out.meanA - out.meanB;
-    out.t.resize(U);
-    out.pValue.resize(U);
-    for (Eigen::Index u = 0; u < U; ++u) {
-      const auto r = WelchTest::compute(out.meanA(u), out.sdA(u) * out.sdA(u), nA, out.meanB(u),
-                                        out.sdB(u) * out.sdB(u), nB);
-      out.t(u) = r.t;
-      out.pValue(u) = r.pValue;
-    }
-    out.significant = WelchTest::benjaminiHochberg(out.pValue, options_.alpha);
-    out.rmsDifference = std::sqrt(out.difference.squaredNorm() / double(U));
+    const TrialBootstrap::Effect e = TrialBootstrap::effect(out.difference);
+    out.rmsDifference = e.rms;
+    out.offset = e.offset;
+    out.shapeRms = e.shapeRms;
     Eigen::Index arg;
     out.maxAbsDifference = out.difference.cwiseAbs().maxCoeff(&arg);
+    out.maxDifferenceSample = static_cast<int>(arg);
     out.maxDifferencePhase = double(arg) / double(U);
     out.rangeA = out.meanA.maxCoeff() - out.meanA.minCoeff();
     out.rangeB = out.meanB.maxCoeff() - out.meanB.minCoeff();
+    out.significant = Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(U, false);
+    if (inf.computed) {
+      out.t = test.t().col(d);
+      out.threshold = test.threshold()(d);
+      out.pValue = test.pValue()(d);
+      out.significant = out.t.array().abs() > out.threshold;
+      if (inf.bootstrapResamples > 0) {
+        out.offsetInterval = {boot.offsetLow()(d), boot.offsetHigh()(d)};
+        out.shapeInterval = {boot.shapeLow()(d), boot.shapeHigh()(d)};
+        out.rmsInterval = {boot.rmsLow()(d), boot.rmsHigh()(d)};
+        out.differenceLow = boot.differenceLow().col(d);
+        out.differenceHigh = boot.differenceHigh().col(d);
+      }
+    }
     out.significantShare = out.significant.cast<double>().mean();
   }
-  std::map<std::string, std::pair<double, std::pair<double, int>>> limbs;  // sum rms², sum share, count
+  struct Acc { double rms2 = 0, off2 = 0, shape2 = 0, share = 0; int count = 0; };
+  std::map<std::string, Acc> limbs;
   std::vector<std::string> order;
   for (const Dimension& d : dimensions_) {
     if (!limbs.count(d.limb)) order.push_back(d.limb);
-    auto& acc = limbs[d.limb];
-    acc.first += d.rmsDifference * d.rmsDifference;
-    acc.second.first += d.significantShare;
-    acc.second.second += 1;
+    Acc& acc = limbs[d.limb];
+    acc.rms2 += d.rmsDifference * d.rmsDifference;
+    acc.off2 += d.offset * d.offset;
+    acc.shape2 += d.shapeRms * d.shapeRms;
+    acc.share += d.significantShare;
+    acc.count += 1;
   }
   for (const std::string& name : order) {
-    const auto& acc = limbs[name];
-    ranking_.push_back({name, std::sqrt(acc.first / acc.second.second), acc.second.first / acc.second.second});
+    const Acc& a = limbs[name];
+    ranking_.push_back({name, std::sqrt(a.rms2 / a.count), std::sqrt(a.off2 / a.count), std::sqrt(a.shape2 / a.count),
+                        a.share / a.count});
   }
+  byOffset_ = ranking_;
+  byShape_ = ranking_;
   std::stable_sort(ranking_.begin(), ranking_.end(),
                    [](const Limb& a, const Limb& b) { return a.rmsDifference > b.rmsDifference; });
+  std::stable_sort(byOffset_.begin(), byOffset_.end(), [](const Limb& a, const Limb& b) { return a.offset > b.offset; });
+  std::stable_sort(byShape_.begin(), byShape_.end(), [](const Limb& a, const Limb& b) { return a.shapeRms > b.shapeRms; });
   status_ = Status::Ok;
   return *this;
 }

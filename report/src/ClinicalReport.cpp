@@ -160,8 +160,8 @@ const char* sectionHtml() {
   return R"html(<h2>Clinical kinematics (Plug-in Gait conventions)</h2>
 <p class="note">Hip, knee, ankle and pelvis angles as the conventional gait model defines them (docs/kinematics.md), over the same
 key-frame synchronised cycle as the limb angles, resampled on 0-100 % of the gait cycle from the right foot strike (101 samples).
-Bands: mean &plusmn; 1 SD over strides. Below each: the difference A &minus; B with its 95 % interval (Welch); grey: significant
-(Benjamini-Hochberg). Vertical lines: foot off (solid right, dashed left) of each performer.</p>
+Bands: mean &plusmn; 1 SD over strides. Below each: the difference A &minus; B with its 95 % interval (resampling trials); grey:
+significant over the whole curve (permutation of the maximum statistic over trials; none with fewer than 3 trials per performer). Vertical lines: foot off (solid right, dashed left) of each performer.</p>
 <div id="clinical"></div>
 )html";
 }

@@ -56,15 +56,89 @@ json performerJson(const Performer& p) {
   json skipped = json::array();
   for (const auto& s : p.skipped) skipped.push_back({{"file", s.file}, {"reason", s.reason}});
   return {{"label", p.label}, {"files", p.files}, {"strides_found", p.stridesFound},
-          {"strides_synchronised", p.stridesSynchronised}, {"skipped", skipped},
+          {"strides_synchronised", p.stridesSynchronised}, {"trials", p.trials}, {"skipped", skipped},
           {"own_paction", p.ownPActionNote}};
 }
 
 json rankingJson(const std::vector<analysis::StrideComparison::Limb>& ranking) {
   json r = json::array();
   for (const auto& l : ranking)
-    if (l.name != "u") r.push_back({{"limb", l.name}, {"rms_diff_deg", l.rmsDifference}, {"significant_share", l.significantShare}});
+    if (l.name != "u")
+      r.push_back({{"limb", l.name}, {"rms_diff_deg", l.rmsDifference}, {"significant_share", l.significantShare},
+                   {"offset_deg", l.offset}, {"shape_rms_deg", l.shapeRms},
+                   {"dominant", l.offset > l.shapeRms ? "offset" : "shape"}});
   return r;
+}
+
+json interval(const analysis::StrideComparison::Interval& i) {
+  if (!std::isfinite(i.low) || !std::isfinite(i.high)) return nullptr;
+  return json::array({i.low, i.high});
+}
+
+json finiteOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+// The lower-body limbs of the body model (BodyModel::limbsOf(LowerBody)); every other limb is upper body.
+bool lowerBody(const std::string& limb) {
+  return limb == "hip" || limb == "left_thigh" || limb == "right_thigh" || limb == "left_leg" || limb == "right_leg";
+}
+
+// How much of the squared RMS difference is constant offset, over all limb angles and per body half;
+// rms² = offset² + shape² per angle, so the shares add up.
+json offsetVersusShape(const ComparisonResult& r) {
+  struct Acc { double rms2 = 0, off2 = 0, shape2 = 0; int angles = 0; };
+  Acc all, upper, lower;
+  for (const auto& d : r.dimensions) {
+    if (!d.angular) continue;
+    for (Acc* a : {&all, lowerBody(d.limb) ? &lower : &upper}) {
+      a->rms2 += d.rmsDifference * d.rmsDifference;
+      a->off2 += d.offset * d.offset;
+      a->shape2 += d.shapeRms * d.shapeRms;
+      ++a->angles;
+    }
+  }
+  auto part = [](const Acc& a) -> json {
+    if (a.angles == 0) return nullptr;
+    return {{"angles", a.angles}, {"rms_diff_deg", std::sqrt(a.rms2 / a.angles)}, {"offset_deg", std::sqrt(a.off2 / a.angles)},
+            {"shape_rms_deg", std::sqrt(a.shape2 / a.angles)}, {"offset_share", a.rms2 > 0 ? a.off2 / a.rms2 : 0.0}};
+  };
+  json j = {{"all", part(all)}, {"upper_body", part(upper)}, {"lower_body", part(lower)},
+            {"about", "per body part: root mean square over its limb angles; offset_share = sum of offset^2 / sum of "
+                      "rms_diff^2 (rms_diff^2 = offset^2 + shape_rms^2 for every angle)"}};
+  const double share = all.rms2 > 0 ? all.off2 / all.rms2 : 0.0;
+  j["dominant"] = share > 0.5 ? "offset" : "shape";
+  char text[400];
+  std::snprintf(text, sizeof text, "%s dominates: %.0f %% of the squared RMS difference over the %d limb angles is constant offset, %.0f %% shape",
+                share > 0.5 ? "offset" : "shape", 100 * share, all.angles, 100 * (1 - share));
+  std::string t = text;
+  if (upper.angles && lower.angles) {
+    const double su = std::sqrt(upper.shape2 / upper.angles), sl = std::sqrt(lower.shape2 / lower.angles);
+    const double ru = std::sqrt(upper.rms2 / upper.angles), rl = std::sqrt(lower.rms2 / lower.angles);
+    std::snprintf(text, sizeof text, "; RMS difference upper body %.1f° vs lower body %.1f°, shape alone %.1f° vs %.1f° (%s body differs more in shape)",
+                  ru, rl, su, sl, su > sl ? "upper" : "lower");
+    t += text;
+  }
+  j["text"] = t;
+  return j;
+}
+
+json inferenceJson(const ComparisonResult& r) {
+  const auto& i = r.inference;
+  json j = {{"computed", i.computed}, {"units", "trials"}, {"trials_a", i.trialsA}, {"trials_b", i.trialsB},
+            {"strides_a", i.stridesA}, {"strides_b", i.stridesB}, {"bands", i.bands}, {"alpha", r.alpha},
+            {"min_trials", 3}};
+  j["reason"] = i.computed ? json(nullptr) : json(i.reason);
+  j["method"] = "each trial's mean curve is one unit; Welch t of the trial means per sample; significance over the whole "
+                "curve by permutation of the maximum |t| over trials (family-wise error alpha per limb angle); "
+                "intervals (95 %) of offset, shape, RMS and the difference curve by resampling trials within each performer";
+  if (i.computed) {
+    j["permutations"] = i.permutations;
+    j["exhaustive"] = i.exhaustive;
+    j["smallest_p"] = i.smallestP;
+    j["whole_body_threshold_t"] = i.overallThreshold;
+    j["whole_body_p"] = i.overallPValue;
+    j["bootstrap_resamples"] = i.bootstrapResamples;
+  }
+  return j;
 }
 
 std::string escapeHtml(const std::string& s) {
@@ -106,27 +180,41 @@ json ReportWriter::summary(const ComparisonResult& r) {
   for (const auto& d : r.dimensions) {
     const auto [limb, angle] = limbAndAngle(d.name);
     if (angle.empty()) continue;  // u (normalised pelvis height) is reported below, not as a limb angle
+    const double maxPct = d.maxDifferenceSample < static_cast<int>(r.phasePercent.size()) ? r.phasePercent(d.maxDifferenceSample) : 0.0;
     limbs.push_back({{"limb", limb}, {"angle", angle}, {"rms_diff_deg", d.rmsDifference},
                      {"max_diff_deg", d.maxAbsDifference}, {"max_diff_phase", d.maxDifferencePhase},
-                     {"rom_a_deg", d.rangeA}, {"rom_b_deg", d.rangeB}, {"significant_share", d.significantShare}});
+                     {"max_diff_phase_pct", maxPct},
+                     {"rom_a_deg", d.rangeA}, {"rom_b_deg", d.rangeB}, {"significant_share", d.significantShare},
+                     {"offset_deg", d.offset}, {"shape_rms_deg", d.shapeRms},
+                     {"dominant", std::abs(d.offset) > d.shapeRms ? "offset" : "shape"},
+                     {"offset_ci95_deg", interval(d.offsetInterval)}, {"shape_rms_ci95_deg", interval(d.shapeInterval)},
+                     {"rms_diff_ci95_deg", interval(d.rmsInterval)}, {"p_value", finiteOrNull(d.pValue)},
+                     {"threshold_t", finiteOrNull(d.threshold)}});
   }
   j["limbs"] = limbs;
   for (const auto& d : r.dimensions)
     if (d.name == "u")
       j["pelvis_height"] = {{"rms_diff", d.rmsDifference}, {"max_diff", d.maxAbsDifference}, {"rom_a", d.rangeA},
                             {"rom_b", d.rangeB}, {"significant_share", d.significantShare},
+                            {"offset", d.offset}, {"shape_rms", d.shapeRms},
                             {"unit", "pelvis height / leg length"}};
   j["ranking"] = rankingJson(r.ranking);
+  j["ranking_by_offset"] = rankingJson(r.rankingByOffset);
+  j["ranking_by_shape"] = rankingJson(r.rankingByShape);
+  j["offset_vs_shape"] = offsetVersusShape(r);
+  j["inference"] = inferenceJson(r);
   json al;
   for (const auto& a : r.alignments)
     al[a.method] = {{"residual_phase_variance", 0.5 * (a.residualVarianceA + a.residualVarianceB)},
                     {"residual_phase_variance_a", a.residualVarianceA},
                     {"residual_phase_variance_b", a.residualVarianceB},
-                    {"mean_significant_share", a.meanSignificantShare},
+                    {"mean_significant_share", a.meanSignificantShare}, {"inference", a.inference},
                     {"ranking", rankingJson(a.ranking)}};
   j["alignment"] = al;
   j["alpha"] = r.alpha;
-  j["significance"] = "Welch t per phase sample, Benjamini-Hochberg FDR per limb angle";
+  j["significance"] = r.inference.computed
+                          ? "trials as units: permutation of the maximum Welch t over the whole curve, family-wise error alpha per limb angle"
+                          : "none: " + r.inference.reason;
   j["clinical"] = clinical::summary(r);
   return j;
 }
@@ -134,20 +222,23 @@ json ReportWriter::summary(const ComparisonResult& r) {
 std::string ReportWriter::curvesCsv(const ComparisonResult& r) {
   std::ostringstream out;
   out << "performer,limb,angle,phase_pct,mean,sd,strides\n";
-  const std::vector<int> order = gaitOrder(r.phasePercent);
   char line[512];
+  // 0, 1, ..., 100 % of the gait cycle (each stride resampled there before the statistics); the SD
+  // is left empty when a performer has one stride (no band).
   for (int side = 0; side < 2; ++side) {
     const Performer& p = side == 0 ? r.a : r.b;
     std::string label = p.label;
     std::replace(label.begin(), label.end(), ',', ';');
-    for (const auto& d : r.dimensions) {
-      auto [limb, angle] = limbAndAngle(d.name);
+    for (std::size_t k = 0; k < r.dimensions.size() && k < r.percentCurves.size(); ++k) {
+      auto [limb, angle] = limbAndAngle(r.dimensions[k].name);
       if (angle.empty()) angle = "height";
-      const Eigen::VectorXd& mean = side == 0 ? d.meanA : d.meanB;
-      const Eigen::VectorXd& sd = side == 0 ? d.sdA : d.sdB;
-      for (int i : order) {
-        std::snprintf(line, sizeof line, "%s,%s,%s,%.3f,%.6g,%.6g,%d\n", label.c_str(), limb.c_str(), angle.c_str(),
-                      r.phasePercent(i), mean(i), sd(i), p.stridesSynchronised);
+      const Eigen::VectorXd& mean = side == 0 ? r.percentCurves[k].meanA : r.percentCurves[k].meanB;
+      const Eigen::VectorXd& sd = side == 0 ? r.percentCurves[k].sdA : r.percentCurves[k].sdB;
+      for (Eigen::Index i = 0; i < mean.size(); ++i) {
+        char sdText[32] = "";
+        if (p.stridesSynchronised > 1) std::snprintf(sdText, sizeof sdText, "%.6g", sd(i));
+        std::snprintf(line, sizeof line, "%s,%s,%s,%.3f,%.6g,%s,%d\n", label.c_str(), limb.c_str(), angle.c_str(),
+                      static_cast<double>(i), mean(i), sdText, p.stridesSynchronised);
         out << line;
       }
     }
@@ -261,9 +352,18 @@ ul.skipped { margin: 4px 0; padding-left: 18px; font-size: 12.5px; }
 <div class="cards" id="cards"></div>
 <h2>Which limbs differ</h2>
 <p class="note">Limbs ranked by RMS difference of the mean curves (degrees, over the key-frame synchronised cycle), with the
-share of the cycle where the difference is significant (Welch t per phase sample, Benjamini-Hochberg FDR &alpha; per limb angle).</p>
+share of the cycle where the difference is significant (trials as units: Welch t of the trial means, permutation of the
+maximum over the whole curve, family-wise error &alpha; per limb angle).</p>
+<div class="panel" id="inference-note"></div>
 <div class="panel"><canvas id="chart-ranking" height="300"></canvas></div>
 <div class="panel" style="overflow:auto; margin-top: 12px"><table id="ranking-table"></table></div>
+<h2>Offset or shape?</h2>
+<p class="note">Each limb angle's difference split into its constant offset (mean difference over the cycle, which a different
+marker placement or skeleton calibration alone can produce) and its shape (RMS once the offset is removed); RMS&sup2; =
+offset&sup2; + shape&sup2;. Per limb: root mean square over its three angles. Intervals: 95 %, resampling trials.</p>
+<div class="panel" id="offset-shape-text"></div>
+<div class="panel"><canvas id="chart-offset-shape" height="300"></canvas></div>
+<div class="panel" style="overflow:auto; margin-top: 12px"><table id="offset-shape-table"></table></div>
 <h2>The action model</h2>
 <div class="grid2">
 <div class="panel"><h3>Mahalanobis distance along the mean manifold (paper Fig. 5)</h3><canvas id="chart-profile" height="240"></canvas>
@@ -346,6 +446,33 @@ performer's own p-action. Grey background: difference significant. Purple dotted
   });
   document.getElementById('ranking-table').innerHTML = t;
 
+  // Inference: what was possible, or why the comparison is descriptive.
+  const inf = S.inference;
+  document.getElementById('inference-note').innerHTML = inf.computed
+    ? '<b>Inference</b> over ' + inf.trials_a + ' trials of <span class="a">' + esc(L[0]) + '</span> and ' + inf.trials_b +
+      ' of <span class="b">' + esc(L[1]) + '</span> (' + inf.strides_a + ' / ' + inf.strides_b + ' strides): ' +
+      inf.permutations + (inf.exhaustive ? ' relabellings (all)' : ' random relabellings') + ' of the trials, smallest attainable p ' +
+      fmt(inf.smallest_p, 4) + '; whole-body p ' + fmt(inf.whole_body_p, 4) + '; ' + inf.bootstrap_resamples + ' trial resamples for the intervals.'
+    : '<b>Descriptive only</b>: ' + esc(inf.reason) + '. No part of the cycle is called significant.';
+  // Offset vs shape: text, chart and table.
+  const ovs = S.offset_vs_shape;
+  document.getElementById('offset-shape-text').innerHTML = '<b>' + esc(ovs.text) + '.</b>';
+  make('chart-offset-shape', {type: 'bar', data: {labels: S.ranking.map((l) => l.limb.replace('_', ' ')),
+    datasets: [{label: 'offset (°)', data: S.ranking.map((l) => l.offset_deg), backgroundColor: '#b0a36b'},
+               {label: 'shape RMS (°)', data: S.ranking.map((l) => l.shape_rms_deg), backgroundColor: '#3d8f74'}]},
+    options: {indexAxis: 'y', scales: {y: {ticks: {autoSkip: false}}, x: {title: {display: true, text: 'degrees (limbs in RMS order)'}}}}});
+  const ci = (c) => c ? ' <span class="muted">[' + fmt(c[0], 1) + ', ' + fmt(c[1], 1) + ']</span>' : '';
+  let ot = '<tr><th>limb angle</th><th>RMS °</th><th>offset °</th><th>shape °</th><th>dominant</th><th>p (curve)</th><th>largest at % cycle</th></tr>';
+  S.ranking.forEach((l) => ['elevation', 'latitude', 'longitude'].forEach((a) => {
+    const e = (byLimb[l.limb] || {})[a]; if (!e) return;
+    ot += '<tr><td>' + esc(l.limb.replace('_', ' ')) + ' ' + a + '</td><td>' + fmt(e.rms_diff_deg, 1) + ci(e.rms_diff_ci95_deg) + '</td><td>' +
+      fmt(e.offset_deg, 1) + ci(e.offset_ci95_deg) + '</td><td>' + fmt(e.shape_rms_deg, 1) + ci(e.shape_rms_ci95_deg) + '</td><td>' + e.dominant +
+      '</td><td>' + (e.p_value === null ? '–' : fmt(e.p_value, 3)) + '</td><td>' + fmt(e.max_diff_phase_pct, 0) + '</td></tr>'; }));
+  const rk = (list, key) => list.slice(0, 4).map((l) => esc(l.limb.replace('_', ' ')) + ' ' + fmt(l[key], 1)).join(', ');
+  ot += '<tr><td colspan="7" style="text-align:left">by RMS: ' + rk(S.ranking, 'rms_diff_deg') + ' · by offset: ' +
+    rk(S.ranking_by_offset, 'offset_deg') + ' · by shape: ' + rk(S.ranking_by_shape, 'shape_rms_deg') + '</td></tr>';
+  document.getElementById('offset-shape-table').innerHTML = ot;
+
   // Fig. 5: Mahalanobis profile with key-frames.
   make('chart-profile', {type: 'scatter', data: {datasets: [
     {label: 'd along the mean manifold', type: 'line', data: pts(D.profile.p, D.profile.d), borderColor: '#333', pointRadius: 0, borderWidth: 1.6},
@@ -419,13 +546,12 @@ performer's own p-action. Grey background: difference significant. Purple dotted
       const canvas = el('canvas', {id: id}); canvas.setAttribute('height', '170');
       panel.appendChild(canvas); row.appendChild(panel);
       const up = (m, s) => m.map((v, i) => v + s[i]), lo = (m, s) => m.map((v, i) => v - s[i]);
-      const ds = [
-        {label: L[0] + ' +SD', data: pts(D.phase, up(d.meanA, d.sdA)), borderWidth: 0, pointRadius: 0, fill: false},
-        {label: L[0] + ' −SD', data: pts(D.phase, lo(d.meanA, d.sdA)), borderWidth: 0, pointRadius: 0, fill: '-1', backgroundColor: CA_F},
-        {label: L[0], data: pts(D.phase, d.meanA), borderColor: CA, borderWidth: 2, pointRadius: 0},
-        {label: L[1] + ' +SD', data: pts(D.phase, up(d.meanB, d.sdB)), borderWidth: 0, pointRadius: 0, fill: false},
-        {label: L[1] + ' −SD', data: pts(D.phase, lo(d.meanB, d.sdB)), borderWidth: 0, pointRadius: 0, fill: '-1', backgroundColor: CB_F},
-        {label: L[1], data: pts(D.phase, d.meanB), borderColor: CB, borderWidth: 2, pointRadius: 0}];
+      // One stride on a side: its curve alone, no band (inference.bands is false).
+      const band = (m, s, lab, fillC) => S.performers[lab].strides_synchronised > 1 ? [
+        {label: 'SD+', data: pts(D.phase, up(m, s)), borderWidth: 0, pointRadius: 0, fill: false},
+        {label: 'SD−', data: pts(D.phase, lo(m, s)), borderWidth: 0, pointRadius: 0, fill: '-1', backgroundColor: fillC}] : [];
+      const ds = band(d.meanA, d.sdA, 'a', CA_F).concat([{label: L[0], data: pts(D.phase, d.meanA), borderColor: CA, borderWidth: 2, pointRadius: 0}],
+        band(d.meanB, d.sdB, 'b', CB_F), [{label: L[1], data: pts(D.phase, d.meanB), borderColor: CB, borderWidth: 2, pointRadius: 0}]);
       d.own.forEach((c, i) => { if (c) ds.push({label: L[i] + ' p-action', data: pts(D.phase, c), borderColor: i ? CB : CA, borderWidth: 1.2, borderDash: [5, 3], pointRadius: 0}); });
       make(id, {type: 'line', data: {datasets: ds}, options: {
         plugins: {legend: {display: false}, sigShade: {sig: d.sig}},
@@ -434,7 +560,7 @@ performer's own p-action. Grey background: difference significant. Purple dotted
     });
   });
   const legend = el('p', {className: 'note'}, '<span class="a">━ ' + esc(L[0]) + '</span> &nbsp; <span class="b">━ ' + esc(L[1]) +
-    '</span> &nbsp; bands ±1 SD · dashed: own p-action');
+    '</span> &nbsp; ' + (inf.bands ? 'bands ±1 SD' : 'no SD band: a performer has one stride') + ' · dashed: own p-action');
   limbsDiv.insertBefore(legend, limbsDiv.firstChild);
 
 )html";

@@ -6,6 +6,8 @@
 
 #include "analysis/SyntheticGait.h"
 #include "aspace/analysis/CurveBand.h"
+#include "aspace/analysis/CurvePermutationTest.h"
+#include "aspace/analysis/TrialBootstrap.h"
 #include "aspace/analysis/WelchTest.h"
 
 using namespace aspace::analysis;
@@ -80,7 +82,146 @@ TEST(StrideComparison, OffsetLimbIsRankedFirstWithExactFigures) {
   EXPECT_EQ(cmp.limbRanking()[0].name, "thigh");
   EXPECT_NEAR(cmp.limbRanking()[0].rmsDifference, std::sqrt((25.0 + 6.25) / 2.0), 1e-12);
   EXPECT_EQ(cmp.compute(A, B, {"too", "few"}).info(), StrideComparison::Status::NamesMismatch);
-  EXPECT_EQ(cmp.compute({A[0]}, B, {"u", "a", "b", "c", "d"}).info(), StrideComparison::Status::TooFewStrides);
+  EXPECT_EQ(cmp.compute({}, B, {"u", "a", "b", "c", "d"}).info(), StrideComparison::Status::TooFewStrides);
+  // rms² = offset² + shape² for every dimension; a pure offset has no shape.
+  ASSERT_EQ(cmp.compute(A, B, {"u", "hip.elev", "hip.lat", "thigh.elev", "thigh.lat"}).info(), StrideComparison::Status::Ok);
+  for (const auto& x : cmp.dimensions())
+    EXPECT_NEAR(x.rmsDifference * x.rmsDifference, x.offset * x.offset + x.shapeRms * x.shapeRms, 1e-9) << x.name;
+  EXPECT_NEAR(cmp.dimensions()[3].offset, -5.0, 1e-12);
+  EXPECT_NEAR(cmp.dimensions()[3].shapeRms, 0.0, 1e-9);
+  EXPECT_EQ(cmp.limbRankingByOffset()[0].name, "thigh");
+  EXPECT_NEAR(cmp.limbRankingByShape()[0].shapeRms, 0.0, 1e-9);
+  // Eight curves, no trials given: each curve its own unit, 8 vs 8 -> 2000 random relabellings.
+  EXPECT_TRUE(cmp.inference().computed);
+  EXPECT_EQ(cmp.inference().permutations, 2000);
+  EXPECT_FALSE(cmp.inference().exhaustive);
+  // The 5° offset lies far outside its trial-bootstrap interval's opposite sign and inside its own.
+  EXPECT_LE(cmp.dimensions()[3].offsetInterval.low, -5.0 + 1e-9);
+  EXPECT_GE(cmp.dimensions()[3].offsetInterval.high, -5.0 - 1e-9);
+}
+
+// Golden values worked by hand: units A {0, 1}, B {2, 4}, one sample. Welch t = −2.5 / sqrt(1.25);
+// the 6 relabellings give |t| 2.236 (twice), 0.832 (twice), 0.243 (twice): p = 2 / 6, and the
+// critical value (6th of 6) is the observed |t| itself, so nothing exceeds it.
+TEST(CurvePermutationTest, ExhaustiveRelabellingsGoldenValues) {
+  auto unit = [](double v) { return Eigen::MatrixXd::Constant(1, 1, v); };
+  CurvePermutationTest test;
+  ASSERT_EQ(test.compute({unit(0), unit(1)}, {unit(2), unit(4)}).info(), CurvePermutationTest::Status::Ok);
+  EXPECT_TRUE(test.exhaustive());
+  EXPECT_EQ(test.permutations(), 6);
+  EXPECT_NEAR(test.t()(0, 0), -2.5 / std::sqrt(1.25), 1e-12);
+  EXPECT_NEAR(test.pValue()(0), 2.0 / 6.0, 1e-12);
+  EXPECT_NEAR(test.threshold()(0), 2.5 / std::sqrt(1.25), 1e-12);
+  EXPECT_NEAR(test.overallPValue(), 2.0 / 6.0, 1e-12);
+  EXPECT_EQ(test.compute({unit(0)}, {unit(2), unit(4)}).info(), CurvePermutationTest::Status::TooFewUnits);
+}
+
+// With 3 units a side the 20 relabellings come in mirrored pairs: p >= 0.1 however large the effect,
+// so nothing is significant at 0.05. With 3 vs 4 (35 relabellings) a large effect reaches p = 1/35.
+TEST(CurvePermutationTest, SmallDesignsHaveAFloorOnP) {
+  auto curve = [](double level, double wobble) {
+    Eigen::MatrixXd c(50, 2);
+    for (int u = 0; u < 50; ++u) c.row(u) << level + wobble * std::sin(0.3 * u), std::cos(0.1 * u) + wobble;
+    return c;
+  };
+  const std::vector<Eigen::MatrixXd> a = {curve(0, 0.1), curve(0.2, -0.1), curve(0.1, 0.05)};
+  std::vector<Eigen::MatrixXd> b = {curve(10, 0.1), curve(10.2, 0.0), curve(9.9, -0.05)};
+  CurvePermutationTest test;
+  ASSERT_EQ(test.compute(a, b).info(), CurvePermutationTest::Status::Ok);
+  EXPECT_EQ(test.permutations(), 20);
+  EXPECT_NEAR(test.pValue()(0), 0.1, 1e-12);
+  EXPECT_FALSE((test.t().col(0).array().abs() > test.threshold()(0)).any());
+  b.push_back(curve(10.1, 0.02));
+  ASSERT_EQ(test.compute(a, b).info(), CurvePermutationTest::Status::Ok);
+  EXPECT_EQ(test.permutations(), 35);
+  EXPECT_NEAR(test.pValue()(0), 1.0 / 35.0, 1e-12);
+  EXPECT_TRUE((test.t().col(0).array().abs() > test.threshold()(0)).all());
+}
+
+// Strides of one trial are not independent: copying every stride of a trial five times (what a long
+// trial with many strides looks like to a stride-level test) changes nothing at the trial level,
+// and two trials per performer give no inference at all, whatever the stride count.
+TEST(StrideComparison, TrialsAreTheUnitsNotStrides) {
+  auto curve = [](double level, double phase) {
+    Eigen::MatrixXd c(40, 1);
+    for (int u = 0; u < 40; ++u) c(u, 0) = level + 0.05 * std::sin(0.2 * u + phase);
+    return c;
+  };
+  std::vector<Eigen::MatrixXd> a, b, a5;
+  std::vector<int> ta, tb, ta5;
+  for (int trial = 0; trial < 4; ++trial) {
+    a.push_back(curve(0.01 * trial, trial));
+    ta.push_back(trial);
+    b.push_back(curve(0.02 + 0.01 * trial, 2 * trial));
+    tb.push_back(trial);
+    for (int k = 0; k < 5; ++k) {
+      a5.push_back(a.back());
+      ta5.push_back(trial);
+    }
+  }
+  StrideComparison one, five;
+  ASSERT_EQ(one.compute(a, b, {"x"}, ta, tb).info(), StrideComparison::Status::Ok);
+  ASSERT_EQ(five.compute(a5, b, {"x"}, ta5, tb).info(), StrideComparison::Status::Ok);
+  EXPECT_EQ(five.inference().trialsA, 4);
+  EXPECT_EQ(five.inference().stridesA, 20);
+  EXPECT_LT((one.dimensions()[0].t - five.dimensions()[0].t).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_DOUBLE_EQ(one.dimensions()[0].pValue, five.dimensions()[0].pValue);
+  EXPECT_EQ(one.dimensions()[0].significantShare, five.dimensions()[0].significantShare);
+  // 10 strides per side from 2 trials each: descriptive, with the reason; nothing significant.
+  std::vector<Eigen::MatrixXd> x, y;
+  std::vector<int> tx, ty;
+  for (int k = 0; k < 10; ++k) {
+    x.push_back(curve(0.0, k));
+    tx.push_back(k % 2);
+    y.push_back(curve(0.5, k));
+    ty.push_back(k % 2);
+  }
+  StrideComparison two;
+  ASSERT_EQ(two.compute(x, y, {"x"}, tx, ty).info(), StrideComparison::Status::Ok);
+  EXPECT_FALSE(two.inference().computed);
+  EXPECT_EQ(two.inference().trialsA, 2);
+  EXPECT_NE(two.inference().reason.find("needs at least 3 trials per performer"), std::string::npos) << two.inference().reason;
+  EXPECT_EQ(two.dimensions()[0].significantShare, 0.0);
+  EXPECT_EQ(two.dimensions()[0].t.size(), 0);
+  EXPECT_FALSE(std::isfinite(two.dimensions()[0].offsetInterval.low));
+  EXPECT_NEAR(two.dimensions()[0].offset, -0.5 * 180 / M_PI, 1e-9);
+  // One stride a side: the curves are compared, no band, no test.
+  StrideComparison single;
+  ASSERT_EQ(single.compute({x[0]}, {y[0]}, {"x"}).info(), StrideComparison::Status::Ok);
+  EXPECT_FALSE(single.inference().bands);
+  EXPECT_FALSE(single.inference().computed);
+  EXPECT_NE(single.inference().reason.find("no SD band"), std::string::npos);
+  EXPECT_EQ(single.dimensions()[0].sdA.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_NEAR(single.dimensions()[0].rmsDifference, 0.5 * 180 / M_PI, 1e-9);
+}
+
+// Intervals by resampling trials: identical trials leave no spread (the interval is the point);
+// the identity rms² = offset² + shape² holds for any curve.
+TEST(TrialBootstrap, IntervalsFromTrialsGoldenValues) {
+  Eigen::VectorXd d(4);
+  d << 1, 3, -1, 5;
+  const auto e = TrialBootstrap::effect(d);
+  EXPECT_DOUBLE_EQ(e.offset, 2.0);
+  EXPECT_DOUBLE_EQ(e.rms, 3.0);  // sqrt(36 / 4)
+  EXPECT_DOUBLE_EQ(e.shapeRms, std::sqrt(5.0));  // deviations -1, 1, -3, 3
+  const Eigen::MatrixXd flat = Eigen::MatrixXd::Constant(10, 1, 2.0), zero = Eigen::MatrixXd::Zero(10, 1);
+  TrialBootstrap boot;
+  ASSERT_EQ(boot.compute({flat, flat, flat}, {2, 3, 1}, {zero, zero, zero}, {1, 1, 1}).info(), TrialBootstrap::Status::Ok);
+  EXPECT_DOUBLE_EQ(boot.offsetLow()(0), 2.0);
+  EXPECT_DOUBLE_EQ(boot.offsetHigh()(0), 2.0);
+  EXPECT_NEAR(boot.shapeHigh()(0), 0.0, 1e-12);
+  // Trials at 0, 1, 2 (one stride each) against 0: the offset's interval lies within [0, 2] and
+  // contains the point estimate 1; deterministic (fixed seed).
+  TrialBootstrap again;
+  const Eigen::MatrixXd one = Eigen::MatrixXd::Constant(10, 1, 1.0);
+  boot.compute({zero, one, flat}, {1, 1, 1}, {zero, zero, zero}, {1, 1, 1});
+  again.compute({zero, one, flat}, {1, 1, 1}, {zero, zero, zero}, {1, 1, 1});
+  EXPECT_GE(boot.offsetLow()(0), 0.0);
+  EXPECT_LE(boot.offsetHigh()(0), 2.0);
+  EXPECT_LT(boot.offsetLow()(0), 1.0);
+  EXPECT_GT(boot.offsetHigh()(0), 1.0);
+  EXPECT_EQ(boot.offsetLow()(0), again.offsetLow()(0));
+  EXPECT_NEAR(boot.differenceHigh()(3, 0), boot.offsetHigh()(0), 1e-12);  // a flat difference: every sample alike
 }
 
 TEST(CurveBand, MeanSdAndResidualVariance) {

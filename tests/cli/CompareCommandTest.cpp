@@ -75,7 +75,7 @@ TEST(CompareCommand, WritesSummaryCurvesAndReport) {
 
   const std::string csv = slurp(dir + "/curves.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "performer,limb,angle,phase_pct,mean,sd,strides");
-  // The limb angles (37 dimensions x 100 samples per performer), then the clinical angles (limb = a joint).
+  // The limb angles (37 dimensions x 101 samples, 0..100 %, per performer), then the clinical angles (limb = a joint).
   int limbRows = 0, clinicalRows = 0;
   std::istringstream rows(csv.substr(csv.find('\n') + 1));
   for (std::string row; std::getline(rows, row);) {
@@ -84,7 +84,26 @@ TEST(CompareCommand, WritesSummaryCurvesAndReport) {
                           limb.find("_ankle") != std::string::npos || limb.find("_foot") != std::string::npos;
     ++(clinical ? clinicalRows : limbRows);
   }
-  EXPECT_EQ(limbRows, 2 * 37 * 100);
+  EXPECT_EQ(limbRows, 2 * 37 * 101);
+  EXPECT_NE(csv.find("\nCMU 07,right_arm,elevation,0.000,"), std::string::npos);
+  EXPECT_NE(csv.find("\nCMU 35,left_leg,longitude,100.000,"), std::string::npos);
+  // Offset and shape of every limb angle (rms² = offset² + shape²), rankings by each, the design.
+  for (const auto& e : j["limbs"]) {
+    const double rms = e["rms_diff_deg"], off = e["offset_deg"], shape = e["shape_rms_deg"];
+    EXPECT_NEAR(rms * rms, off * off + shape * shape, 1e-9);
+    EXPECT_TRUE(e.contains("max_diff_phase_pct"));
+    EXPECT_GE(e["max_diff_phase_pct"].get<double>(), 0.0);
+    EXPECT_LT(e["max_diff_phase_pct"].get<double>(), 100.0);
+    ASSERT_TRUE(e["offset_ci95_deg"].is_array());
+    EXPECT_LE(e["rms_diff_ci95_deg"][0].get<double>(), e["rms_diff_ci95_deg"][1].get<double>());
+  }
+  EXPECT_EQ(j["ranking_by_offset"].size(), 12u);
+  EXPECT_EQ(j["ranking_by_shape"].size(), 12u);
+  EXPECT_TRUE(j["offset_vs_shape"]["text"].get<std::string>().find("dominates") != std::string::npos);
+  EXPECT_TRUE(j["inference"]["computed"].get<bool>());
+  EXPECT_EQ(j["inference"]["trials_a"], 11);
+  EXPECT_EQ(j["inference"]["trials_b"], 14);
+  EXPECT_EQ(j["performers"]["b"]["trials"], 14);
   EXPECT_EQ(clinicalRows, 2 * 23 * 101);
   EXPECT_NE(csv.find("\nCMU 07,right_arm,elevation,"), std::string::npos);
 
@@ -100,11 +119,35 @@ TEST(CompareCommand, ClearErrors) {
                               " --b " + cmu("35_01.amc") + " --out /tmp/aspace_err_out", "cmp_err_model");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("07.asf"), std::string::npos) << r.err;
-  // A performer with one stride cannot give a band or a test.
-  r = runAspace("compare --model " + modelPath() + " --a " + cmu("02_02.amc") + " --b " + cmu("35_01.amc") + " " +
-                    cmu("35_02.amc") + " --out /tmp/aspace_err_out", "cmp_err_one");
-  EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find("performer A: 1 of 1 strides synchronise to the model, expected at least 2"), std::string::npos) << r.err;
+}
+
+// A performer with one stride (a force-plate trial often holds exactly one) is compared: curves, RMS,
+// offset and shape, but no band and no test, and the outputs say so.
+TEST(CompareCommand, OneStrideComparesWithoutBandsOrTests) {
+  const std::string out = (std::filesystem::temp_directory_path() / ("aspace_one_stride_" + std::to_string(::getpid()))).string();
+  const RunResult r = runAspace("compare --model " + modelPath() + " --a " + cmu("02_02.amc") + " --b " + cmu("35_01.amc") + " " +
+                                    cmu("35_02.amc") + " --out " + out + " --json", "cmp_one");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["performers"]["a"]["strides_synchronised"], 1);
+  EXPECT_FALSE(j["inference"]["computed"].get<bool>());
+  EXPECT_FALSE(j["inference"]["bands"].get<bool>());
+  const std::string reason = j["inference"]["reason"];
+  EXPECT_NE(reason.find("A has 1 trial(s)"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("no SD band"), std::string::npos) << reason;
+  EXPECT_NE(j["significance"].get<std::string>().find("none: descriptive only"), std::string::npos);
+  for (const auto& e : j["limbs"]) {
+    EXPECT_EQ(e["significant_share"].get<double>(), 0.0);
+    EXPECT_TRUE(e["offset_ci95_deg"].is_null());
+    EXPECT_GT(e["rms_diff_deg"].get<double>(), 0.0);
+  }
+  EXPECT_TRUE(j["alignment"]["keyframe"]["residual_phase_variance_a"].is_null());  // no spread in one stride
+  const std::string csv = slurp(out + "/curves.csv");
+  EXPECT_NE(csv.find("\nA,right_arm,elevation,50.000,"), std::string::npos);
+  const auto row = csv.substr(csv.find("\nA,right_arm,elevation,50.000,") + 1, 80);
+  EXPECT_NE(row.find(",,1\n"), std::string::npos) << row;  // no SD with one stride
+  const std::string html = slurp(out + "/report.html");
+  EXPECT_NE(html.find("A has 1 trial(s)"), std::string::npos);  // the reason travels into the page's data
 }
 
 TEST(CompareCommand, ReportRendersInHeadlessChromium) {
@@ -130,13 +173,19 @@ TEST(CompareCommand, ReportRendersInHeadlessChromium) {
   std::cout << "charts " << charts << ", drawn " << attribute(page, "data-charts-drawn") << ", errors "
             << attribute(page, "data-errors") << "\n";
   EXPECT_EQ(attribute(page, "data-errors"), "0");
-  // ranking, profile, postures, 2 p-actions, 37 limb angles (u included), and the clinical section's
+  // ranking, offset vs shape, profile, postures, 2 p-actions, 37 limb angles (u included), and the clinical section's
   // charts: curves and differences of 19 angles, curves only of the 4 constant knee angles.
   EXPECT_EQ(attribute(page, "data-clinical-charts"), "42");
   EXPECT_EQ(attribute(page, "data-stick-figures"), "6");
-  EXPECT_EQ(charts, "84");
+  // + the offset-vs-shape chart (issue 18).
+  EXPECT_EQ(charts, "85");
   EXPECT_EQ(attribute(page, "data-charts-drawn"), charts);
   EXPECT_EQ(attribute(page, "data-rendered"), "ok");
+  // The new panels were filled by the page's script: the design, and which of offset and shape dominates.
+  EXPECT_NE(page.find("id=\"inference-note\"><b>Inference</b> over 11 trials"), std::string::npos);
+  EXPECT_NE(page.find("id=\"offset-shape-text\"><b>"), std::string::npos);
+  EXPECT_NE(page.find("dominates: "), std::string::npos);
+  EXPECT_NE(page.find("<th>shape °</th>"), std::string::npos);
 
   const std::string png = (std::filesystem::path(::testing::TempDir()) / "aspace_report.png").string();
   std::filesystem::remove(png);

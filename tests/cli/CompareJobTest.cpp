@@ -120,7 +120,7 @@ TEST(CompareJob, UnsynchronisableStridesAreReportedNotDropped) {
     cli::compareStrides(cmuTraining().model, performer("statue", {frozen, frozen}), performer("35", strides35().strides));
     FAIL() << "expected JobError";
   } catch (const cli::JobError& e) {
-    EXPECT_NE(std::string(e.what()).find("performer statue: 0 of 2 strides synchronise to the model, expected at least 2"),
+    EXPECT_NE(std::string(e.what()).find("performer statue: 0 of 2 strides synchronise to the model, expected at least 1"),
               std::string::npos) << e.what();
   }
 }

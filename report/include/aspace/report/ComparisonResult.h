@@ -23,6 +23,7 @@ struct Performer {
   std::vector<std::string> files;
   int stridesFound = 0;               ///< strides cut from the files
   int stridesSynchronised = 0;        ///< strides that met every key-frame (used for bands and tests)
+  int trials = 0;                     ///< trials (files) those strides come from: the units of inference
   std::vector<SkippedItem> skipped;   ///< files and strides left out, with the reason
   Eigen::MatrixXd postureProjections; ///< P x 2..3: first aSpace coordinates of the postures (Fig. 7)
   Eigen::MatrixXd ownPAction;         ///< U x m: the performer's own p-action synchronised (Figs. 6, 8); may be empty
@@ -36,6 +37,13 @@ struct Alignment {
   double residualVarianceA = 0.0, residualVarianceB = 0.0;  ///< CurveBand::residualVariance, aSpace units
   double meanSignificantShare = 0.0;
   std::vector<analysis::StrideComparison::Limb> ranking;
+  bool inference = false;  ///< the shares come from the trial-level permutation test
+};
+
+/// Mean and SD per performer of one posture entry on 0, 1, ..., 100 % of the gait cycle (101 samples),
+/// each synchronised stride resampled there before the statistics.
+struct PercentCurves {
+  Eigen::VectorXd meanA, sdA, meanB, sdB;
 };
 
 struct ComparisonResult {
@@ -60,6 +68,10 @@ struct ComparisonResult {
   /// Key-frame synchronised per-stride statistics; dimensions in posture order, phase grid s = i / U.
   std::vector<analysis::StrideComparison::Dimension> dimensions;
   std::vector<analysis::StrideComparison::Limb> ranking;
+  std::vector<analysis::StrideComparison::Limb> rankingByOffset, rankingByShape;
+  analysis::StrideComparison::Inference inference;
+  /// dimensions' curves on 0..100 % in 101 samples (curves.csv), same order as dimensions.
+  std::vector<PercentCurves> percentCurves;
   std::vector<Alignment> alignments;  ///< keyframe, linear, dtw
   double alpha = 0.05;
   /// Hip, knee, ankle and pelvis angles over the synchronised cycle (its own block).

@@ -1,0 +1,140 @@
+#include "aspace/analysis/CurvePermutationTest.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace aspace::analysis {
+namespace {
+
+// splitmix64: a small fixed generator, so the relabellings are the same with every standard library.
+struct SplitMix {
+  std::uint64_t state;
+  std::uint64_t next() {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  int below(int n) { return static_cast<int>(next() % static_cast<std::uint64_t>(n)); }
+};
+
+double binomial(int n, int k) {
+  double c = 1.0;
+  for (int i = 1; i <= k; ++i) c = c * (n - k + i) / i;
+  return c;
+}
+
+// Order statistic k = ceil((1 − α) P) (1-based) of the permutation maxima: P(max > it) ≤ α.
+double criticalValue(std::vector<double> maxima, double alpha) {
+  const int P = static_cast<int>(maxima.size());
+  int k = static_cast<int>(std::ceil((1.0 - alpha) * P - 1e-9));
+  k = std::clamp(k, 1, P);
+  std::nth_element(maxima.begin(), maxima.begin() + (k - 1), maxima.end());
+  return maxima[static_cast<std::size_t>(k - 1)];
+}
+
+}  // namespace
+
+void CurvePermutationTest::welch(const Eigen::ArrayXXd& sumA, const Eigen::ArrayXXd& sqA, int nA,
+                                 const Eigen::ArrayXXd& sumB, const Eigen::ArrayXXd& sqB, int nB, Eigen::ArrayXXd& t) {
+  const Eigen::ArrayXXd meanA = sumA / nA, meanB = sumB / nB;
+  const Eigen::ArrayXXd varA = ((sqA - sumA * meanA) / (nA - 1)).max(0.0);
+  const Eigen::ArrayXXd varB = ((sqB - sumB * meanB) / (nB - 1)).max(0.0);
+  const Eigen::ArrayXXd se = (varA / nA + varB / nB).sqrt();
+  // Equal means with no spread: no evidence either way (t = 0), not a division by zero.
+  t = (se > 0).select((meanA - meanB) / se.max(1e-300), 0.0);
+}
+
+CurvePermutationTest& CurvePermutationTest::compute(const std::vector<Eigen::MatrixXd>& unitsA,
+                                                    const std::vector<Eigen::MatrixXd>& unitsB) {
+  status_ = Status::NotComputed;
+  // The smaller group goes first, so swapping A and B draws the same relabellings (t changes sign only).
+  if (unitsA.size() > unitsB.size()) {
+    compute(unitsB, unitsA);
+    t_ = -t_;
+    return *this;
+  }
+  const int nA = static_cast<int>(unitsA.size()), nB = static_cast<int>(unitsB.size()), N = nA + nB;
+  if (nA < 2 || nB < 2) {
+    status_ = Status::TooFewUnits;
+    return *this;
+  }
+  const Eigen::Index U = unitsA[0].rows(), n = unitsA[0].cols();
+  std::vector<const Eigen::MatrixXd*> units;
+  for (const auto& u : unitsA) units.push_back(&u);
+  for (const auto& u : unitsB) units.push_back(&u);
+  for (const auto* u : units) {
+    if (u->rows() != U || u->cols() != n || U == 0 || n == 0) {
+      status_ = Status::ShapeMismatch;
+      return *this;
+    }
+    if (!u->allFinite()) {
+      status_ = Status::NonFinite;
+      return *this;
+    }
+  }
+  Eigen::ArrayXXd total = Eigen::ArrayXXd::Zero(U, n), totalSq = Eigen::ArrayXXd::Zero(U, n);
+  for (const auto* u : units) {
+    total += u->array();
+    totalSq += u->array().square();
+  }
+  Eigen::ArrayXXd sumA(U, n), sqA(U, n), t(U, n);
+  // Max |t| per dimension (and overall) of one labelling; `inA` holds the N labels.
+  std::vector<std::vector<double>> maxima(static_cast<std::size_t>(n));
+  std::vector<double> overall;
+  auto evaluate = [&](const std::vector<char>& inA, bool observed) {
+    sumA.setZero();
+    sqA.setZero();
+    for (int i = 0; i < N; ++i)
+      if (inA[static_cast<std::size_t>(i)]) {
+        sumA += units[static_cast<std::size_t>(i)]->array();
+        sqA += units[static_cast<std::size_t>(i)]->array().square();
+      }
+    welch(sumA, sqA, nA, total - sumA, totalSq - sqA, nB, t);
+    if (observed) t_ = t.matrix();
+    const Eigen::ArrayXd colMax = t.abs().colwise().maxCoeff().transpose();
+    for (Eigen::Index d = 0; d < n; ++d) maxima[static_cast<std::size_t>(d)].push_back(colMax(d));
+    overall.push_back(colMax.maxCoeff());
+  };
+
+  std::vector<char> labels(static_cast<std::size_t>(N), 0);
+  std::fill(labels.begin(), labels.begin() + nA, 1);
+  evaluate(labels, true);
+  const double count = binomial(N, nA);
+  exhaustive_ = count <= options_.maxPermutations;
+  if (exhaustive_) {
+    // Every other choice of nA units out of N (prev_permutation walks the 1/0 patterns in order).
+    std::vector<char> pattern = labels;
+    while (std::prev_permutation(pattern.begin(), pattern.end())) evaluate(pattern, false);
+  } else {
+    SplitMix rng{options_.seed};
+    std::vector<int> index(static_cast<std::size_t>(N));
+    std::vector<char> drawn(static_cast<std::size_t>(N));
+    for (int p = 1; p < options_.maxPermutations; ++p) {
+      std::iota(index.begin(), index.end(), 0);
+      for (int i = 0; i < nA; ++i) std::swap(index[static_cast<std::size_t>(i)], index[static_cast<std::size_t>(i + rng.below(N - i))]);
+      std::fill(drawn.begin(), drawn.end(), 0);
+      for (int i = 0; i < nA; ++i) drawn[static_cast<std::size_t>(index[static_cast<std::size_t>(i)])] = 1;
+      evaluate(drawn, false);
+    }
+  }
+  permutations_ = static_cast<int>(overall.size());
+  threshold_.resize(n);
+  p_.resize(n);
+  for (Eigen::Index d = 0; d < n; ++d) {
+    const auto& m = maxima[static_cast<std::size_t>(d)];
+    threshold_(d) = criticalValue(m, options_.alpha);
+    // Ties within rounding count as reaching the observed value.
+    const double observed = m.front() * (1.0 - 1e-12);
+    p_(d) = static_cast<double>(std::count_if(m.begin(), m.end(), [&](double v) { return v >= observed; })) / permutations_;
+  }
+  overallThreshold_ = criticalValue(overall, options_.alpha);
+  const double observed = overall.front() * (1.0 - 1e-12);
+  overallP_ = static_cast<double>(std::count_if(overall.begin(), overall.end(), [&](double v) { return v >= observed; })) /
+              permutations_;
+  status_ = Status::Ok;
+  return *this;
+}
+
+}  // namespace aspace::analysis
