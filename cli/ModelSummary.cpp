@@ -1,6 +1,7 @@
 #include "ModelSummary.h"
 
 #include <cstdio>
+#include <map>
 #include <string>
 
 namespace aspace::cli {
@@ -33,6 +34,26 @@ nlohmann::json modelSummaryJson(const analysis::ActionModel& model) {
   };
   j["heel_peaks"] = {{"right", heel(model.rightHeelPeak)}, {"left", heel(model.leftHeelPeak)}};
   j["heel_troughs"] = {{"right", heel(model.rightHeelTrough)}, {"left", heel(model.leftHeelTrough)}};
+  const auto& st = model.stability;
+  if (st.resamples > 0) {
+    json kf = json::array();
+    for (std::size_t k = 0; k < st.keyFrames.size(); ++k)
+      kf.push_back({{"phase_pct", k < model.keyFrames.size() ? model.keyFrames[k].gaitCyclePercent : 0.0},
+                    {"presence", st.keyFrames[k].presence},
+                    {"interval_pct", {st.keyFrames[k].lowPercent, st.keyFrames[k].highPercent}}});
+    std::map<int, int> mCounts, kCounts;
+    for (int v : st.m) ++mCounts[v];
+    for (int v : st.keyFrameCounts) ++kCounts[v];
+    json mc = json::object(), kc = json::object();
+    for (auto [v, c] : mCounts) mc[std::to_string(v)] = c;
+    for (auto [v, c] : kCounts) kc[std::to_string(v)] = c;
+    j["stability"] = {{"resamples", st.resamples}, {"unit", "training trials, drawn with replacement"},
+                      {"m", st.m}, {"m_counts", mc}, {"keyframe_counts", kc},
+                      {"explained_variance", st.explainedVariance}, {"keyframes", kf},
+                      {"unmatched_keyframes", st.unmatchedKeyFrames}};
+  } else {
+    j["stability"] = nullptr;
+  }
   j["files"] = model.files;
   j["marker_sets"] = model.markerSets;
   json skipped = json::array();
@@ -62,6 +83,25 @@ void printModelSummary(const analysis::ActionModel& model, std::ostream& out) {
     std::snprintf(line, sizeof line, "  %d  %5.1f %% of gait cycle (SD %.1f)  arc %.3f  p %.3f\n", k,
                   kf.gaitCyclePercent, kf.gaitCycleSpreadPercent, kf.arc, kf.p);
     out << line;
+  }
+  const auto& st = model.stability;
+  if (st.resamples > 0) {
+    std::map<int, int> mCounts, kCounts;
+    for (int v : st.m) ++mCounts[v];
+    for (int v : st.keyFrameCounts) ++kCounts[v];
+    out << "stability over " << st.resamples << " resamples of the training trials: m";
+    for (auto [v, c] : mCounts) out << " " << v << " (" << c << "x)";
+    out << "; key-frames";
+    for (auto [v, c] : kCounts) out << " " << v << " (" << c << "x)";
+    out << "; " << st.unmatchedKeyFrames << " resampled key-frames matched none of the model's\n";
+    for (std::size_t k = 0; k < st.keyFrames.size() && k < model.keyFrames.size(); ++k) {
+      std::snprintf(line, sizeof line, "  key-frame %zu at %5.1f %%: present in %3.0f %% of resamples, 95 %% interval [%.1f, %.1f] %%\n", k,
+                    model.keyFrames[k].gaitCyclePercent, 100 * st.keyFrames[k].presence, st.keyFrames[k].lowPercent,
+                    st.keyFrames[k].highPercent);
+      out << line;
+    }
+  } else {
+    out << "stability: not measured (aspace train --bootstrap N)\n";
   }
   for (const auto* h : {&model.rightHeelPeak, &model.leftHeelPeak, &model.rightHeelTrough, &model.leftHeelTrough}) {
     const char* side = h == &model.rightHeelPeak || h == &model.rightHeelTrough ? "right" : "left";

@@ -1,5 +1,5 @@
 // `aspace train TRIAL... --out MODEL [--variance 0.95] [--marker-set NAME] [--variant full|lower]
-// [--json]`: pools the strides of all trials, trains the action model (aSpace, key-frames,
+// [--bootstrap N] [--json]`: pools the strides of all trials, trains the action model (aSpace, key-frames,
 // p-action) and saves it as a model file; prints its summary (text or JSON).
 #include <iostream>
 
@@ -60,6 +60,9 @@ ASPACE_REGISTER_COMMAND(train, "train", "Train an action model (aSpace, key-fram
                           sub.add_option("--marker-set", args->options.markerSet, "marker-set preset (default: auto per file)");
                           sub.add_option("--variant", args->options.variant, "full or lower (default: full if every trial fills it)")
                               ->check(CLI::IsMember({"full", "lower"}));
+                          sub.add_option("--bootstrap", args->options.bootstrap,
+                                         "resample the training trials N times: m and each key-frame's presence and interval")
+                              ->check(CLI::Range(0, 10000));
                           sub.add_flag("--json", args->json, "print the summary as JSON");
                           return [args] { return runTrain(*args); };
                         });

@@ -1,5 +1,7 @@
 #include "TrainingJob.h"
 
+#include "aspace/analysis/SampleStatistics.h"
+
 #include "aspace/analysis/StrikePhaseEstimator.h"
 
 #include <algorithm>
@@ -196,6 +198,95 @@ TrialStrides collectStrides(const std::vector<std::string>& files, const TrialOp
   return out;
 }
 
+analysis::ActionModel::Stability modelStability(const analysis::ActionModel& model, const std::vector<analysis::Stride>& strides,
+                                                const analysis::ActionModelTrainer::Options& options, int resamples,
+                                                std::uint64_t seed) {
+  analysis::ActionModel::Stability out;
+  const int K = model.keyFrameCount();
+  if (resamples <= 0 || K == 0) return out;
+  // Trials = distinct sources, in order.
+  std::vector<std::string> trials;
+  std::vector<std::vector<std::size_t>> members;
+  for (std::size_t i = 0; i < strides.size(); ++i) {
+    auto it = std::find(trials.begin(), trials.end(), strides[i].source);
+    if (it == trials.end()) {
+      trials.push_back(strides[i].source);
+      members.emplace_back();
+      it = trials.end() - 1;
+    }
+    members[static_cast<std::size_t>(it - trials.begin())].push_back(i);
+  }
+  const auto gap = [](double a, double b) { const double d = std::fmod(std::abs(a - b), 100.0); return std::min(d, 100.0 - d); };
+  // Matching window of each model key-frame: half the gap to its nearest neighbour.
+  std::vector<double> window(static_cast<std::size_t>(K), 50.0);
+  for (int k = 0; k < K; ++k)
+    for (int j = 0; j < K; ++j)
+      if (j != k)
+        window[static_cast<std::size_t>(k)] = std::min(window[static_cast<std::size_t>(k)],
+                                                       0.5 * gap(model.keyFrames[k].gaitCyclePercent, model.keyFrames[j].gaitCyclePercent));
+  std::vector<std::vector<double>> positions(static_cast<std::size_t>(K));
+  std::uint64_t state = seed;
+  const auto next = [&state](std::size_t n) {  // splitmix64, library-independent draws
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return static_cast<std::size_t>((z ^ (z >> 31)) % n);
+  };
+  for (int r = 0; r < resamples; ++r) {
+    std::vector<analysis::Stride> drawn;
+    for (std::size_t t = 0; t < trials.size(); ++t)
+      for (std::size_t i : members[next(trials.size())]) drawn.push_back(strides[i]);
+    analysis::ActionModelTrainer trainer(options);
+    trainer.compute(drawn);
+    ++out.resamples;
+    if (trainer.info() != analysis::ActionModelTrainer::Status::Ok) {
+      out.m.push_back(0);
+      out.keyFrameCounts.push_back(0);
+      out.explainedVariance.push_back(0.0);
+      continue;
+    }
+    const analysis::ActionModel& mr = trainer.model();
+    out.m.push_back(mr.m);
+    out.keyFrameCounts.push_back(mr.keyFrameCount());
+    out.explainedVariance.push_back(mr.aspace().explainedVariance());
+    // One-to-one: each model key-frame takes the nearest resampled one inside its window.
+    std::vector<char> used(static_cast<std::size_t>(mr.keyFrameCount()), 0);
+    for (int k = 0; k < K; ++k) {
+      int best = -1;
+      double bestGap = window[static_cast<std::size_t>(k)];
+      for (int j = 0; j < mr.keyFrameCount(); ++j) {
+        const double g = gap(mr.keyFrames[j].gaitCyclePercent, model.keyFrames[k].gaitCyclePercent);
+        if (!used[static_cast<std::size_t>(j)] && g < bestGap) {
+          best = j;
+          bestGap = g;
+        }
+      }
+      if (best < 0) continue;
+      used[static_cast<std::size_t>(best)] = 1;
+      // Unrolled next to the model's position, so an interval across 0 % stays one interval.
+      double p = mr.keyFrames[best].gaitCyclePercent;
+      const double ref = model.keyFrames[k].gaitCyclePercent;
+      while (p - ref > 50.0) p -= 100.0;
+      while (ref - p > 50.0) p += 100.0;
+      positions[static_cast<std::size_t>(k)].push_back(p);
+    }
+    out.unmatchedKeyFrames += static_cast<int>(std::count(used.begin(), used.end(), 0));
+  }
+  for (int k = 0; k < K; ++k) {
+    auto& v = positions[static_cast<std::size_t>(k)];
+    analysis::ActionModel::KeyFrameStability s;
+    s.presence = static_cast<double>(v.size()) / out.resamples;
+    if (!v.empty()) {
+      s.lowPercent = analysis::SampleStatistics::percentile(v, 0.025);
+      s.highPercent = analysis::SampleStatistics::percentile(v, 0.975);
+    } else {
+      s.lowPercent = s.highPercent = model.keyFrames[k].gaitCyclePercent;
+    }
+    out.keyFrames.push_back(s);
+  }
+  return out;
+}
+
 TrainingResult trainFromFiles(const std::vector<std::string>& files, const TrainingOptions& options,
                               const Progress& progress) {
   if (files.empty()) throw JobError("no trial given; expected at least one recording file");
@@ -222,6 +313,11 @@ TrainingResult trainFromFiles(const std::vector<std::string>& files, const Train
 
   TrainingResult result;
   result.model = trainer.model();
+  if (options.bootstrap > 0) {
+    if (progress) progress("bootstrap", 0, 1, std::to_string(options.bootstrap) + " resamples");
+    result.model.stability = modelStability(result.model, collected.strides, to, options.bootstrap, options.bootstrapSeed);
+    if (progress) progress("bootstrap", 1, 1, "");
+  }
   result.trials = std::move(collected.trials);
   result.skipped = collected.skipped;
   // Provenance keeps whole files left out too: index -1 = the whole file (no stride of it used).

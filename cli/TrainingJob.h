@@ -3,6 +3,7 @@
 // analyse it (marker set, up axis, 30 Hz postures, strides from events or detected), pool the
 // strides of one posture variant and train the action model (analysis::ActionModelTrainer).
 // Every file or stride that is not used is reported with the reason; nothing is dropped silently.
+#include <cstdint>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -10,6 +11,7 @@
 
 #include "ClinicalComparison.h"
 #include "aspace/analysis/ActionModel.h"
+#include "aspace/analysis/ActionModelTrainer.h"
 #include "aspace/analysis/BodyModel.h"
 #include "aspace/analysis/Stride.h"
 
@@ -29,6 +31,9 @@ struct TrialOptions {
 
 struct TrainingOptions : TrialOptions {
   double varianceThreshold = 0.95;
+  /// Resamples of the training trials (with replacement) for the model's stability; 0 = none.
+  int bootstrap = 0;
+  std::uint64_t bootstrapSeed = 18;
 };
 
 /// What one input file gave.
@@ -81,6 +86,15 @@ struct TrainingResult {
   std::vector<SkippedInput> skipped;
   long long postures = 0;  ///< valid postures pooled
 };
+
+/// The model's stability (analysis::ActionModel::Stability): `resamples` times, the usable trials are
+/// drawn with replacement (all strides of a drawn trial come along) and the model retrained with the
+/// same options; each resample's key-frames are matched one-to-one to the model's (nearest by % of
+/// cycle, within half the gap to the model key-frame's neighbours). A resample whose training fails
+/// counts as one with no key-frame.
+analysis::ActionModel::Stability modelStability(const analysis::ActionModel& model, const std::vector<analysis::Stride>& strides,
+                                                const analysis::ActionModelTrainer::Options& options, int resamples,
+                                                std::uint64_t seed);
 
 /// Reads, analyses and trains. Throws JobError: no usable stride, fewer than 2 strides, a variant
 /// the trials cannot fill, a training step that fails (message from the trainer).

@@ -173,6 +173,20 @@ std::string ModelFile::encode(const analysis::ActionModel& model) {
   putHeelPeak(model.leftHeelPeak, file.mutable_left_heel_peak());
   putHeelPeak(model.rightHeelTrough, file.mutable_right_heel_trough());
   putHeelPeak(model.leftHeelTrough, file.mutable_left_heel_trough());
+  if (model.stability.resamples > 0) {
+    auto* st = file.mutable_stability();
+    st->set_resamples(static_cast<std::uint32_t>(model.stability.resamples));
+    for (int v : model.stability.m) st->add_m(static_cast<std::uint32_t>(v));
+    for (int v : model.stability.keyFrameCounts) st->add_key_frame_counts(static_cast<std::uint32_t>(v));
+    for (double v : model.stability.explainedVariance) st->add_explained_variance(v);
+    for (const auto& k : model.stability.keyFrames) {
+      auto* out = st->add_key_frames();
+      out->set_presence(k.presence);
+      out->set_low_pct(k.lowPercent);
+      out->set_high_pct(k.highPercent);
+    }
+    st->set_unmatched_key_frames(static_cast<std::uint32_t>(model.stability.unmatchedKeyFrames));
+  }
   for (const auto& s : model.skipped) {
     auto* out = file.add_skipped();
     out->set_index(static_cast<std::uint32_t>(s.index));
@@ -289,6 +303,23 @@ analysis::ActionModel ModelFile::decode(const std::string& bytes, const std::str
   model.leftHeelPeak = toHeelPeak(file.left_heel_peak(), "left_heel_peak", name);
   model.rightHeelTrough = toHeelPeak(file.right_heel_trough(), "right_heel_trough", name);
   model.leftHeelTrough = toHeelPeak(file.left_heel_trough(), "left_heel_trough", name);
+  if (file.has_stability() && file.stability().resamples() > 0) {
+    const auto& st = file.stability();
+    if (st.resamples() > (1u << 20)) throw ModelFileError(name, "stability.resamples " + std::to_string(st.resamples()) + " is absurd (at most 1048576)");
+    auto& out = model.stability;
+    out.resamples = static_cast<int>(st.resamples());
+    for (auto v : st.m()) out.m.push_back(static_cast<int>(std::min<std::uint32_t>(v, 1u << 20)));
+    for (auto v : st.key_frame_counts()) out.keyFrameCounts.push_back(static_cast<int>(std::min<std::uint32_t>(v, 1u << 20)));
+    out.explainedVariance.assign(st.explained_variance().begin(), st.explained_variance().end());
+    if (st.key_frames_size() != static_cast<int>(model.keyFrames.size()))
+      throw ModelFileError(name, sizeError("stability.key_frames", model.keyFrames.size(), static_cast<std::uint64_t>(st.key_frames_size())));
+    for (const auto& k : st.key_frames()) {
+      if (!(k.presence() >= 0 && k.presence() <= 1) || !std::isfinite(k.low_pct()) || !std::isfinite(k.high_pct()))
+        throw ModelFileError(name, "stability.key_frames: presence outside [0, 1] or a non-finite position");
+      out.keyFrames.push_back({k.presence(), k.low_pct(), k.high_pct()});
+    }
+    out.unmatchedKeyFrames = static_cast<int>(std::min<std::uint32_t>(st.unmatched_key_frames(), 1u << 30));
+  }
   validate(model, name);
   return model;
 }

@@ -188,14 +188,14 @@ TEST(ModelFile, ChecksumAndContentsAreChecked) {
   }
   aspace::proto::ActionModelFile file;
   ASSERT_TRUE(file.ParseFromString(good.substr(16)));
-  EXPECT_EQ(file.version().minor(), 4u);
+  EXPECT_EQ(file.version().minor(), 6u);
   auto old = file;  // 1.2 and 1.3 files have no checksum and still load
   for (int minor : {2, 3}) {
     old.mutable_version()->set_minor(minor);
     EXPECT_NO_THROW(ModelFile::decode(wrap(old, false), "old.aspm")) << minor;
   }
   EXPECT_EQ(expectError(wrap(file, false)),
-            "checksum missing: a model file of version 1.4 ends with its CRC-32C (the file is damaged)");
+            "checksum missing: a model file of version 1.6 ends with its CRC-32C (the file is damaged)");
   auto nanMean = file;
   nanMean.set_mean(0, std::nan(""));
   EXPECT_EQ(expectError(wrap(nanMean)), "mean: expected finite values, found nan at value 0");

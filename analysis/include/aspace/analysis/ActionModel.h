@@ -23,6 +23,18 @@ struct ActionModel {
     double gaitCyclePercent = 0.0;   ///< circular mean over training strides of the matched p, x100
     double gaitCycleSpreadPercent = 0.0;  ///< circular SD of the same, x100
   };
+  /// How the model holds up when its training trials are resampled (`aspace train --bootstrap N`).
+  struct KeyFrameStability {
+    double presence = 0.0;                   ///< share of resamples with a key-frame matched to this one
+    double lowPercent = 0.0, highPercent = 0.0;  ///< 2.5 / 97.5 % percentiles of its position, % of cycle
+  };
+  struct Stability {
+    int resamples = 0;                       ///< 0 = not measured
+    std::vector<int> m, keyFrameCounts;      ///< per resample
+    std::vector<double> explainedVariance;   ///< per resample, at its own m
+    std::vector<KeyFrameStability> keyFrames;  ///< one per key-frame of this model
+    int unmatchedKeyFrames = 0;              ///< resampled key-frames near none of this model's
+  };
   struct SkippedStride {
     int index = 0;       ///< position in the trainer's input
     std::string source;  ///< file name
@@ -51,6 +63,9 @@ struct ActionModel {
   HeelPeakPhase rightHeelPeak, leftHeelPeak;
   // Where each heel's trough (farthest behind the pelvis) sits; unknown before model file 1.3.
   HeelPeakPhase rightHeelTrough, leftHeelTrough;
+
+  // Stability under resampling of the training trials (model file 1.6; empty when not measured).
+  Stability stability;
 
   // provenance
   std::vector<std::string> files;       ///< distinct sources of the strides used, in input order
