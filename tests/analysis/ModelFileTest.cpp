@@ -89,6 +89,37 @@ TEST(ModelFile, RoundTripIsBitIdentical) {
   EXPECT_EQ(ModelFile::encode(back), ModelFile::encode(model));
 }
 
+// Model file 1.6: the stability of `train --bootstrap` round-trips; a model without it reads as "not
+// measured"; a stability block whose key-frames do not match the model's is refused, naming the field.
+TEST(ModelFile, StabilityRoundTripsAndMismatchIsRefused) {
+  ActionModel model = trained();
+  EXPECT_EQ(ModelFile::decode(ModelFile::encode(model), "m.aspm").stability.resamples, 0);
+  model.stability.resamples = 3;
+  model.stability.m = {7, 8, 7};
+  model.stability.keyFrameCounts = {6, 5, 6};
+  model.stability.explainedVariance = {0.9513, 0.9601, 0.9522};
+  for (int k = 0; k < model.keyFrameCount(); ++k) model.stability.keyFrames.push_back({k == 0 ? 2.0 / 3.0 : 1.0, 10.0 * k - 1.5, 10.0 * k + 1.25});
+  model.stability.unmatchedKeyFrames = 2;
+  const ActionModel back = ModelFile::decode(ModelFile::encode(model), "m.aspm");
+  EXPECT_EQ(back.stability.resamples, 3);
+  EXPECT_EQ(back.stability.m, model.stability.m);
+  EXPECT_EQ(back.stability.keyFrameCounts, model.stability.keyFrameCounts);
+  EXPECT_EQ(back.stability.explainedVariance, model.stability.explainedVariance);
+  ASSERT_EQ(back.stability.keyFrames.size(), model.stability.keyFrames.size());
+  EXPECT_TRUE(bitEqual(back.stability.keyFrames[0].presence, 2.0 / 3.0));
+  EXPECT_EQ(back.stability.keyFrames[1].highPercent, 11.25);
+  EXPECT_EQ(back.stability.unmatchedKeyFrames, 2);
+  EXPECT_EQ(ModelFile::encode(back), ModelFile::encode(model));
+  model.stability.keyFrames.pop_back();
+  try {
+    ModelFile::decode(ModelFile::encode(model), "short.aspm");
+    FAIL() << "expected ModelFileError";
+  } catch (const ModelFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("short.aspm"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("stability.key_frames"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ModelFile, HeelPeaksRoundTripAndOlderFilesHaveNone) {
   ActionModel model = trained();
   // Synthetic strides carry no heel peaks: the model says "unknown" and so does its file.

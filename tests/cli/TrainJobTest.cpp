@@ -28,6 +28,9 @@ using namespace aspace::testing;
 #define GOLDEN_LEFT_HEEL_PEAK 0.45967875920072149
 #define GOLDEN35_STRIDES 30
 #define GOLDEN35_M 4
+#define GOLDEN_BOOTSTRAP_M (std::vector<int>{7, 8, 7, 7, 7, 7, 7, 7})
+#define GOLDEN_BOOTSTRAP_K (std::vector<int>{6, 7, 6, 6, 5, 6, 6, 5})
+#define GOLDEN_BOOTSTRAP_PRESENCE_82 0.75
 
 TEST(TrainJob, CmuSubjects7And35GoldenFigures) {
   const cli::TrainingResult& r = cmuTraining();
@@ -242,4 +245,38 @@ TEST(TrainJob, KeyFramesInvariantToFileOrderAndPlaybackSpeed) {
     EXPECT_LT(worstArc, 0.02) << speed;
     EXPECT_LT(worstPct, 1.5) << speed;
   }
+}
+
+// `train --bootstrap`: resampling the 25 training trials of CMU 7 + 35 (fixed seed) moves m and the
+// number of key-frames (issue 18: "6 key-frames" and "m = 7" are not facts of the data), while the
+// key-frames that survive stay within a few % of the cycle. Golden values of 8 resamples.
+TEST(TrainJob, BootstrapStabilityOfTheCmuModel) {
+  const analysis::ActionModel& model = cmuTraining().model;
+  analysis::ActionModelTrainer::Options o;
+  o.varianceThreshold = model.varianceThreshold;
+  o.variant = model.variant;
+  o.dimensionNames = model.dimensionNames;
+  const auto strides = cli::collectStrides(subjects7and35(), {}).strides;
+  const analysis::ActionModel::Stability st = cli::modelStability(model, strides, o, 8, 18);
+  ASSERT_EQ(st.resamples, 8);
+  ASSERT_EQ(st.m.size(), 8u);
+  ASSERT_EQ(st.keyFrames.size(), static_cast<std::size_t>(model.keyFrameCount()));
+  std::cout << "m:";
+  for (int v : st.m) std::cout << " " << v;
+  std::cout << "; k:";
+  for (int v : st.keyFrameCounts) std::cout << " " << v;
+  std::cout << "\n";
+  for (std::size_t k = 0; k < st.keyFrames.size(); ++k) {
+    std::cout << "key-frame " << k << " at " << model.keyFrames[k].gaitCyclePercent << ": presence " << st.keyFrames[k].presence
+              << " interval " << st.keyFrames[k].lowPercent << " .. " << st.keyFrames[k].highPercent << "\n";
+    EXPECT_LE(st.keyFrames[k].lowPercent, st.keyFrames[k].highPercent);
+    if (st.keyFrames[k].presence > 0) {
+      EXPECT_LT(std::abs(st.keyFrames[k].lowPercent - model.keyFrames[k].gaitCyclePercent), 7.0) << k;
+      EXPECT_LT(std::abs(st.keyFrames[k].highPercent - model.keyFrames[k].gaitCyclePercent), 7.0) << k;
+    }
+  }
+  EXPECT_EQ(st.m, GOLDEN_BOOTSTRAP_M);
+  EXPECT_EQ(st.keyFrameCounts, GOLDEN_BOOTSTRAP_K);
+  EXPECT_DOUBLE_EQ(st.keyFrames[5].presence, GOLDEN_BOOTSTRAP_PRESENCE_82);
+  EXPECT_DOUBLE_EQ(st.keyFrames[1].presence, 1.0);
 }
