@@ -3,6 +3,7 @@
 // cannot be synchronised are reported with the reason; the outputs' fields and shapes.
 #include <gtest/gtest.h>
 
+#include <iomanip>
 #include <nlohmann/json.hpp>
 
 #include "CliFixtures.h"
@@ -16,6 +17,10 @@ namespace {
 #define GOLDEN_HELD_OUT_NO_PRIOR 0.067060533400950945
 #define GOLDEN_HELD_OUT_PRIOR 0.040866707843589228
 #define GOLDEN_HELD_OUT_LINEAR 0.046368763624107141
+#define GOLDEN_RIGHT_ARM_RMS 12.157120795874418
+#define GOLDEN_RIGHT_ARM_SHAPE 3.6037243783952313
+#define GOLDEN_SHOULDER_SHAPE 1.0188250728915444
+#define GOLDEN_OFFSET_SHARE 0.61865094003217824
 
 const cli::TrialStrides& strides7() {
   static const cli::TrialStrides s = cli::collectStrides(subject7(), {});
@@ -199,4 +204,47 @@ TEST(CompareJob, TimingPriorCalibratedByLeavingAWalkerOut) {
   EXPECT_NEAR(without.alignments[0].residualVarianceA, GOLDEN_HELD_OUT_NO_PRIOR, 1e-6);
   EXPECT_NEAR(with.alignments[0].residualVarianceA, GOLDEN_HELD_OUT_PRIOR, 1e-6);
   EXPECT_NEAR(linear, GOLDEN_HELD_OUT_LINEAR, 1e-6);
+}
+
+// Issue 18: the 7-vs-35 difference split into offset and shape. The upper body leads on RMS only by
+// its constant offsets; without them the lower body differs more (docs/comparison.md).
+TEST(CompareJob, OffsetAndShapeOfSevenVersus35) {
+  const report::ComparisonResult& r = sevenVersus35();
+  ASSERT_TRUE(r.inference.computed) << r.inference.reason;
+  EXPECT_EQ(r.inference.trialsA, 11);
+  EXPECT_EQ(r.inference.trialsB, 14);
+  EXPECT_EQ(r.inference.permutations, 2000);
+  auto limb = [&](const std::string& name) {
+    const auto it = std::find_if(r.ranking.begin(), r.ranking.end(), [&](const auto& l) { return l.name == name; });
+    EXPECT_NE(it, r.ranking.end()) << name;
+    return *it;
+  };
+  std::cout << std::setprecision(17) << "right arm " << limb("right_arm").rmsDifference << " / " << limb("right_arm").offset << " / "
+            << limb("right_arm").shapeRms << "; shoulder " << limb("shoulder").rmsDifference << " / " << limb("shoulder").offset
+            << " / " << limb("shoulder").shapeRms << "\n";
+  EXPECT_NEAR(limb("right_arm").rmsDifference, GOLDEN_RIGHT_ARM_RMS, 1e-6);
+  EXPECT_NEAR(limb("right_arm").shapeRms, GOLDEN_RIGHT_ARM_SHAPE, 1e-6);
+  EXPECT_NEAR(limb("shoulder").shapeRms, GOLDEN_SHOULDER_SHAPE, 1e-6);
+  double off2 = 0, rms2 = 0, upperShape2 = 0, lowerShape2 = 0, upperRms2 = 0, lowerRms2 = 0;
+  int upper = 0, lower = 0;
+  for (const auto& d : r.dimensions) {
+    if (!d.angular) continue;
+    EXPECT_NEAR(d.rmsDifference * d.rmsDifference, d.offset * d.offset + d.shapeRms * d.shapeRms, 1e-9) << d.name;
+    // Trial-bootstrap intervals bracket the point estimates of offset.
+    EXPECT_LE(d.offsetInterval.low, d.offset + 1e-9) << d.name;
+    EXPECT_GE(d.offsetInterval.high, d.offset - 1e-9) << d.name;
+    off2 += d.offset * d.offset;
+    rms2 += d.rmsDifference * d.rmsDifference;
+    const bool isLower = d.limb == "hip" || d.limb.find("thigh") != std::string::npos || d.limb.find("_leg") != std::string::npos;
+    (isLower ? lowerShape2 : upperShape2) += d.shapeRms * d.shapeRms;
+    (isLower ? lowerRms2 : upperRms2) += d.rmsDifference * d.rmsDifference;
+    ++(isLower ? lower : upper);
+  }
+  EXPECT_EQ(upper, 21);
+  EXPECT_EQ(lower, 15);
+  EXPECT_NEAR(off2 / rms2, GOLDEN_OFFSET_SHARE, 1e-6);
+  EXPECT_GT(upperRms2 / upper, lowerRms2 / lower);      // RMS: the upper body leads...
+  EXPECT_LT(upperShape2 / upper, lowerShape2 / lower);  // ...shape: the lower body differs more
+  EXPECT_EQ(r.rankingByShape.front().name, "right_leg");
+  EXPECT_EQ(r.rankingByOffset.front().name, "right_forearm");
 }
