@@ -212,6 +212,7 @@ report::ComparisonResult compareStrides(const ActionModel& model, const Performe
     r.keyFrameMahalanobis.push_back(space.whitenedDistance(k.coords));
   }
   r.mahalanobisProfile = model.mahalanobisProfile;
+  r.modelStability = model.stability;
   r.meanManifold = model.meanManifold;
   r.referenceKeyFrames = model.pActionControlPoints();
   const PAction f = model.pAction();

@@ -203,6 +203,16 @@ json ReportWriter::summary(const ComparisonResult& r) {
   j["ranking_by_shape"] = rankingJson(r.rankingByShape);
   j["offset_vs_shape"] = offsetVersusShape(r);
   j["inference"] = inferenceJson(r);
+  if (r.modelStability.resamples > 0) {
+    json kf = json::array();
+    for (std::size_t k = 0; k < r.modelStability.keyFrames.size() && k < r.keyFramePhasePercent.size(); ++k)
+      kf.push_back({{"phase_pct", r.keyFramePhasePercent[k]}, {"presence", r.modelStability.keyFrames[k].presence},
+                    {"interval_pct", {r.modelStability.keyFrames[k].lowPercent, r.modelStability.keyFrames[k].highPercent}}});
+    j["model_stability"] = {{"resamples", r.modelStability.resamples}, {"m", r.modelStability.m},
+                            {"keyframe_counts", r.modelStability.keyFrameCounts}, {"keyframes", kf}};
+  } else {
+    j["model_stability"] = nullptr;
+  }
   json al;
   for (const auto& a : r.alignments)
     al[a.method] = {{"residual_phase_variance", 0.5 * (a.residualVarianceA + a.residualVarianceB)},
@@ -420,6 +430,13 @@ performer's own p-action. Grey background: difference significant. Purple dotted
   const top = S.ranking.slice(0, 3);
   cards.appendChild(el('div', {className: 'card'}, '<h3>Largest differences</h3>' + top.map((l) =>
     '<div><b>' + esc(l.limb.replace('_', ' ')) + '</b> ' + fmt(l.rms_diff_deg, 1) + '° RMS, ' + fmt(100 * l.significant_share, 0) + '% of cycle significant</div>').join('')));
+  const ms = S.model_stability;
+  cards.appendChild(el('div', {className: 'card'}, '<h3>Model stability</h3>' + (ms
+    ? ms.resamples + ' resamples of the training trials: m ' + Math.min.apply(null, ms.m) + '–' + Math.max.apply(null, ms.m) +
+      ', key-frames ' + Math.min.apply(null, ms.keyframe_counts) + '–' + Math.max.apply(null, ms.keyframe_counts) +
+      ms.keyframes.map((k) => '<div>' + fmt(k.phase_pct, 1) + ' %: present in ' + fmt(100 * k.presence, 0) + ' %, [' +
+        fmt(k.interval_pct[0], 1) + ', ' + fmt(k.interval_pct[1], 1) + '] %</div>').join('')
+    : '<div class="muted">not measured (aspace train --bootstrap N)</div>')));
   const al = S.alignment;
   if (al.keyframe && al.linear) cards.appendChild(el('div', {className: 'card'}, '<h3>Residual phase variance</h3>' +
     ['keyframe', 'linear', 'dtw'].filter((m) => al[m]).map((m) => '<div>' + m + ': <b>' + fmt(al[m].residual_phase_variance, 4) + '</b></div>').join('')));

@@ -104,6 +104,7 @@ TEST(CompareCommand, WritesSummaryCurvesAndReport) {
   EXPECT_EQ(j["inference"]["trials_a"], 11);
   EXPECT_EQ(j["inference"]["trials_b"], 14);
   EXPECT_EQ(j["performers"]["b"]["trials"], 14);
+  EXPECT_TRUE(j["model_stability"].is_null());
   EXPECT_EQ(clinicalRows, 2 * 23 * 101);
   EXPECT_NE(csv.find("\nCMU 07,right_arm,elevation,"), std::string::npos);
 
@@ -186,6 +187,7 @@ TEST(CompareCommand, ReportRendersInHeadlessChromium) {
   EXPECT_NE(page.find("id=\"offset-shape-text\"><b>"), std::string::npos);
   EXPECT_NE(page.find("dominates: "), std::string::npos);
   EXPECT_NE(page.find("<th>shape °</th>"), std::string::npos);
+  EXPECT_NE(page.find("Model stability</h3><div class=\"muted\">not measured"), std::string::npos);  // trained without --bootstrap
 
   const std::string png = (std::filesystem::path(::testing::TempDir()) / "aspace_report.png").string();
   std::filesystem::remove(png);

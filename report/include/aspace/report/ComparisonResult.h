@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "aspace/analysis/ActionModel.h"
 #include "aspace/analysis/StrideComparison.h"
 #include "aspace/report/ClinicalComparison.h"
 
@@ -59,6 +60,7 @@ struct ComparisonResult {
   Eigen::MatrixXd meanManifold;              ///< S x m
   Eigen::MatrixXd referencePAction;          ///< U x m, the model's p-action at s = i / U
   Eigen::MatrixXd referenceKeyFrames;        ///< k x m
+  analysis::ActionModel::Stability modelStability;  ///< train --bootstrap (resamples 0 = not measured)
 
   Performer a, b;
   std::vector<std::string> dimensionNames;   ///< n posture entries
