@@ -156,7 +156,12 @@ Eigen::VectorXd phasePercent(const ActionModel& model, int U) {
 StrideComparison::Options comparisonOptions(const std::vector<std::string>& names, double alpha, bool intervals = true) {
   StrideComparison::Options o;
   o.alpha = alpha;
-  if (!intervals) o.bootstrap = 0;  // the alignment baselines report shares, not intervals
+  // The alignment baselines report only their mean share significant: no intervals, and 500 relabellings
+  // (a third of the compare's time went to their permutations at 2000).
+  if (!intervals) {
+    o.bootstrap = 0;
+    o.permutations = 500;
+  }
   for (const auto& name : names) {
     o.angular.push_back(name != "u");
     o.limbs.push_back(name.substr(0, name.find('.')));
