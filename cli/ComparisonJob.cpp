@@ -360,12 +360,12 @@ report::ComparisonResult compareWalkers(const ActionModel& model, const std::vec
       side[s].strides = std::move(t.strides);
       side[s].skipped = std::move(t.skipped);
       side[s].clinical = std::move(t.clinical);
-      enough = enough && side[s].strides.size() >= 2;
+      enough = enough && !side[s].strides.empty();  // one stride a side compares (descriptively)
     }
     return enough;
   };
-  // The model's variant; when the trials cannot fill it and the model carries its lower-body twin
-  // (recordings without arm or head markers), the twin.
+  // The model's variant; when a side's trials give no stride in it and the model carries its
+  // lower-body twin (recordings without arm or head markers), the twin.
   const ActionModel* used = &model;
   if (!collect(model) && model.variant != variantTag(PostureVariant::LowerBody))
     if (const ActionModel* twin = model.withVariant(variantTag(PostureVariant::LowerBody))) {

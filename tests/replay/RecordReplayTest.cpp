@@ -219,7 +219,7 @@ TEST(Record, SigkillAtRandomMomentsLosesAtMostTheFlushInterval) {
   std::int64_t start_ns = 0;
   for (int k = 0; k < 2; ++k) {
     const std::int64_t t0 = MonotonicClock::nowNs();
-    ASSERT_EQ(runAspace({"record", "--help"}, dir.file("help.log")), 0);
+    ASSERT_EQ(testing::runAspace({"record", "--help"}, dir.file("help.log")), 0);
     start_ns = std::max(start_ns, MonotonicClock::nowNs() - t0);
   }
   int trials = 0, with_frames = 0;
