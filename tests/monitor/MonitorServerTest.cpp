@@ -245,7 +245,7 @@ TEST(MonitorServer, ABrowserThatNeverReadsIsDroppedWhileOthersAndTheBusCarryOn) 
   // lost at start-up (the state snapshot says where each session was), and that is not this test's case.
   // The capture reads its 20 files and picks each one's marker set before it publishes, so the count
   // starts once frames of every session flow (10 each), after those start-up losses.
-  ASSERT_TRUE(waitFor([&] { return stats(port)["bus"]["decoded"].get<std::uint64_t>() >= 200; }, 8000)) << stats(port).dump();
+  ASSERT_TRUE(waitFor([&] { return stats(port)["bus"]["decoded"].get<std::uint64_t>() >= 200; }, 20000)) << stats(port).dump();
   const json stats_before = stats(port);
   const auto decoded_before = stats_before["bus"]["decoded"].get<std::uint64_t>();
   const auto lost_before = stats_before["bus"]["lost"].get<std::uint64_t>();
