@@ -32,9 +32,9 @@ struct SuggestOptions {
 };
 
 // What a label may be when no preset reads it: landmark codes and words per joint.
-struct JointHints {
-  std::initializer_list<std::string_view> landmarks;
-  std::initializer_list<std::string_view> words;
+struct JointHints {  // owned lists: an initializer_list member would outlive its array (ASan saw it)
+  std::vector<std::string_view> landmarks;
+  std::vector<std::string_view> words;
 };
 JointHints hintsFor(int joint) {
   switch (static_cast<Joint>(joint)) {
