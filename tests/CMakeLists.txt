@@ -6,6 +6,7 @@ foreach(mod base acquisition analysis stream replay monitor cli hardening)
   file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/*.cpp)
   if(test_srcs)
     file(GLOB common_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
+    set_source_files_properties(${common_srcs} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)  # operator new
     add_executable(test_${mod} ${test_srcs} ${common_srcs})
     target_include_directories(test_${mod} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(test_${mod} PRIVATE aspace_cli_jobs aspace_report aspace_monitor aspace_replay aspace_stream aspace_acquisition
@@ -17,6 +18,13 @@ foreach(mod base acquisition analysis stream replay monitor cli hardening)
       ASPACE_PROTO_PYTHON_DIR="${CMAKE_BINARY_DIR}/proto/python"
       ASPACE_BUILD_DIR="${CMAKE_BINARY_DIR}")
     add_dependencies(test_${mod} aspace)
+    # Unity batches: each file's gtest, Eigen, protobuf and JSON headers cost ~10 s of CPU; eight files
+    # share them. CMake defines ASPACE_TEST_FILE to a different name before each file, and every test
+    # file keeps its code in `namespace ASPACE_TEST_FILE` (tests/wrap_test_files.py puts it there).
+    set_target_properties(test_${mod} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8
+                                                 UNITY_BUILD_UNIQUE_ID ASPACE_TEST_FILE)
+    # Line tables are enough to debug a test; full debug info is a quarter of its compile time (gcc).
+    target_compile_options(test_${mod} PRIVATE $<$<AND:$<CONFIG:RelWithDebInfo>,$<CXX_COMPILER_ID:GNU>>:-g1>)
     # A test that calls GTEST_SKIP shows in CTest as skipped, not passed.
     gtest_discover_tests(test_${mod} DISCOVERY_TIMEOUT 120
                          PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")

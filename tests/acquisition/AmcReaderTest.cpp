@@ -18,6 +18,8 @@
 #include "aspace/acquisition/ReadError.h"
 #include "aspace/acquisition/TextParsing.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::acquisition;
 using ::testing::HasSubstr;
 
@@ -272,3 +274,4 @@ TEST(AmcReader, RadianSkeletonAndSamplesPerSecond) {
   EXPECT_EQ(r.rate(), 100.0);
   EXPECT_LT((r.markers.position(0, 2) / kUnit - Eigen::Vector3d(1, 0, -2)).norm(), 1e-12);
 }
+}  // namespace ASPACE_TEST_FILE

@@ -9,6 +9,8 @@
 #include "aspace/acquisition/ReadError.h"
 #include "aspace/acquisition/TextParsing.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::acquisition;
 using ::testing::HasSubstr;
 
@@ -148,3 +150,4 @@ TEST(BvhReader, MissingFile) {
     EXPECT_THAT(e.what(), HasSubstr("/nonexistent/a.bvh: no such file"));
   }
 }
+}  // namespace ASPACE_TEST_FILE

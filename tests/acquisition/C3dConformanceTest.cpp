@@ -21,6 +21,8 @@
 #include "aspace/acquisition/C3dReader.h"
 #include "aspace/acquisition/C3dWriter.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::acquisition;
 
 namespace {
@@ -330,3 +332,4 @@ TEST(C3dConformance, ReadsBackFieldByFieldWithTheProjectsReader) {
     EXPECT_NEAR(back.events[i].time_s, r.events[i].time_s, 1e-5);
   }
 }
+}  // namespace ASPACE_TEST_FILE

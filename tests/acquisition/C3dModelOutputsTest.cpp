@@ -7,6 +7,8 @@
 
 #include "aspace/acquisition/C3dReader.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::acquisition::C3dReader;
 using aspace::acquisition::Recording;
 
@@ -79,3 +81,4 @@ TEST(C3dModelOutputs, NamedParametersAreExposed) {
   EXPECT_DOUBLE_EQ(*nz.number("SEG", "MARKER_DIAMETER"), 14.0);
   EXPECT_EQ(nz.parameter("PROCESSING", "LLEGLENGTH"), nullptr);
 }
+}  // namespace ASPACE_TEST_FILE

@@ -10,6 +10,8 @@
 #include "aspace/acquisition/C3dReader.h"
 #include "aspace/acquisition/ReadError.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::acquisition::C3dReader;
 using aspace::acquisition::ReadError;
 using aspace::acquisition::Recording;
@@ -301,3 +303,4 @@ TEST(C3dReaderSynthetic, BadInputsAreClearErrors) {
   far_data[17] = 0x7F;
   EXPECT_NE(errorOf(far_data).find("data section at block 32767 lies beyond"), std::string::npos);
 }
+}  // namespace ASPACE_TEST_FILE

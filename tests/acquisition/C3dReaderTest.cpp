@@ -13,6 +13,8 @@
 #include "aspace/acquisition/C3dHeader.h"
 #include "aspace/acquisition/ReadError.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::acquisition::C3dHeader;
 using aspace::acquisition::C3dNumberDecoder;
 using aspace::acquisition::C3dProcessor;
@@ -442,3 +444,4 @@ TEST(C3dReader, EveryBundledFileReadsOrFailsCleanly) {
   }
   EXPECT_EQ(seen, static_cast<int>(expected.size()));
 }
+}  // namespace ASPACE_TEST_FILE

@@ -16,6 +16,8 @@
 #include "aspace/acquisition/TrcReader.h"
 #include "common/AllocationCounter.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::acquisition;
 
 namespace {
@@ -319,3 +321,4 @@ TEST(DeviceFrameDecoder, OtherVersionsAndUnknownTypesAreSkipped) {
   EXPECT_EQ(d.counters().skipped_bytes, 20u + unknown.size());
   expectAccounted(d);
 }
+}  // namespace ASPACE_TEST_FILE

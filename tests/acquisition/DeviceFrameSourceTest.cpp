@@ -12,6 +12,8 @@
 #include "aspace/acquisition/FileFrameSource.h"
 #include "aspace/acquisition/TrcReader.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::acquisition;
 using ::testing::HasSubstr;
 
@@ -182,3 +184,4 @@ TEST(DeviceFrameSource, DetachDropsPartialMessageAndCounterBaseline) {
   EXPECT_EQ(source.counters().counter_resets, 0u);
   EXPECT_EQ(source.decoder().counters().skipped_bytes, partial.size() / 2);
 }
+}  // namespace ASPACE_TEST_FILE

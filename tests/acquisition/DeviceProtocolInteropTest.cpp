@@ -15,6 +15,8 @@
 #include "aspace/acquisition/DeviceFrameSource.h"
 #include "aspace/acquisition/TrcReader.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::acquisition;
 
 namespace {
@@ -118,3 +120,4 @@ TEST(DeviceProtocolInterop, IndependentEncoderDamagedStreams) {
     EXPECT_EQ(c.before_descriptor, 3u);
   }
 }
+}  // namespace ASPACE_TEST_FILE

@@ -10,6 +10,8 @@
 #include "aspace/acquisition/FileFrameSource.h"
 #include "aspace/acquisition/TrcReader.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::acquisition::FileFrameSource;
 using aspace::acquisition::TrcReader;
 
@@ -203,3 +205,4 @@ TEST(FileFrameSource, RatesItCannotResampleAreRefusedNamingTheFile) {
   EXPECT_THROW(aspace::acquisition::FileFrameSource(rec, 1e6), std::invalid_argument);
   EXPECT_NO_THROW(aspace::acquisition::FileFrameSource(rec, 30.0));
 }
+}  // namespace ASPACE_TEST_FILE

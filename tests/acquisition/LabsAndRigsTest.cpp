@@ -21,6 +21,8 @@
 #include "aspace/acquisition/TextParsing.h"
 #include "aspace/analysis/TrialAnalyser.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace;
 using namespace aspace::acquisition;
 using aspace::analysis::BodyModel;
@@ -244,3 +246,4 @@ TEST(LabsAndRigs, MotiveAndCastNamesOfARealTrial) {
         ASSERT_NEAR(before.postures.values(f, i), b.postures.values(f, k), 1e-9) << entry;
       }
 }
+}  // namespace ASPACE_TEST_FILE

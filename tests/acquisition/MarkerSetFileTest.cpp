@@ -9,6 +9,8 @@
 #include "aspace/acquisition/RecordingReader.h"
 #include "aspace/analysis/MarkerSetCatalog.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::acquisition::MarkerSetFile;
 using aspace::acquisition::ReadError;
 using aspace::analysis::Joint;
@@ -124,3 +126,4 @@ TEST(MarkerSetFile, WritesWhatItReads) {
   const auto cmu = MarkerSetFile::parse(MarkerSetFile::write(*aspace::analysis::MarkerSetCatalog::find("cmu-asf"), {}), "c");
   EXPECT_EQ(cmu.kind(), aspace::analysis::LabelKind::BoneEnds);
 }
+}  // namespace ASPACE_TEST_FILE

@@ -15,6 +15,8 @@
 #include "aspace/acquisition/natnet/NatNetDecoder.h"
 #include "aspace/acquisition/natnet/NatNetEncoder.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace;
 using namespace aspace::acquisition::natnet;
 using ::testing::HasSubstr;
@@ -362,3 +364,4 @@ TEST(NatNetClientRealTraffic, AnOccludedMarkerAndOneNotInTheFrameAreMissing) {
   EXPECT_FLOAT_EQ(f.xyz(6), -0.12027807533740997f);
   EXPECT_EQ(h.client.counters().occluded_markers, 1u);
 }
+}  // namespace ASPACE_TEST_FILE

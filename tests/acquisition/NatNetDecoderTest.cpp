@@ -13,6 +13,8 @@
 #include "aspace/acquisition/natnet/NatNetDecoder.h"
 #include "aspace/acquisition/natnet/NatNetEncoder.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::acquisition::natnet;
 using aspace::test::asPrinted;
 using aspace::test::natnetPacket;
@@ -511,3 +513,4 @@ TEST(NatNetSynthetic, WhatALayoutCannotCarryIsRefused) {
   }
   EXPECT_EQ(NatNetDecoder(Version(4, 1)).decode(span(unknown)).id, id(MessageId::ModelDef)) << "4.1 skips it";
 }
+}  // namespace ASPACE_TEST_FILE

@@ -15,6 +15,8 @@
 #include "NatNetTestData.h"
 #include "aspace/acquisition/natnet/NatNetDecoder.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::acquisition::natnet;
 
 namespace {
@@ -180,3 +182,4 @@ TEST(NatNetSampleClient, Frames162734To162984MatchOptiTracksPrintOut) {
   }
   EXPECT_EQ(compared, 251);
 }
+}  // namespace ASPACE_TEST_FILE

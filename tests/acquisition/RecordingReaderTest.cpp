@@ -14,6 +14,8 @@
 #include "aspace/acquisition/ReaderRegistry.h"
 #include "aspace/acquisition/RecordingReader.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::acquisition;
 using ::testing::HasSubstr;
 
@@ -118,3 +120,4 @@ TEST(ReaderRegistry, OneRowPerFormatRecognisingRealFiles) {
   EXPECT_EQ(ReaderRegistry::byContent("Motion file"), nullptr);
   EXPECT_EQ(ReaderRegistry::extensionList(), ".c3d, .trc, .amc or .bvh");
 }
+}  // namespace ASPACE_TEST_FILE

@@ -10,6 +10,8 @@
 #include "aspace/acquisition/TextParsing.h"
 #include "aspace/acquisition/TrcReader.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::acquisition::ReadError;
 using aspace::acquisition::Recording;
 using aspace::acquisition::TrcReader;
@@ -186,3 +188,4 @@ TEST(TrcReader, ShortRowsCannotInflateStorage) {
   EXPECT_DOUBLE_EQ(r.markers.position(1, 0).z(), 0.003);
   EXPECT_TRUE(r.markers.isMissing(1, 1));
 }
+}  // namespace ASPACE_TEST_FILE

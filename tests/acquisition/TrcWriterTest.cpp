@@ -8,6 +8,8 @@
 #include "aspace/acquisition/TrcReader.h"
 #include "aspace/acquisition/TrcWriter.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::acquisition;
 
 namespace {
@@ -74,3 +76,4 @@ TEST(TrcWriter, ZUpAndXUpAreTurnedToYUpByAProperRotation) {
     EXPECT_EQ(back.markers.positions(0, 1), r.markers.positions(0, up == 'z' ? 2 : 0));
   }
 }
+}  // namespace ASPACE_TEST_FILE

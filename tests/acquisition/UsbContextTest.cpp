@@ -11,6 +11,8 @@
 #include "aspace/acquisition/usb/UsbError.h"
 #include "aspace/acquisition/usb/UsbTransferPump.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::acquisition::usb;
 using ::testing::HasSubstr;
 using ::testing::MatchesRegex;
@@ -119,3 +121,4 @@ TEST(UsbTransferPump, RefusesAClosedHandle) {
   }
   EXPECT_EQ(calls, 0);
 }
+}  // namespace ASPACE_TEST_FILE

@@ -7,6 +7,8 @@
 
 #include "analysis/SyntheticGait.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::analysis::ASpace;
 
 namespace {
@@ -78,3 +80,4 @@ TEST(ASpace, InvalidRowsAreSkippedAndBadInputReported) {
   EXPECT_EQ(a.compute(X, valid.head(3)).info(), ASpace::Status::ShapeMismatch);
   EXPECT_EQ(a.compute(X, valid, 1.5).info(), ASpace::Status::InvalidThreshold);
 }
+}  // namespace ASPACE_TEST_FILE

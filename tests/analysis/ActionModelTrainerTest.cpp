@@ -9,6 +9,8 @@
 #include "analysis/SyntheticGait.h"
 #include "aspace/analysis/StrideManifold.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::analysis;
 using aspace::testing::SyntheticGait;
 
@@ -139,3 +141,4 @@ TEST(ActionModelTrainer, InvalidInteriorFramesAreSkippedNotUsed) {
   for (int k = 0; k < clean.keyFrameCount(); ++k)
     EXPECT_LT(cyclicGap(gappy.keyFrames[k].p, clean.keyFrames[k].p), 0.01);
 }
+}  // namespace ASPACE_TEST_FILE

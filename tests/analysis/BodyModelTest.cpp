@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::analysis;
 
 TEST(BodyModel, PostureLayoutNames) {
@@ -63,3 +65,4 @@ TEST(BodyModel, RelativeAnglesAndMissingJoint) {
   EXPECT_TRUE(BodyModel::posture(j, 0.93, PostureVariant::LowerBody, lower));
   EXPECT_DOUBLE_EQ(lower[4], -h);  // left thigh elevation relative to hip elevation 0
 }
+}  // namespace ASPACE_TEST_FILE

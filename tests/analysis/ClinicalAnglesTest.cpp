@@ -9,6 +9,8 @@
 #include <cmath>
 #include <numbers>
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::analysis;
 
 namespace {
@@ -178,3 +180,4 @@ TEST(ClinicalAngles, ProgressionFollowsThePelvisAndSnapsToAnAxis) {
   EXPECT_TRUE(standing->col(0).isApprox(Eigen::Vector3d::UnitY()));
   EXPECT_FALSE(progressionFrame(still, Eigen::MatrixX3d(0, 3), Eigen::Vector3d::UnitZ(), true));
 }
+}  // namespace ASPACE_TEST_FILE

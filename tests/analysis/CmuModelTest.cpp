@@ -15,6 +15,8 @@
 #include "aspace/analysis/StrideManifold.h"
 #include "aspace/model/ModelFile.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::analysis;
 
 namespace {
@@ -338,3 +340,4 @@ TEST(CmuModel, TimingPriorKeepsSlowWalksInPhase) {
   bad.phases.resize(0);
   EXPECT_EQ(Synchroniser(bad, {0, 100, 0.02, 100.0}).compute(CubicSpline()).info(), Synchroniser::Status::InvalidReference);
 }
+}  // namespace ASPACE_TEST_FILE

@@ -6,6 +6,8 @@
 
 #include "aspace/analysis/ArcLength.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::analysis::ArcLength;
 using aspace::analysis::CubicSpline;
 
@@ -117,3 +119,4 @@ TEST(ArcLength, CircleLengthAndUniformReparameterisation) {
   }
   EXPECT_LT(maxDev, 0.01);
 }
+}  // namespace ASPACE_TEST_FILE

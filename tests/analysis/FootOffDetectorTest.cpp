@@ -11,6 +11,8 @@
 
 #include "aspace/acquisition/C3dReader.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace;
 
 namespace {
@@ -83,3 +85,4 @@ TEST(FootOffDetector, MatchesMarkedFootOffsOnPlugInGaitTrials) {
   EXPECT_LT(median, 0.015);
   EXPECT_EQ(within, events);
 }
+}  // namespace ASPACE_TEST_FILE

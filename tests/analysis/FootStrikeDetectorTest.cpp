@@ -9,6 +9,8 @@
 #include "aspace/analysis/PostureExtractor.h"
 #include "aspace/analysis/StrideSegmenter.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::analysis;
 using aspace::test::SyntheticWalker;
 
@@ -59,3 +61,4 @@ TEST(StrideSegmenter, StridesFromRightStrikes) {
   // A stride past the end of the sequence is dropped.
   EXPECT_TRUE(s.segment({1.1, 2.2}, 1.0, 30, "detected").empty());
 }
+}  // namespace ASPACE_TEST_FILE

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::analysis::LabelNormaliser;
 
 TEST(LabelNormaliser, SubjectPrefixSideAndBody) {
@@ -67,3 +69,4 @@ TEST(LabelNormaliser, AFirstLetterIsASideOnlyWhenTheRestIsALandmark) {
 TEST(LabelNormaliser, SubjectsInOrderOfFirstAppearance) {
   EXPECT_EQ(LabelNormaliser::subjects({"A:LASI", "B:LASI", "A:RASI", "*1"}), (std::vector<std::string>{"A", "B"}));
 }
+}  // namespace ASPACE_TEST_FILE

@@ -2,6 +2,8 @@
 
 #include "aspace/analysis/MarkerSequence.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::analysis::MarkerSequence;
 
 TEST(MarkerSequence, NewStorageIsAllMissingAndNaN) {
@@ -27,3 +29,4 @@ TEST(MarkerSequence, SetPositionClearsMissingAndSetMissingRestoresNaN) {
   EXPECT_EQ(m.indexOf("B"), 1);
   EXPECT_EQ(m.indexOf("C"), -1);
 }
+}  // namespace ASPACE_TEST_FILE

@@ -7,6 +7,8 @@
 
 #include "aspace/analysis/MarkerSetCatalog.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::analysis;
 
 TEST(MarkerSet, LabelNormalisation) {
@@ -96,3 +98,4 @@ TEST(MarkerSetCatalog, TwoLabelsForOneLandmarkAreReported) {
   EXPECT_NE(c.binding.notes()[0].find("'L.Knee' and 'L_FLE' both read as left lateral knee"), std::string::npos)
       << c.binding.notes()[0];
 }
+}  // namespace ASPACE_TEST_FILE

@@ -12,6 +12,8 @@
 #include "common/ModelFileBytes.h"
 #include "aspace/model.pb.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::analysis::ActionModel;
 using aspace::model::ModelFile;
 using aspace::model::ModelFileError;
@@ -283,3 +285,4 @@ TEST(ModelFile, VariantsRoundTripAfterTheChecksumFieldOfVersion14) {
   *twice.add_variants() = file.variants(0);
   EXPECT_EQ(refusal(wrap(twice)), "bad.aspm: variants[1]: variant 'lower-body-12' given twice");
 }
+}  // namespace ASPACE_TEST_FILE

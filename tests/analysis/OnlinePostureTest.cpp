@@ -11,6 +11,8 @@
 #include "aspace/analysis/UpAxisDetector.h"
 #include "common/AllocationCounter.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 
 using namespace aspace;
 using namespace aspace::analysis;
@@ -50,3 +52,4 @@ TEST(OnlinePosture, RealWalkAgreesWithOfflineAndAllocatesNothing) {
   EXPECT_LT(worst, 0.1);
   std::printf("online vs offline (35_03.amc, after 1.5 s): worst %.4f rad\n", worst);
 }
+}  // namespace ASPACE_TEST_FILE

@@ -12,6 +12,8 @@
 #include "aspace/analysis/StrikePhaseEstimator.h"
 #include "aspace/analysis/TrialAnalyser.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace;
 using namespace aspace::analysis;
 
@@ -108,3 +110,4 @@ TEST(StrikePhaseEstimator, HeelPeaksSitJustBeforeTheStrikeAndAtMidCycle) {
   EXPECT_NEAR(wrap.sd, 0.02, 1e-4);
   EXPECT_FALSE(StrikePhaseEstimator::aggregate({NAN}).known());
 }
+}  // namespace ASPACE_TEST_FILE

@@ -6,6 +6,8 @@
 #include "aspace/analysis/PhaseAccuracy.h"
 #include "aspace/analysis/SampleStatistics.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::analysis;
 
 namespace {
@@ -131,3 +133,4 @@ TEST(SampleStatistics, MeanSdPercentilesAndABootstrapIntervalAroundTheMean) {
   EXPECT_FALSE(SampleStatistics::summarise({1.0, 2.0}).has_ci);
   EXPECT_NEAR(SampleStatistics::percentile({1, 2, 3, 4, 5}, 0.95), 4.8, 1e-12);
 }
+}  // namespace ASPACE_TEST_FILE

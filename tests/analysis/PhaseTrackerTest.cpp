@@ -11,6 +11,8 @@
 #include "aspace/analysis/PhaseTracker.h"
 #include "common/AllocationCounter.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::analysis;
 
 
@@ -384,3 +386,4 @@ TEST(PhaseTracker, AStrideIsMeasuredOnlyBetweenCrossingsSeenWhileLocked) {
   EXPECT_EQ(unmeasured, acquisitions);
   EXPECT_GE(measured, 15);
 }
+}  // namespace ASPACE_TEST_FILE

@@ -9,6 +9,8 @@
 #include "aspace/analysis/MarkerSetCatalog.h"
 #include "aspace/analysis/UpAxisDetector.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::analysis;
 using aspace::test::SyntheticWalker;
 
@@ -121,3 +123,4 @@ TEST(UpAxisDetector, FindsZUpAndYUp) {
       EXPECT_NEAR(u.toInternal().determinant(), 1.0, 1e-15);
     }
 }
+}  // namespace ASPACE_TEST_FILE

@@ -14,6 +14,8 @@
 #include "aspace/analysis/Resampler.h"
 #include "aspace/analysis/TrialAnalyser.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace;
 using namespace aspace::analysis;
 
@@ -223,3 +225,4 @@ TEST(RealData, StridesFromEventsOrDetected) {
   EXPECT_EQ(cmu.strides[0].source, "detected");
   EXPECT_NEAR(cmu.strides[0].end_s - cmu.strides[0].start_s, 1.15, 0.05);  // SOURCES.md: ~1.15 s
 }
+}  // namespace ASPACE_TEST_FILE

@@ -6,6 +6,8 @@
 
 #include "analysis/SyntheticWalker.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::analysis;
 
 TEST(Resampler, FrameCountsAndExactSamples) {
@@ -55,3 +57,4 @@ TEST(Resampler, ShortGapsBridgedLongGapsStayMissing) {
   EXPECT_FALSE(out.isMissing(29, m));  // input row 96.7: before the gap
   EXPECT_FALSE(out.isMissing(42, m));  // input row 140: first valid after the gap
 }
+}  // namespace ASPACE_TEST_FILE

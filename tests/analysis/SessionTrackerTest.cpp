@@ -15,6 +15,8 @@
 #include "aspace/analysis/SessionTracker.h"
 #include "common/AllocationCounter.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace;
 using namespace aspace::analysis;
 using analysis::PhaseTrackerEvent;
@@ -269,3 +271,4 @@ TEST(UpAxisRule, DominantComponentAboveTenCentimetres) {
   EXPECT_FALSE(analysis::UpAxis::declared(0));
   EXPECT_FALSE(analysis::UpAxis::declared('w'));
 }
+}  // namespace ASPACE_TEST_FILE

@@ -10,6 +10,8 @@
 #include "aspace/analysis/TrialBootstrap.h"
 #include "aspace/analysis/WelchTest.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::analysis;
 
 TEST(WelchTest, StudentTAndIncompleteBetaGoldenValues) {
@@ -235,3 +237,4 @@ TEST(CurveBand, MeanSdAndResidualVariance) {
   curves[2].resize(2, 2);
   EXPECT_EQ(band.compute(curves).info(), CurveBand::Status::ShapeMismatch);
 }
+}  // namespace ASPACE_TEST_FILE

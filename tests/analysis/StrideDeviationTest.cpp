@@ -4,6 +4,8 @@
 
 #include "aspace/analysis/StrideDeviation.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::analysis::StrideDeviation;
 
 TEST(StrideDeviation, RmsOfOffsetFromInterpolatedReference) {
@@ -22,3 +24,4 @@ TEST(StrideDeviation, RmsOfOffsetFromInterpolatedReference) {
   EXPECT_EQ(dev.finish(rms), 0);
   EXPECT_TRUE(std::isnan(rms[0]));
 }
+}  // namespace ASPACE_TEST_FILE

@@ -9,6 +9,8 @@
 #include "aspace/analysis/StrideManifold.h"
 #include "aspace/analysis/Synchroniser.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::analysis;
 using aspace::testing::SyntheticGait;
 
@@ -38,3 +40,4 @@ TEST(SynchroniserInverse, CurvePhaseIsTheInverseWarpEverywhere) {
   }
   EXPECT_DOUBLE_EQ(sync.curvePhase(1.25), sync.curvePhase(0.25));  // wrapped
 }
+}  // namespace ASPACE_TEST_FILE

@@ -13,6 +13,8 @@
 #include "aspace/analysis/LinearTimeNormaliser.h"
 #include "aspace/analysis/StrideManifold.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::analysis;
 using aspace::testing::SyntheticGait;
 
@@ -189,3 +191,4 @@ TEST(Baselines, ResidualPhaseVarianceByAlignmentMethod) {
   EXPECT_LT(syncBand.residualVariance(), 0.25 * linearBand.residualVariance());
   EXPECT_LT(dtwBand.residualVariance(), 0.5 * linearBand.residualVariance());
 }
+}  // namespace ASPACE_TEST_FILE

@@ -11,6 +11,8 @@
 #include "aspace/acquisition/RecordingReader.h"
 #include "aspace/analysis/TrialAnalyser.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace;
 using namespace aspace::analysis;
 
@@ -99,3 +101,4 @@ TEST(GaitEvents, FootOffsFromC3dEventsAndMotionAnalysisCodes) {
   EXPECT_EQ(acquisition::footStrikeTimes(mac, true).size(), 2u);  // RHS
   for (double t : acquisition::footOffTimes(mac, true)) EXPECT_GT(t, 0.0);
 }
+}  // namespace ASPACE_TEST_FILE

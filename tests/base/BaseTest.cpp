@@ -12,6 +12,8 @@
 #include "aspace/base/RegularFile.h"
 #include "aspace/base/Utf8.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::base::Crc32c;
 using aspace::base::FileError;
 using aspace::base::RegularFile;
@@ -82,3 +84,4 @@ TEST(Crc32c, CheckValue) {
   EXPECT_EQ(Crc32c::of(std::string_view("123456789")), 0xE3069283u);
   EXPECT_EQ(Crc32c::extend(Crc32c::of(std::string_view("1234")), "56789", 5), 0xE3069283u);
 }
+}  // namespace ASPACE_TEST_FILE

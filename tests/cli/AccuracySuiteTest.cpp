@@ -11,6 +11,8 @@
 
 #include "CliFixtures.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::testing;
 using nlohmann::json;
 
@@ -69,3 +71,4 @@ TEST(AccuracySuite, BadProtocolFilesAreClearErrors) {
   EXPECT_NE(run.err.find("no run named 'no-such-run'"), std::string::npos) << run.err;
   std::filesystem::remove(bad);
 }
+}  // namespace ASPACE_TEST_FILE

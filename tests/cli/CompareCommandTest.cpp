@@ -11,6 +11,8 @@
 #include "CliFixtures.h"
 #include "aspace/model/ModelFile.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace;
 using namespace aspace::testing;
 
@@ -252,3 +254,4 @@ TEST(CompareCommand, ClinicalAnglesBesideTheLimbAngles) {
   const std::string html = slurp(dir + "/report.html");
   EXPECT_NE(html.find("<div id=\"clinical\"></div>"), std::string::npos);
 }
+}  // namespace ASPACE_TEST_FILE

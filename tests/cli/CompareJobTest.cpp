@@ -9,6 +9,8 @@
 #include "CliFixtures.h"
 #include "ComparisonJob.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace;
 using namespace aspace::testing;
 
@@ -251,3 +253,4 @@ TEST(CompareJob, OffsetAndShapeOfSevenVersus35) {
   EXPECT_EQ(r.rankingByShape.front().name, "right_leg");
   EXPECT_EQ(r.rankingByOffset.front().name, "right_forearm");
 }
+}  // namespace ASPACE_TEST_FILE

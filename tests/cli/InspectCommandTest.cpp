@@ -13,6 +13,8 @@
 #include <sstream>
 #include <string>
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 namespace {
 struct CommandRun {
   int status = -1;
@@ -134,3 +136,4 @@ TEST(InspectCommand, HumanSummary) {
   EXPECT_NE(r.out.find("marker set  plug-in-gait"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("3.990 - 5.210 s  (events)"), std::string::npos) << r.out;
 }
+}  // namespace ASPACE_TEST_FILE

@@ -12,6 +12,8 @@
 #include "ClinicalRecording.h"
 #include "aspace/acquisition/RecordingReader.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace;
 using aspace::testing::runAspace;
 using aspace::testing::slurp;
@@ -212,3 +214,4 @@ TEST(KinematicsCommand, ValidationTableInTheDocsIsTheMeasuredOne) {
   }
   EXPECT_GT(rows, 40);
 }
+}  // namespace ASPACE_TEST_FILE

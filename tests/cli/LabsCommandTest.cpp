@@ -14,6 +14,8 @@
 #include "aspace/acquisition/RecordingReader.h"
 #include "aspace/model/ModelFile.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace;
 using namespace aspace::testing;
 using nlohmann::json;
@@ -211,3 +213,4 @@ TEST(CompatCommand, TableMatchesDocs) {
   for (std::size_t at; (at = got.find(ASPACE_DATA_DIR)) != std::string::npos;) got.replace(at, std::string(ASPACE_DATA_DIR).size(), "data");
   EXPECT_EQ(got, expected) << "regenerate with: ./build/cli/aspace compat data --markdown --out docs/compatibility.md";
 }
+}  // namespace ASPACE_TEST_FILE

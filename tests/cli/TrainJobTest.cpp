@@ -13,6 +13,8 @@
 #include "aspace/analysis/StrideManifold.h"
 #include "aspace/model/ModelFile.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace;
 using namespace aspace::testing;
 
@@ -280,3 +282,4 @@ TEST(TrainJob, BootstrapStabilityOfTheCmuModel) {
   EXPECT_DOUBLE_EQ(st.keyFrames[5].presence, GOLDEN_BOOTSTRAP_PRESENCE_82);
   EXPECT_DOUBLE_EQ(st.keyFrames[1].presence, 1.0);
 }
+}  // namespace ASPACE_TEST_FILE

@@ -13,6 +13,8 @@
 #include "aspace/stream/Topic.h"
 #include "stream/ChildProcess.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::test::ChildProcess;
 using aspace::test::freePortPair;
 using ::testing::HasSubstr;
@@ -96,3 +98,4 @@ TEST(CaptureUsb, WaitPublishesDisconnectedStateAndStopsCleanlyOnSignal) {
     EXPECT_THAT(c.err(), HasSubstr("capture: stopped by signal, 0 frames"));
   }
 }
+}  // namespace ASPACE_TEST_FILE

@@ -20,6 +20,8 @@
 #include "aspace/replay/SessionWriter.h"
 #include "aspace/stream/Topic.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::harden;
 
 namespace {
@@ -333,3 +335,4 @@ TEST_F(SessionCampaign, NonRegularFilesAreRefusedAtOnce) {
       EXPECT_EQ(r.status, 1);
     }
 }
+}  // namespace ASPACE_TEST_FILE

@@ -21,6 +21,8 @@
 #include "aspace/stream/WireCodec.h"
 #include "stream/OnlineFixture.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::test::ChildProcess;
 using aspace::test::freePortPair;
 using nlohmann::json;
@@ -355,3 +357,4 @@ TEST(LossInjection, ReplayAtFullSpeedWaitsForItsSubscriber) {
   EXPECT_EQ(frames, 1502) << listen.err();
   EXPECT_EQ(lastJson(listen.err(), "stats")["stale"], 0) << listen.err();
 }
+}  // namespace ASPACE_TEST_FILE

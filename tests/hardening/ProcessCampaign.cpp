@@ -11,6 +11,8 @@
 #include "Campaign.h"
 #include "stream/OnlineFixture.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::test::ChildProcess;
 using aspace::test::freePortPair;
 using namespace aspace::harden;
@@ -141,3 +143,4 @@ TEST(ExitStatus, UsageErrorsAreTwoRuntimeErrorsOne) {
   const CommandRun listen = run({"listen", ep(freePortPair()), "--count", "5", "--timeout", "0.3", "--no-state"});
   EXPECT_EQ(listen.status, 3) << listen.err;
 }
+}  // namespace ASPACE_TEST_FILE

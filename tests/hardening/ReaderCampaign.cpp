@@ -16,6 +16,8 @@
 #include "aspace/acquisition/RecordingReader.h"
 #include "aspace/stream/WireCodec.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::harden;
 
 namespace {
@@ -371,3 +373,4 @@ TEST_F(ReaderCampaign, CaptureRefusesRatesItCannotResample) {
     EXPECT_NE(r.err.find("outside 1 Hz - 100 kHz"), std::string::npos) << r.err;
   }
 }
+}  // namespace ASPACE_TEST_FILE

@@ -21,6 +21,8 @@
 #include "aspace/stream/Subscriber.h"
 #include "stream/OnlineFixture.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::test::ChildProcess;
 using aspace::test::freePortPair;
 using nlohmann::json;
@@ -500,3 +502,4 @@ TEST(WireCampaign, TwoCapturesOfOneSessionAreReportedNotAbsorbedAsRestarts) {
   EXPECT_LE(rss, kOnlineRssKb);
   note("wire two publishers of one session", !reason.empty() && strides >= 3, rss);
 }
+}  // namespace ASPACE_TEST_FILE

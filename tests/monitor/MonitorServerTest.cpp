@@ -18,6 +18,8 @@
 #include "aspace/monitor/MonitorServer.h"
 #include "stream/ChildProcess.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::monitor::MonitorOptions;
 using aspace::monitor::MonitorServer;
 using aspace::test::ChildProcess;
@@ -268,3 +270,4 @@ TEST(MonitorServer, ABrowserThatNeverReadsIsDroppedWhileOthersAndTheBusCarryOn) 
   EXPECT_LT(longest_gap_ms.load(), 1000) << "the reading page waited on the stalled one";
   server.stop();
 }
+}  // namespace ASPACE_TEST_FILE

@@ -10,6 +10,8 @@
 #include "aspace/monitor/SessionBoard.h"
 #include "aspace/stream/WireCodec.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace;
 using monitor::SessionBoard;
 using nlohmann::json;
@@ -217,3 +219,4 @@ TEST(SessionBoard, ForgedSequenceNumbersAreNotShownAndSessionsAreCapped) {
   board.apply(Feed::phase("s", 21, 0.21, feed.now_ns), feed.now_ns);
   EXPECT_EQ(board.counters().sessions_refused, 8u);
 }
+}  // namespace ASPACE_TEST_FILE

@@ -8,6 +8,8 @@
 
 #include "aspace/monitor/UpdateHub.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::monitor;
 using nlohmann::json;
 
@@ -133,3 +135,4 @@ TEST(UpdateHub, BoundsConnectionsAndWatchListsAndWakesWaitersOnStop) {
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(2));
   stopper.join();
 }
+}  // namespace ASPACE_TEST_FILE

@@ -17,6 +17,7 @@
 #include "aspace/replay/SessionWriter.h"
 
 namespace aspace::replay {
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
 namespace {
 
 using testing::ScratchDir;
@@ -221,4 +222,5 @@ TEST(CsvExport, ARaggedRowIsRefusedBeforeItIsWritten) {
 }
 
 }  // namespace
+}  // namespace ASPACE_TEST_FILE
 }  // namespace aspace::replay

@@ -9,6 +9,7 @@
 #include "aspace/replay/SessionFile.h"
 
 namespace aspace::replay {
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
 namespace {
 
 using testing::Child;
@@ -136,4 +137,5 @@ TEST(Determinism, ReplayThroughOnlineReproducesRecordedPhaseEventsBitExactlyAtAn
 }
 
 }  // namespace
+}  // namespace ASPACE_TEST_FILE
 }  // namespace aspace::replay

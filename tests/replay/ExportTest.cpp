@@ -20,6 +20,7 @@
 #include "aspace/stream/Publisher.h"
 
 namespace aspace::replay {
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
 namespace {
 
 using testing::Child;
@@ -501,4 +502,5 @@ TEST(ExportFootEvents, TheStagesFootEventsAreTheC3dsAtTheirTimesFromWire12And13)
 }
 
 }  // namespace
+}  // namespace ASPACE_TEST_FILE
 }  // namespace aspace::replay

@@ -27,6 +27,7 @@
 #include "common/PyC3d.h"
 
 namespace aspace::replay {
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
 namespace {
 
 using testing::Child;
@@ -352,4 +353,5 @@ TEST_F(LiveExport, EveryFormatReadsBackAndStridesAreMeasuredOncePerPass) {
 }
 
 }  // namespace
+}  // namespace ASPACE_TEST_FILE
 }  // namespace aspace::replay

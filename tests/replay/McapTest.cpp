@@ -14,6 +14,7 @@
 #include "aspace/stream/WireSchema.h"
 
 namespace aspace::replay {
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
 namespace {
 
 using testing::ScratchDir;
@@ -132,4 +133,5 @@ TEST(Mcap, DamageIsRefusedNamingTheByteAndTheProblem) {
 }
 
 }  // namespace
+}  // namespace ASPACE_TEST_FILE
 }  // namespace aspace::replay

@@ -12,6 +12,7 @@
 #include "aspace/stream/MonotonicClock.h"
 
 namespace aspace::replay {
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
 namespace {
 
 using testing::Child;
@@ -273,4 +274,5 @@ TEST(Record, SigkillAtRandomMomentsLosesAtMostTheFlushInterval) {
 }
 
 }  // namespace
+}  // namespace ASPACE_TEST_FILE
 }  // namespace aspace::replay

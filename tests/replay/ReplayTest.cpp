@@ -13,6 +13,7 @@
 #include "aspace/stream/StateClient.h"
 
 namespace aspace::replay {
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
 namespace {
 
 using testing::Child;
@@ -229,4 +230,5 @@ TEST_F(Replay, PausedStartsOnlyOnSigusr1) {
 }
 
 }  // namespace
+}  // namespace ASPACE_TEST_FILE
 }  // namespace aspace::replay

@@ -12,6 +12,7 @@
 #include "aspace/stream/Topic.h"
 
 namespace aspace::replay {
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
 namespace {
 
 using testing::ScratchDir;
@@ -287,9 +288,11 @@ TEST(SessionFile, AttachmentsRoundTrip) {
 }
 
 }  // namespace
+}  // namespace ASPACE_TEST_FILE
 }  // namespace aspace::replay
 
 namespace aspace::replay {
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
 namespace {
 
 TEST(SessionFile, ZeroedMiddleOfACleanFileIsFoundByVerifyAndRepairedSummary) {
@@ -344,4 +347,5 @@ TEST(SessionFile, AFifoOrADeviceIsRefusedWithoutBlocking) {
 }
 
 }  // namespace
+}  // namespace ASPACE_TEST_FILE
 }  // namespace aspace::replay

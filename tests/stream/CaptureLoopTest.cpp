@@ -15,6 +15,8 @@
 #include "aspace/stream/StateClient.h"
 #include "aspace/stream/Subscriber.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace;
 using namespace aspace::stream;
 
@@ -206,3 +208,4 @@ TEST(CaptureLoop, RefusesARepeatedSessionAndMixedTimings) {
   EXPECT_THROW(loop.add(recording("/trc/btk/Gait.trc"), "bad name/", 1), std::invalid_argument);
   EXPECT_EQ(loop.size(), 1u);
 }
+}  // namespace ASPACE_TEST_FILE

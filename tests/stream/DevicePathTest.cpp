@@ -23,6 +23,8 @@
 #include "aspace/stream/StateCache.h"
 #include "aspace/stream/Subscriber.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace;
 using ::testing::HasSubstr;
 
@@ -162,3 +164,4 @@ TEST(DevicePath, EndToEndThroughARealUsbDevice) {
   GTEST_SKIP() << "a virtual USB host and gadget are available, but the FunctionFS test gadget is not written yet "
                   "(see docs/usb-device-protocol.md, 'Testing with a real device')";
 }
+}  // namespace ASPACE_TEST_FILE

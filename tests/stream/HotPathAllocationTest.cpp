@@ -11,6 +11,8 @@
 #include "aspace/stream/WireCodec.h"
 #include "common/AllocationCounter.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::stream;
 namespace proto = aspace::proto;
 
@@ -66,3 +68,4 @@ TEST(HotPath, DecodeSequenceAndStateCacheAllocateNothingPerFrame) {
   ASSERT_EQ(snapshot.size(), 1u);
   EXPECT_EQ(snapshot[0].second, payloads.back());
 }
+}  // namespace ASPACE_TEST_FILE

@@ -16,6 +16,8 @@
 #include "aspace/acquisition/TextParsing.h"
 #include "common/Relabel.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::test::ChildProcess;
 using aspace::test::freePortPair;
 using aspace::test::lines;
@@ -124,3 +126,4 @@ TEST(MarkerSetSession, TwoSubjectsInOneFileAreTwoSessions) {
   }
   std::filesystem::remove_all(dir);
 }
+}  // namespace ASPACE_TEST_FILE

@@ -21,6 +21,8 @@
 #include "aspace/stream/StatefulPublisher.h"
 #include "aspace/stream/Subscriber.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace;
 using namespace aspace::acquisition::natnet;
 using ::testing::HasSubstr;
@@ -237,3 +239,4 @@ TEST(NatNetPath, AnAbsentServerLeavesTheSourceWaiting) {
   EXPECT_TRUE(r.frames.empty());
   EXPECT_FALSE(source.client().connected());
 }
+}  // namespace ASPACE_TEST_FILE

@@ -12,6 +12,8 @@
 #include "OnlineFixture.h"
 #include "aspace/acquisition/natnet/UdpSocket.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::test::ChildProcess;
 using aspace::test::freePortPair;
 using aspace::test::lines;
@@ -150,3 +152,4 @@ TEST(NatNetProcess, BadOptionsAreRefusedNamingThem) {
     EXPECT_THAT(p.err(), HasSubstr("error")) << p.err();
   }
 }
+}  // namespace ASPACE_TEST_FILE

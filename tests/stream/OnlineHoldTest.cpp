@@ -18,6 +18,8 @@
 #include "aspace/stream/Publisher.h"
 #include "aspace/stream/Subscriber.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace;
 using namespace aspace::stream;
 using aspace::analysis::OnlineModel;
@@ -121,3 +123,4 @@ TEST(OnlineStage, HeldOutputsWaitAtMostTheHoldAndAreNeverLost) {
               median(held.held_ms), *std::max_element(held.held_ms.begin(), held.held_ms.end()),
               held.last_arrival_after_input_ms, median(light.held_ms));
 }
+}  // namespace ASPACE_TEST_FILE

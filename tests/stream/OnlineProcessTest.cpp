@@ -18,6 +18,8 @@
 #include "aspace/acquisition/RecordingReader.h"
 #include "aspace/stream/Publisher.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::test::ChildProcess;
 using aspace::test::freePortPair;
 using aspace::test::lines;
@@ -421,3 +423,4 @@ TEST(OnlineCommand, RejectsBadStageOptionsNamingThem) {
     EXPECT_NE(p.err().find(option), std::string::npos) << option << " '" << value << "': " << p.err();
   }
 }
+}  // namespace ASPACE_TEST_FILE

@@ -17,6 +17,8 @@
 #include "aspace/stream/SequenceTracker.h"
 #include "aspace/stream/Subscriber.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace;
 using namespace aspace::stream;
 using aspace::analysis::OnlineModel;
@@ -162,3 +164,4 @@ TEST(OnlineStage, SlowSubscriberDoesNotSlowTheStageAndSeesItsDropsAsCountedGaps)
               static_cast<unsigned long long>(sent), run_s, static_cast<unsigned long long>(slow_received),
               static_cast<unsigned long long>(total.lost), static_cast<unsigned long long>(total.gaps));
 }
+}  // namespace ASPACE_TEST_FILE

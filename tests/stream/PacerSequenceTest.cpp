@@ -10,6 +10,8 @@
 #include "aspace/stream/Pacer.h"
 #include "aspace/stream/SequenceTracker.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::stream;
 
 TEST(Pacer, AbsoluteScheduleHasNoDriftOverAnHour) {
@@ -165,3 +167,4 @@ TEST(Endpoint, PortsOutsideTheRangeAreRefused) {
     }
   }
 }
+}  // namespace ASPACE_TEST_FILE

@@ -9,6 +9,8 @@
 #include "ChildProcess.h"
 #include "aspace/stream/WireCodec.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::test::ChildProcess;
 using aspace::test::freePortPair;
 using aspace::test::lines;
@@ -287,3 +289,4 @@ TEST(CaptureListen, BadInputIsAClearErrorNotACrash) {
   first.signal(SIGTERM);
   EXPECT_EQ(first.wait(1000), 0);
 }
+}  // namespace ASPACE_TEST_FILE

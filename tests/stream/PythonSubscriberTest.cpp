@@ -4,6 +4,8 @@
 
 #include "ChildProcess.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::test::ChildProcess;
 using aspace::test::freePortPair;
 using aspace::test::lines;
@@ -47,3 +49,4 @@ TEST(PythonSubscriber, GetsSessionInfoFromTheStateEndpointAtOnce) {
   capture.signal(SIGTERM);
   EXPECT_EQ(capture.wait(1000), 0);
 }
+}  // namespace ASPACE_TEST_FILE

@@ -11,6 +11,8 @@
 
 #include "aspace/stream/RealtimePriority.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using aspace::stream::RealtimePriority;
 
 TEST(RealtimePriority, OutOfRangePriorityNamesTheRange) {
@@ -56,3 +58,4 @@ TEST(RealtimePriority, AppliesFifoOrSaysWhyNot) {
   }
   std::printf("%s\n", report.c_str());
 }
+}  // namespace ASPACE_TEST_FILE

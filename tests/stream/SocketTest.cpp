@@ -16,6 +16,8 @@
 #include "aspace/stream/StateServer.h"
 #include "aspace/stream/Subscriber.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::stream;
 namespace proto = aspace::proto;
 
@@ -164,3 +166,4 @@ TEST(PublisherSubscriber, SlowSubscriberLosesFramesAsCountedGapsAndNeverBlocksTh
   EXPECT_EQ(s->received + s->lost, s->last_sequence - s->first_sequence + 1);
   EXPECT_EQ(subscriber.counters().garbage, 0u);
 }
+}  // namespace ASPACE_TEST_FILE

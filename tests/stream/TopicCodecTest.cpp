@@ -6,6 +6,8 @@
 #include "aspace/stream/Topic.h"
 #include "aspace/stream/WireCodec.h"
 
+namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
+
 using namespace aspace::stream;
 namespace proto = aspace::proto;
 
@@ -117,3 +119,4 @@ TEST(WireCodec, DecodesEveryKind) {
   ASSERT_EQ(codec.decode("session/s", info.SerializeAsString(), out), DecodeStatus::Ok);
   EXPECT_EQ(std::get<proto::SessionInfo>(out.message).labels(0), "LHEE");
 }
+}  // namespace ASPACE_TEST_FILE
