@@ -5,7 +5,6 @@
 
 namespace aspace::analysis {
 
-
 namespace {
 std::string joinJoints(const std::vector<Joint>& joints) {
   std::string s;
@@ -13,17 +12,12 @@ std::string joinJoints(const std::vector<Joint>& joints) {
   return s;
 }
 
-MarkerSetChoice bindLabels(const std::vector<std::string>& labels, const MarkerSet* marker_set) {
-  return marker_set ? MarkerSetCatalog::use(*marker_set, labels) : MarkerSetCatalog::choose(labels);
-}
-
 // The model's own variant when the labels give its posture, else the lower-body twin it carries
 // when they give that; otherwise the error says what is missing and what would serve.
-std::shared_ptr<const OnlineModel> modelFor(std::shared_ptr<const OnlineModel> model,
-                                            const std::vector<std::string>& labels, const MarkerSet* marker_set) {
-  const MarkerSetChoice choice = bindLabels(labels, marker_set);
+std::shared_ptr<const OnlineModel> modelFor(std::shared_ptr<const OnlineModel> model, const MarkerSetChoice& choice,
+                                            std::size_t label_count) {
   if (choice.set == nullptr)
-    throw std::invalid_argument("no marker-set preset matches the session's " + std::to_string(labels.size()) +
+    throw std::invalid_argument("no marker-set preset matches the session's " + std::to_string(label_count) +
                                 " labels (not even the pelvis resolves); write a marker-set file for them "
                                 "(aspace marker-set suggest FILE --out SET.json) and give it with --marker-set");
   const auto& b = choice.binding;
@@ -41,9 +35,18 @@ std::shared_ptr<const OnlineModel> modelFor(std::shared_ptr<const OnlineModel> m
 }
 }  // namespace
 
+MarkerSetChoice SessionTracker::bindLabels(const std::vector<std::string>& labels, const MarkerSet* marker_set) {
+  return marker_set ? MarkerSetCatalog::use(*marker_set, labels) : MarkerSetCatalog::choose(labels);
+}
+
 SessionTracker::SessionTracker(std::shared_ptr<const OnlineModel> model, const std::vector<std::string>& labels,
                                char declared_up_axis, double rate_hz, const MarkerSet* marker_set)
-    : model_(modelFor(std::move(model), labels, marker_set)),
+    : SessionTracker(std::move(model), bindLabels(labels, marker_set), labels.size(), declared_up_axis, rate_hz) {}
+
+SessionTracker::SessionTracker(std::shared_ptr<const OnlineModel> model, const MarkerSetChoice& choice,
+                               std::size_t label_count, char declared_up_axis, double rate_hz)
+    : model_(modelFor(std::move(model), choice, label_count)),
+      binding_(choice.binding),
       declared_up_axis_(UpAxis::declared(declared_up_axis)),
       rate_hz_(rate_hz),
       tracker_(model_->tracker_tables ? PhaseTracker(model_->tracker_tables)
@@ -52,8 +55,6 @@ SessionTracker::SessionTracker(std::shared_ptr<const OnlineModel> model, const s
                      ? StrideDeviation(model_->reference_posture_rows)
                      : StrideDeviation(model_->reference_postures)) {
   if (!(rate_hz > 0)) throw std::invalid_argument("session rate " + std::to_string(rate_hz) + " Hz, expected > 0");
-  MarkerSetChoice choice = bindLabels(labels, marker_set);
-  binding_ = std::move(choice.binding);
   marker_set_ = binding_.setName();
   marker_count_ = binding_.markerCount();
   const int n = model_->dimension();

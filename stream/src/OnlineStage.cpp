@@ -148,8 +148,19 @@ void OnlineStage::onSessionInfo(const proto::SessionInfo& info) {
   try {
     // The set the capture chose offline (with every marker's samples at hand) or was given.
     const auto set = acquisition::sessionMarkerSet(info);
-    s.tracker = std::make_unique<analysis::SessionTracker>(model_, labels, up, info.rate_hz() > 0 ? info.rate_hz() : 30.0,
-                                                           set.get());
+    const double rate = info.rate_hz() > 0 ? info.rate_hz() : 30.0;
+    if (info.marker_set_json().empty()) {  // a preset or none: its binding depends on the labels alone
+      std::string key = info.marker_set();
+      for (const auto& l : labels) (key += '\0') += l;
+      auto bound = bindings_.find(key);
+      if (bound == bindings_.end()) {
+        if (bindings_.size() >= kBindingCacheLimit) bindings_.clear();
+        bound = bindings_.emplace(std::move(key), analysis::SessionTracker::bindLabels(labels, set.get())).first;
+      }
+      s.tracker = std::make_unique<analysis::SessionTracker>(model_, bound->second, labels.size(), up, rate);
+    } else {
+      s.tracker = std::make_unique<analysis::SessionTracker>(model_, labels, up, rate, set.get());
+    }
     s.unusable.clear();
     s.xyz.assign(static_cast<std::size_t>(s.tracker->markerCount()) * 3, NAN);
   } catch (const std::exception& e) {

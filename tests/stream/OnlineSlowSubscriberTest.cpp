@@ -149,7 +149,11 @@ TEST(OnlineStage, SlowSubscriberDoesNotSlowTheStageAndSeesItsDropsAsCountedGaps)
   readSlow(1000);
   const SequenceStats total = slow_sequences.total();
   EXPECT_EQ(slow_received, backlog + kSessions);
-  EXPECT_EQ(total.gaps, std::uint64_t(kSessions));
+  // At least one gap a session. More when the machine is loaded: the slow socket's I/O thread keeps
+  // moving what the kernel buffered into its pipe, so ZeroMQ may accept a few messages between two
+  // runs of drops (seen: two gaps a session at load 8). Each lost message is counted either way.
+  EXPECT_GE(total.gaps, std::uint64_t(kSessions));
+  EXPECT_LE(total.gaps, std::uint64_t(kSessions) * 4);
   EXPECT_EQ(slow_received + total.lost, sent);
   ASSERT_EQ(slow_sequences.streams().size(), std::size_t(kSessions));
   for (const auto& [session, s] : slow_sequences.streams()) {

@@ -46,6 +46,12 @@ class SessionTracker {
   /// std::invalid_argument naming what is missing when the labels cannot give the model's posture.
   SessionTracker(std::shared_ptr<const OnlineModel> model, const std::vector<std::string>& labels,
                  char declared_up_axis, double rate_hz, const MarkerSet* marker_set = nullptr);
+  /// The same with the labels already bound (bindLabels() of them): a stage that sees many sessions
+  /// with one rig's labels binds them once (ranking the presets is most of a session's set-up).
+  SessionTracker(std::shared_ptr<const OnlineModel> model, const MarkerSetChoice& choice, std::size_t label_count,
+                 char declared_up_axis, double rate_hz);
+  /// `marker_set` bound to `labels`, or the best preset when it is null.
+  static MarkerSetChoice bindLabels(const std::vector<std::string>& labels, const MarkerSet* marker_set);
 
   /// One frame: `xyz` holds markerCount() * 3 values in metres (NaN = missing), or nullptr when
   /// the frame never arrived. Times must increase; gaps are bridged by the tracker.

@@ -152,6 +152,11 @@ class OnlineStage {
   SequenceTracker sequences_;
   std::unordered_map<std::string, std::unique_ptr<Session>, StringKeyHash, std::equal_to<>> sessions_;
   StringIndex<Session> session_index_;           // the per-frame lookup into sessions_
+  // Label lists already bound to a preset (key: preset name, NUL, labels joined by NUL): sessions of
+  // one rig share their labels, and ranking the presets is most of a session's set-up (1000 sessions
+  // joining at once held the stage ~0.4 s without it). Bounded: cleared at kBindingCacheLimit entries.
+  static constexpr std::size_t kBindingCacheLimit = 256;
+  std::unordered_map<std::string, analysis::MarkerSetChoice> bindings_;
   std::vector<Outgoing> outgoing_;               // capacity kept: no allocation per frame
   std::vector<proto::PhaseEvent> queued_events_;  // slots reused; events_queued_ of them in use
   std::size_t events_queued_ = 0;
