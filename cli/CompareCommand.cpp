@@ -1,6 +1,7 @@
 // `aspace compare --model MODEL --a TRIAL... --b TRIAL... --out DIR [--label-a A] [--label-b B]
-// [--json]`: compares two walkers in the model's aSpace and writes summary.json, curves.csv and
-// report.html into DIR.
+// [--walker FILE=NAME]... [--json]`: compares two walkers in the model's aSpace and writes summary.json,
+// curves.csv and report.html into DIR.
+#include <algorithm>
 #include <iostream>
 
 #include "ComparisonJob.h"
@@ -19,9 +20,23 @@ struct CompareArgs {
   ComparisonLabels labels;
   ComparisonOptions options;
   bool json = false;
+  std::vector<std::string> walkers;  ///< FILE=NAME
 };
 
 int runCompare(CompareArgs args) {
+  for (const auto& w : args.walkers) {
+    const auto eq = w.rfind('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == w.size()) {
+      std::cerr << "error: --walker '" << w << "': expected FILE=NAME (a trial given to --a or --b, then its walker)\n";
+      return 1;
+    }
+    const std::string file = w.substr(0, eq);
+    if (std::find(args.a.begin(), args.a.end(), file) == args.a.end() && std::find(args.b.begin(), args.b.end(), file) == args.b.end()) {
+      std::cerr << "error: --walker '" << w << "': " << file << " is not a trial of --a or --b (give the path as given there)\n";
+      return 1;
+    }
+    args.options.walkers[file] = w.substr(eq + 1);
+  }
   const analysis::ActionModel model = model::ModelFile::load(args.model);
   args.options.modelPath = args.model;
   report::ComparisonResult r;
@@ -72,6 +87,9 @@ ASPACE_REGISTER_COMMAND(compare, "compare", "Compare two walkers in a trained aS
                           sub.add_option("--timing-weight", args->options.timingWeight,
                                          "key-frame matching: weight of the timing prior (0 = aSpace distance only)")
                               ->check(CLI::NonNegativeNumber);
+                          sub.add_option("--walker", args->walkers,
+                                         "FILE=NAME: who walked a trial (default: the recording's subject, else CMU "
+                                         "NN_MM names give cmu-NN); several walkers in a performer make walkers the units");
                           sub.add_flag("--json", args->json, "print summary.json to stdout");
                           return [args] { return runCompare(*args); };
                         });

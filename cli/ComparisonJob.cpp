@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 
 #include "aspace/analysis/ActionModelTrainer.h"
 #include "aspace/analysis/CurveBand.h"
@@ -44,6 +45,7 @@ struct Aligned {
   std::vector<Eigen::MatrixXd> linearY, linearX;  // per stride: 101 x m, 101 x n
   std::vector<Stride> used;
   std::vector<int> trials;                        // per used stride: index of its trial (file)
+  std::vector<int> units;                         // per used stride: its unit of inference (trial or walker)
   Eigen::MatrixXd projections;                    // valid postures of the used strides, first 3 coords
 };
 
@@ -59,6 +61,23 @@ Aligned alignPerformer(const ActionModel& model, const ASpace& space, const Perf
   const int n = model.dimension();
   std::vector<Eigen::RowVectorXd> points;
   std::map<std::string, int> trialOf;  // the stride's file is its trial
+  // Walkers as the units when the trials come from several walkers and one of them walked several:
+  // strides of one walker are not independent either. Decided on the trials given; a trial of no
+  // known walker is its own walker. Otherwise (one walker, or one trial each) the trials are the units.
+  std::map<std::string, std::string> clusterOf;  // source -> walker key
+  {
+    std::map<std::string, std::set<std::string>> trialsOfWalker;
+    for (std::size_t i = 0; i < in.strides.size(); ++i) {
+      const std::string& w = i < in.walkers.size() ? in.walkers[i] : std::string();
+      const std::string key = w.empty() ? "\x01" + in.strides[i].source : w;
+      clusterOf.emplace(in.strides[i].source, key);
+      trialsOfWalker[key].insert(in.strides[i].source);
+    }
+    const bool several = std::any_of(trialsOfWalker.begin(), trialsOfWalker.end(), [](const auto& w) { return w.second.size() > 1; });
+    out.unit = trialsOfWalker.size() >= 2 && several ? "walker" : "trial";
+  }
+  std::map<std::string, int> unitOf;
+  std::vector<std::set<std::string>> walkerTrials;  // per out.walkers entry
   int index = 0;
   for (const Stride& s : in.strides) {
     const std::string where = s.source + " stride " + std::to_string(index++);
@@ -79,13 +98,31 @@ Aligned alignPerformer(const ActionModel& model, const ASpace& space, const Perf
       out.skipped.push_back({where, "linear time normalisation failed"});
       continue;
     }
-    if (withClinical) clinical.add(in.clinical[static_cast<std::size_t>(index - 1)], sync, trialOf.emplace(s.source, static_cast<int>(trialOf.size())).first->second);
+    const int trial = trialOf.emplace(s.source, static_cast<int>(trialOf.size())).first->second;
+    const int unit = out.unit == "walker" ? unitOf.emplace(clusterOf[s.source], static_cast<int>(unitOf.size())).first->second : trial;
+    if (withClinical) clinical.add(in.clinical[static_cast<std::size_t>(index - 1)], sync, unit);
+    {  // who walked it (an unknown walker is listed per trial, with its file)
+      const std::size_t i = static_cast<std::size_t>(index - 1);
+      const std::string w = i < in.walkers.size() ? in.walkers[i] : std::string();
+      auto it = std::find_if(out.walkers.begin(), out.walkers.end(),
+                             [&](const report::Performer::Walker& x) { return w.empty() ? x.file == s.source : x.name == w; });
+      if (it == out.walkers.end()) {
+        out.walkers.push_back({w, w.empty() ? std::string() : (i < in.walkerSources.size() ? in.walkerSources[i] : std::string()),
+                               w.empty() ? s.source : std::string(), 0, 0});
+        walkerTrials.emplace_back();
+        it = out.walkers.end() - 1;
+      }
+      auto& seen = walkerTrials[static_cast<std::size_t>(it - out.walkers.begin())];
+      if (seen.insert(s.source).second) ++it->trials;
+      ++it->strides;
+    }
     al.syncY.push_back(sync.samples());
     al.syncX.push_back(space.backProjectRows(sync.samples()));
     al.linearY.push_back(lin.samples());
     al.linearX.push_back(space.backProjectRows(lin.samples()));
     al.used.push_back(s);
-    al.trials.push_back(trialOf.emplace(s.source, static_cast<int>(trialOf.size())).first->second);
+    al.trials.push_back(trial);
+    al.units.push_back(unit);
     for (int f = 0; f < y.rows(); ++f)
       if (s.isValid(f)) points.push_back(y.row(f).head(std::min<int>(3, static_cast<int>(y.cols()))));
   }
@@ -247,6 +284,7 @@ report::ComparisonResult compareStrides(const ActionModel& model, const Performe
     al[side] = alignPerformer(model, space, *in[side], p, options, clinical[side]);
     p.stridesSynchronised = static_cast<int>(al[side].used.size());
     p.trials = al[side].trials.empty() ? 0 : *std::max_element(al[side].trials.begin(), al[side].trials.end()) + 1;
+    p.units = al[side].units.empty() ? 0 : *std::max_element(al[side].units.begin(), al[side].units.end()) + 1;
     p.postureProjections = al[side].projections;
     // One stride compares (force-plate trials often hold one): no band and no test, said so.
     if (p.stridesSynchronised < 1)
@@ -261,8 +299,11 @@ report::ComparisonResult compareStrides(const ActionModel& model, const Performe
   if (progress) progress("compare", 0, 3, "");
 
   // Key-frame synchronisation: the main result.
-  StrideComparison main(comparisonOptions(names, options.alpha));
-  if (main.compute(al[0].syncX, al[1].syncX, names, al[0].trials, al[1].trials).info() != StrideComparison::Status::Ok)
+  StrideComparison::Options mainOptions = comparisonOptions(names, options.alpha);
+  mainOptions.unitA = r.a.unit;
+  mainOptions.unitB = r.b.unit;
+  StrideComparison main(mainOptions);
+  if (main.compute(al[0].syncX, al[1].syncX, names, al[0].units, al[1].units).info() != StrideComparison::Status::Ok)
     throw JobError("comparison failed on the synchronised curves (non-finite values or shape mismatch)");
   r.dimensions = main.dimensions();
   r.ranking = main.limbRanking();
@@ -307,7 +348,7 @@ report::ComparisonResult compareStrides(const ActionModel& model, const Performe
     out.residualVarianceA = bandA.compute(yA).info() == CurveBand::Status::Ok ? bandA.residualVariance() : std::nan("");
     out.residualVarianceB = bandB.compute(yB).info() == CurveBand::Status::Ok ? bandB.residualVariance() : std::nan("");
     StrideComparison c(comparisonOptions(names, options.alpha, false));
-    if (c.compute(xA, xB, names, al[0].trials, al[1].trials).info() == StrideComparison::Status::Ok) {
+    if (c.compute(xA, xB, names, al[0].units, al[1].units).info() == StrideComparison::Status::Ok) {
       out.meanSignificantShare = meanShare(c);
       out.ranking = c.limbRanking();
       out.inference = c.inference().computed;
@@ -346,6 +387,7 @@ report::ComparisonResult compareWalkers(const ActionModel& model, const std::vec
   to.rateHz = options.rateHz;
   to.subject = options.subject;
   to.clinical = true;
+  to.walkers = options.walkers;
   PerformerStrides side[2];
   const std::vector<std::string>* files[2] = {&filesA, &filesB};
   auto collect = [&](const ActionModel& m) {
@@ -360,6 +402,8 @@ report::ComparisonResult compareWalkers(const ActionModel& model, const std::vec
       side[s].strides = std::move(t.strides);
       side[s].skipped = std::move(t.skipped);
       side[s].clinical = std::move(t.clinical);
+      side[s].walkers = std::move(t.walkers);
+      side[s].walkerSources = std::move(t.walkerSources);
       enough = enough && !side[s].strides.empty();  // one stride a side compares (descriptively)
     }
     return enough;

@@ -5,6 +5,7 @@
 // per limb x angle mean ± SD over strides, Welch/BH significance, RMS/max/ROM, limb ranking; and
 // the same comparison under linear time normalisation and DTW, with the phase variance each
 // alignment leaves. Strides that cannot be synchronised are reported, never dropped silently.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,10 @@ struct ComparisonOptions {
   double timingWeight = 3000.0;
   int maxPlottedPostures = 2500;  ///< per performer in the report's aSpace scatter (evenly thinned)
   std::string modelPath;     ///< shown in the outputs
+  /// Walker of a file (`--walker FILE=NAME`), over the recording's subject and the CMU name rule
+  /// (walkerOfTrial). A performer whose trials come from several walkers, one of them with several
+  /// trials, is compared with its walkers as the units (clusters of trials), not its trials.
+  std::map<std::string, std::string> walkers;
 };
 
 /// Strides of one performer, already cut (e.g. by collectStrides), with files left out so far.
@@ -42,6 +47,9 @@ struct PerformerStrides {
   /// Clinical angles, events and joints per stride, same order as strides; empty = the comparison
   /// has no clinical part (report::ComparisonResult::clinical says so).
   std::vector<ClinicalStride> clinical;
+  /// Walker of each stride, same order ("" = not known); empty = none known (trials are the units).
+  std::vector<std::string> walkers;
+  std::vector<std::string> walkerSources;  ///< how each was known (TrialReport::walkerSource), same order
 };
 
 /// Compares two performers' strides. Throws JobError when a performer has fewer than 2 strides

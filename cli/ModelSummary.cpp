@@ -6,6 +6,14 @@
 
 namespace aspace::cli {
 
+std::string droppedKeyFrameReason(const analysis::ActionModel::DroppedKeyFrame& d, const analysis::ActionModel::Stability& st) {
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "key-frame %d of the detected, at %.1f %% of the cycle: present in %.0f %% of %d resamples, below the rule's %.0f %%",
+                d.detectedIndex, d.gaitCyclePercent, 100 * d.stability.presence, st.resamples, 100 * st.minPresence);
+  return line;
+}
+
 nlohmann::json modelSummaryJson(const analysis::ActionModel& model) {
   using nlohmann::json;
   const analysis::ASpace a = model.aspace();
@@ -47,10 +55,21 @@ nlohmann::json modelSummaryJson(const analysis::ActionModel& model) {
     json mc = json::object(), kc = json::object();
     for (auto [v, c] : mCounts) mc[std::to_string(v)] = c;
     for (auto [v, c] : kCounts) kc[std::to_string(v)] = c;
+    const std::vector<int> detected = st.detectedIndex();
+    for (std::size_t k = 0; k < kf.size(); ++k) kf[k]["detected_index"] = detected.empty() ? static_cast<int>(k) : detected[k];
+    json dropped = json::array();
+    for (const auto& d : st.dropped)
+      dropped.push_back({{"detected_index", d.detectedIndex}, {"phase_pct", d.gaitCyclePercent}, {"p", d.p},
+                         {"presence", d.stability.presence},
+                         {"interval_pct", {d.stability.lowPercent, d.stability.highPercent}},
+                         {"reason", droppedKeyFrameReason(d, st)}});
     j["stability"] = {{"resamples", st.resamples}, {"unit", "training trials, drawn with replacement"},
                       {"m", st.m}, {"m_counts", mc}, {"keyframe_counts", kc},
                       {"explained_variance", st.explainedVariance}, {"keyframes", kf},
-                      {"unmatched_keyframes", st.unmatchedKeyFrames}};
+                      {"unmatched_keyframes", st.unmatchedKeyFrames},
+                      {"keyframe_presence_rule", st.minPresence > 0 ? json(st.minPresence) : json()},
+                      {"detected_keyframes", static_cast<int>(st.keyFrames.size() + st.dropped.size())},
+                      {"dropped_keyframes", dropped}};
   } else {
     j["stability"] = nullptr;
   }
@@ -100,12 +119,22 @@ void printModelSummary(const analysis::ActionModel& model, std::ostream& out) {
     out << "; key-frames";
     for (auto [v, c] : kCounts) out << " " << v << " (" << c << "x)";
     out << "; " << st.unmatchedKeyFrames << " resampled key-frames matched none of the model's\n";
+    const std::string keptBelow = " (kept below the rule: a p-action needs " + std::to_string(model.keyFrameRule.minKeyFrames) + " key-frames)";
     for (std::size_t k = 0; k < st.keyFrames.size() && k < model.keyFrames.size(); ++k) {
-      std::snprintf(line, sizeof line, "  key-frame %zu at %5.1f %%: present in %3.0f %% of resamples, 95 %% interval [%.1f, %.1f] %%\n", k,
+      std::snprintf(line, sizeof line, "  key-frame %zu at %5.1f %%: present in %3.0f %% of resamples, 95 %% interval [%.1f, %.1f] %%%s\n", k,
                     model.keyFrames[k].gaitCyclePercent, 100 * st.keyFrames[k].presence, st.keyFrames[k].lowPercent,
-                    st.keyFrames[k].highPercent);
+                    st.keyFrames[k].highPercent,
+                    st.minPresence > 0 && st.keyFrames[k].presence < st.minPresence ? keptBelow.c_str() : "");
       out << line;
     }
+    if (st.minPresence > 0) {
+      std::snprintf(line, sizeof line, "key-frame presence rule: kept those present in >= %.0f %% of resamples; %zu of %zu detected dropped\n",
+                    100 * st.minPresence, st.dropped.size(), st.keyFrames.size() + st.dropped.size());
+      out << line;
+    } else {
+      out << "key-frame presence rule: not applied (every detected key-frame kept)\n";
+    }
+    for (const auto& d : st.dropped) out << "  dropped " << droppedKeyFrameReason(d, st) << "\n";
   } else {
     out << "stability: not measured (aspace train --bootstrap N)\n";
   }

@@ -1,5 +1,5 @@
 // `aspace train TRIAL... --out MODEL [--variance 0.95] [--marker-set PRESET|FILE] [--variant full|lower]
-// [--rate HZ] [--subject NAME] [--bootstrap N] [--json]`: pools the strides of all trials (each subject
+// [--rate HZ] [--subject NAME] [--bootstrap N [--keyframe-presence S]] [--json]`: pools the strides of all trials (each subject
 // of a multi-subject file is a trial), trains the action model (aSpace, key-frames, p-action; a
 // full-body model carries its lower-body twin) and saves it as a model file; prints its summary.
 #include <iostream>
@@ -70,9 +70,14 @@ ASPACE_REGISTER_COMMAND(train, "train", "Train an action model (aSpace, key-fram
                                        "a full-body model does not carry its lower-body twin");
                           sub.add_option("--variant", args->options.variant, "full or lower (default: full if every trial fills it)")
                               ->check(CLI::IsMember({"full", "lower"}));
-                          sub.add_option("--bootstrap", args->options.bootstrap,
+                          auto* bootstrap = sub.add_option("--bootstrap", args->options.bootstrap,
                                          "resample the training trials N times: m and each key-frame's presence and interval")
                               ->check(CLI::Range(0, 10000));
+                          sub.add_option("--keyframe-presence", args->options.keyFramePresence,
+                                         "with --bootstrap: drop key-frames present in fewer than this share of the "
+                                         "resamples (default 0.8; 0 keeps all)")
+                              ->check(CLI::Range(0.0, 1.0))
+                              ->needs(bootstrap);
                           sub.add_flag("--json", args->json, "print the summary as JSON");
                           return [args] { return runTrain(*args); };
                         });

@@ -13,6 +13,7 @@
 #include "aspace/acquisition/ReadError.h"
 #include "aspace/acquisition/RecordingReader.h"
 #include "aspace/analysis/ActionModelTrainer.h"
+#include "aspace/analysis/KeyFramePresenceRule.h"
 #include "aspace/analysis/MarkerSetCatalog.h"
 #include "aspace/analysis/TrialAnalyser.h"
 
@@ -28,10 +29,12 @@ struct Analysed {
   std::vector<ClinicalStride> clinical;  ///< one per stride when asked for
 };
 
-Analysed analyseRecording(const acquisition::Recording& rec, const analysis::MarkerSet* set, bool split, bool clinical) {
+Analysed analyseRecording(const acquisition::Recording& rec, const analysis::MarkerSet* set, bool split, bool clinical,
+                          const std::string& file, const std::map<std::string, std::string>& walkers) {
   Analysed out;
   out.report.file = rec.file;
   out.report.subject = split ? rec.subject : std::string();
+  out.report.walker = walkerOfTrial(file, rec.subject, walkers, out.report.walkerSource);
   out.report.rateHz = rec.rate();
   out.report.warnings = rec.warnings;
   analysis::TrialAnalyser::Options o;
@@ -81,7 +84,8 @@ Analysed analyseRecording(const acquisition::Recording& rec, const analysis::Mar
 }
 
 std::vector<Analysed> analyseFile(const std::string& file, const analysis::MarkerSet* set,
-                                  const acquisition::ReadOptions& read, bool clinical) {
+                                  const acquisition::ReadOptions& read, bool clinical,
+                                  const std::map<std::string, std::string>& walkers) {
   std::vector<acquisition::Recording> recs;
   try {
     recs = acquisition::readSubjects(file, read);
@@ -89,15 +93,46 @@ std::vector<Analysed> analyseFile(const std::string& file, const analysis::Marke
     Analysed out;
     out.report.file = file;
     out.report.error = std::string("unreadable: ") + e.what();
+    out.report.walker = walkerOfTrial(file, "", walkers, out.report.walkerSource);
     return {std::move(out)};
   }
   std::vector<Analysed> out;
   for (const auto& r : recs)
-    out.push_back(analyseRecording(r, set, recs.size() > 1 || !read.subject.empty(), clinical));
+    out.push_back(analyseRecording(r, set, recs.size() > 1 || !read.subject.empty(), clinical, file, walkers));
   return out;
 }
 
 }  // namespace
+
+std::string walkerOfTrial(const std::string& file, const std::string& subject,
+                          const std::map<std::string, std::string>& walkers, std::string& source) {
+  source.clear();
+  if (const auto it = walkers.find(file); it != walkers.end()) {
+    source = "option";
+    return it->second;
+  }
+  const auto isSpace = [](unsigned char c) { return std::isspace(c) != 0; };
+  std::string name = subject;
+  name.erase(name.begin(), std::find_if_not(name.begin(), name.end(), isSpace));
+  name.erase(std::find_if_not(name.rbegin(), name.rend(), isSpace).base(), name.end());
+  if (!name.empty()) {
+    source = "subject";
+    return name;
+  }
+  // CMU: "07_01.amc" is subject 7's trial 1; the subject keeps its two digits ("cmu-07") as in data/splits.json.
+  const std::string base = file.substr(file.find_last_of("/\\") == std::string::npos ? 0 : file.find_last_of("/\\") + 1);
+  const std::size_t us = base.find('_'), dot = base.find('.');
+  const auto digits = [&base](std::size_t from, std::size_t to) {
+    return to > from && std::all_of(base.begin() + static_cast<std::ptrdiff_t>(from), base.begin() + static_cast<std::ptrdiff_t>(to),
+                                    [](unsigned char c) { return std::isdigit(c) != 0; });
+  };
+  if (us != std::string::npos && dot != std::string::npos && us < dot && digits(0, us) && digits(us + 1, dot) &&
+      dot + 1 < base.size() && base.find('.', dot + 1) == std::string::npos) {
+    source = "cmu file name";
+    return "cmu-" + base.substr(0, us);
+  }
+  return {};
+}
 
 std::vector<std::string> postureNames(PostureVariant variant) {
   std::vector<std::string> names;
@@ -144,7 +179,7 @@ TrialStrides collectStrides(const std::vector<std::string>& files, const TrialOp
   analysed.reserve(files.size());
   for (size_t i = 0; i < files.size(); ++i) {
     if (progress) progress("read", static_cast<int>(i), static_cast<int>(files.size()), files[i]);
-    for (auto& a : analyseFile(files[i], set, read, options.clinical)) analysed.push_back(std::move(a));
+    for (auto& a : analyseFile(files[i], set, read, options.clinical, options.walkers)) analysed.push_back(std::move(a));
   }
   if (progress) progress("read", static_cast<int>(files.size()), static_cast<int>(files.size()), "");
 
@@ -205,6 +240,8 @@ TrialStrides collectStrides(const std::vector<std::string>& files, const TrialOp
       s.right_heel_trough = right_troughs[k];
       s.left_heel_trough = left_troughs[k];
       out.strides.push_back(std::move(s));
+      out.walkers.push_back(r.walker);
+      out.walkerSources.push_back(r.walkerSource);
       if (options.clinical) out.clinical.push_back(k < a.clinical.size() ? std::move(a.clinical[k]) : ClinicalStride{});
     }
     out.trials.push_back(r);
@@ -301,6 +338,42 @@ analysis::ActionModel::Stability modelStability(const analysis::ActionModel& mod
   return out;
 }
 
+analysis::ActionModel applyKeyFramePresenceRule(const analysis::ActionModel& model, analysis::ActionModel::Stability stability,
+                                                const std::vector<analysis::Stride>& strides,
+                                                const analysis::ActionModelTrainer::Options& options, double minPresence) {
+  std::vector<double> presence;
+  for (const auto& k : stability.keyFrames) presence.push_back(k.presence);
+  analysis::KeyFramePresenceRule rule({minPresence, options.keyFrames.minKeyFrames});
+  rule.compute(presence);
+  if (rule.info() != analysis::KeyFramePresenceRule::Status::Ok || presence.size() != model.keyFrames.size())
+    throw JobError("--keyframe-presence " + std::to_string(minPresence) + ": expected a share in [0, 1] and one presence per key-frame");
+  stability.minPresence = minPresence;
+  analysis::ActionModel out = model;
+  if (!rule.dropped().empty()) {
+    analysis::ActionModelTrainer::Options without = options;
+    without.dropKeyFrames = rule.dropped();
+    analysis::ActionModelTrainer trainer(without);
+    trainer.compute(strides);
+    if (trainer.info() != analysis::ActionModelTrainer::Status::Ok)
+      throw JobError("key-frame presence rule: retraining without " + std::to_string(rule.dropped().size()) +
+                     " key-frame(s) failed: " + trainer.message());
+    // Same strides and options: the detection is the model's (a mismatch would misname the dropped ones).
+    if (trainer.detectedKeyFrames().size() != model.keyFrames.size())
+      throw JobError("key-frame presence rule: retraining detected " + std::to_string(trainer.detectedKeyFrames().size()) +
+                     " key-frames, expected the model's " + std::to_string(model.keyFrames.size()));
+    out = trainer.model();
+    std::vector<analysis::ActionModel::KeyFrameStability> kept;
+    for (int k : rule.kept()) kept.push_back(stability.keyFrames[static_cast<std::size_t>(k)]);
+    for (int d : rule.dropped()) {
+      const auto& kf = model.keyFrames[static_cast<std::size_t>(d)];
+      stability.dropped.push_back({d, kf.p, kf.gaitCyclePercent, stability.keyFrames[static_cast<std::size_t>(d)]});
+    }
+    stability.keyFrames = std::move(kept);
+  }
+  out.stability = std::move(stability);
+  return out;
+}
+
 TrainingResult trainFromFiles(const std::vector<std::string>& files, const TrainingOptions& options,
                               const Progress& progress) {
   if (files.empty()) throw JobError("no trial given; expected at least one recording file");
@@ -329,7 +402,9 @@ TrainingResult trainFromFiles(const std::vector<std::string>& files, const Train
   result.model = trainer.model();
   if (options.bootstrap > 0) {
     if (progress) progress("bootstrap", 0, 1, std::to_string(options.bootstrap) + " resamples");
-    result.model.stability = modelStability(result.model, collected.strides, to, options.bootstrap, options.bootstrapSeed);
+    analysis::ActionModel::Stability stability =
+        modelStability(result.model, collected.strides, to, options.bootstrap, options.bootstrapSeed);
+    result.model = applyKeyFramePresenceRule(result.model, std::move(stability), collected.strides, to, options.keyFramePresence);
     if (progress) progress("bootstrap", 1, 1, "");
   }
   result.trials = std::move(collected.trials);

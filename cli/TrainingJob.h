@@ -5,6 +5,7 @@
 // Every file or stride that is not used is reported with the reason; nothing is dropped silently.
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -29,6 +30,9 @@ struct TrialOptions {
   std::string subject;    ///< several subjects in a file: this one only; empty = each as a trial
   std::string variant;    ///< "full", "lower", or empty = full when every trial fills it, else lower
   bool clinical = false;  ///< also each stride's clinical angles, events and joints (TrialStrides::clinical)
+  /// Walker of a file, given explicitly (`compare --walker FILE=NAME`): file as given -> walker. Wins
+  /// over the recording's subject and the CMU file-name rule (walkerOfTrial).
+  std::map<std::string, std::string> walkers;
 };
 
 struct TrainingOptions : TrialOptions {
@@ -39,6 +43,10 @@ struct TrainingOptions : TrialOptions {
   /// Resamples of the training trials (with replacement) for the model's stability; 0 = none.
   int bootstrap = 0;
   std::uint64_t bootstrapSeed = 18;
+  /// With bootstrap > 0: key-frames present in fewer than this share of the resamples are left out
+  /// of the model (analysis::KeyFramePresenceRule; recorded in ActionModel::Stability::dropped);
+  /// 0 keeps every key-frame. Without bootstrap nothing is measured and nothing is dropped.
+  double keyFramePresence = 0.8;
 };
 
 /// What one input file gave.
@@ -55,6 +63,8 @@ struct TrialReport {
   double rateHz = 0.0;     ///< file's rate
   int frames = 0;          ///< postures at 30 Hz
   int strides = 0;         ///< strides cut from it (before the trainer's own screening)
+  std::string walker;      ///< who walked it (walkerOfTrial); empty = not known
+  std::string walkerSource;  ///< "option", "subject" or "cmu file name"; empty when not known
 };
 
 /// A file or stride left out, and why.
@@ -69,7 +79,16 @@ struct TrialStrides {
   std::vector<TrialReport> trials;        ///< one per input file, input order
   std::vector<SkippedInput> skipped;      ///< whole files left out
   std::vector<ClinicalStride> clinical;   ///< with TrialOptions::clinical: one per stride, same order
+  std::vector<std::string> walkers;       ///< one per stride: its trial's walker ("" = not known)
+  std::vector<std::string> walkerSources; ///< one per stride: TrialReport::walkerSource
 };
+
+/// Who walked a trial, in this order: the explicit `walkers` entry for the file; the recording's
+/// subject (C3D SUBJECTS:NAMES or SUBJECT:NAME, or the subject prefix of a multi-subject file); for a
+/// file named as the CMU database names its trials, `NN_MM.ext` (subject NN, trial MM), "cmu-NN"
+/// (as data/splits.json names them). Empty when none applies. `source` says which rule gave it.
+std::string walkerOfTrial(const std::string& file, const std::string& subject,
+                          const std::map<std::string, std::string>& walkers, std::string& source);
 
 /// stage ("read", "train"), item done so far, total, current item.
 using Progress = std::function<void(const std::string& stage, int done, int total, const std::string& item)>;
@@ -103,6 +122,14 @@ struct TrainingResult {
 analysis::ActionModel::Stability modelStability(const analysis::ActionModel& model, const std::vector<analysis::Stride>& strides,
                                                 const analysis::ActionModelTrainer::Options& options, int resamples,
                                                 std::uint64_t seed);
+
+/// Applies the key-frame presence rule to a model trained on `strides` with `options` whose stability
+/// was measured (modelStability): when key-frames fall below `minPresence`, retrains without them
+/// (the kept ones renumbered 0, 1, ... in phase order) and records the dropped ones and the rule in
+/// the returned model's stability. Throws JobError if the share is outside [0, 1] or retraining fails.
+analysis::ActionModel applyKeyFramePresenceRule(const analysis::ActionModel& model, analysis::ActionModel::Stability stability,
+                                                const std::vector<analysis::Stride>& strides,
+                                                const analysis::ActionModelTrainer::Options& options, double minPresence);
 
 /// Reads, analyses and trains. Throws JobError: no usable stride, fewer than 2 strides, a variant
 /// the trials cannot fill, a training step that fails (message from the trainer).

@@ -9,6 +9,20 @@ const ActionModel* ActionModel::withVariant(const std::string& variant_tag) cons
   return nullptr;
 }
 
+std::vector<int> ActionModel::Stability::detectedIndex() const {
+  std::vector<int> out;
+  if (dropped.empty()) return out;
+  std::size_t d = 0;
+  for (int i = 0; out.size() < keyFrames.size(); ++i) {
+    if (d < dropped.size() && dropped[d].detectedIndex == i) {
+      ++d;
+      continue;
+    }
+    out.push_back(i);
+  }
+  return out;
+}
+
 ASpace ActionModel::aspace() const {
   return ASpace::fromParts(mean, eigenvectors, eigenvalues, m, varianceThreshold, postureCount);
 }

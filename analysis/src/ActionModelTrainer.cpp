@@ -19,6 +19,7 @@ ActionModelTrainer& ActionModelTrainer::compute(const std::vector<Stride>& strid
   message_.clear();
   model_ = ActionModel();
   strideKeyPhases_.clear();
+  detected_.clear();
   model_.variant = options_.variant;
   model_.dimensionNames = options_.dimensionNames;
   model_.varianceThreshold = options_.varianceThreshold;
@@ -136,14 +137,30 @@ ActionModelTrainer& ActionModelTrainer::compute(const std::vector<Stride>& strid
                                       std::to_string(options_.keyFrames.minKeyFrames));
     return *this;
   }
-  const int K = detector.count();
+  detected_ = detector.keyFrames();
+  std::vector<double> keptPhases;
+  for (int k = 0; k < detector.count(); ++k) {
+    const auto& drop = options_.dropKeyFrames;
+    if (std::find(drop.begin(), drop.end(), k) == drop.end()) keptPhases.push_back(detected_[static_cast<std::size_t>(k)].p);
+  }
+  for (int d : options_.dropKeyFrames)
+    if (d < 0 || d >= detector.count()) {
+      fail(Status::KeyFramesFailed, "key-frame " + std::to_string(d) + " to drop, expected an index below the " +
+                                        std::to_string(detector.count()) + " detected");
+      return *this;
+    }
+  if (static_cast<int>(keptPhases.size()) < options_.keyFrames.minKeyFrames) {
+    fail(Status::KeyFramesFailed, std::to_string(keptPhases.size()) + " key-frames left of " + std::to_string(detector.count()) +
+                                      " detected, expected at least " + std::to_string(options_.keyFrames.minKeyFrames));
+    return *this;
+  }
+  const int K = static_cast<int>(keptPhases.size());
   Eigen::MatrixXd points(K, aspace.m());
   Eigen::VectorXd phases(K);
-  Eigen::VectorXd y(aspace.m());
   // Key-frame coordinates: the mean manifold at the refined phase (linear between samples).
   const int S = mean.sampleCount();
   for (int k = 0; k < K; ++k) {
-    const double p = detector.keyFrames()[k].p;
+    const double p = keptPhases[static_cast<std::size_t>(k)];
     const double x = p * S;
     const int i0 = static_cast<int>(std::floor(x)) % S, i1 = (i0 + 1) % S;
     const double w = x - std::floor(x);

@@ -36,14 +36,20 @@ double criticalValue(std::vector<double> maxima, double alpha) {
 
 }  // namespace
 
+// Welch t of one sample from the groups' sums and sums of squares. Equal means with no spread: no
+// evidence either way (t = 0), not a division by zero.
+inline double welchT(double sumA, double sqA, int nA, double sumB, double sqB, int nB) {
+  const double meanA = sumA / nA, meanB = sumB / nB;
+  const double varA = std::max((sqA - sumA * meanA) / (nA - 1), 0.0);
+  const double varB = std::max((sqB - sumB * meanB) / (nB - 1), 0.0);
+  const double se = std::sqrt(varA / nA + varB / nB);
+  return se > 0 ? (meanA - meanB) / std::max(se, 1e-300) : 0.0;
+}
+
 void CurvePermutationTest::welch(const Eigen::ArrayXXd& sumA, const Eigen::ArrayXXd& sqA, int nA,
                                  const Eigen::ArrayXXd& sumB, const Eigen::ArrayXXd& sqB, int nB, Eigen::ArrayXXd& t) {
-  const Eigen::ArrayXXd meanA = sumA / nA, meanB = sumB / nB;
-  const Eigen::ArrayXXd varA = ((sqA - sumA * meanA) / (nA - 1)).max(0.0);
-  const Eigen::ArrayXXd varB = ((sqB - sumB * meanB) / (nB - 1)).max(0.0);
-  const Eigen::ArrayXXd se = (varA / nA + varB / nB).sqrt();
-  // Equal means with no spread: no evidence either way (t = 0), not a division by zero.
-  t = (se > 0).select((meanA - meanB) / se.max(1e-300), 0.0);
+  t.resize(sumA.rows(), sumA.cols());
+  for (Eigen::Index i = 0; i < t.size(); ++i) t(i) = welchT(sumA(i), sqA(i), nA, sumB(i), sqB(i), nB);
 }
 
 CurvePermutationTest& CurvePermutationTest::compute(const std::vector<Eigen::MatrixXd>& unitsA,
@@ -74,28 +80,45 @@ CurvePermutationTest& CurvePermutationTest::compute(const std::vector<Eigen::Mat
       return *this;
     }
   }
+  // Squares once, not per relabelling; every buffer is allocated here, none in the loop (2000
+  // relabellings of 100 x 37 curves: the comparison's largest cost).
+  std::vector<Eigen::ArrayXXd> squares;
+  squares.reserve(units.size());
   Eigen::ArrayXXd total = Eigen::ArrayXXd::Zero(U, n), totalSq = Eigen::ArrayXXd::Zero(U, n);
   for (const auto* u : units) {
+    squares.push_back(u->array().square());
     total += u->array();
-    totalSq += u->array().square();
+    totalSq += squares.back();
   }
-  Eigen::ArrayXXd sumA(U, n), sqA(U, n), t(U, n);
+  Eigen::ArrayXXd sumA(U, n), sqA(U, n);
+  t_.resize(U, n);
+  const double expected = std::min<double>(binomial(N, nA), options_.maxPermutations);
   // Max |t| per dimension (and overall) of one labelling; `inA` holds the N labels.
   std::vector<std::vector<double>> maxima(static_cast<std::size_t>(n));
+  for (auto& m : maxima) m.reserve(static_cast<std::size_t>(expected));
   std::vector<double> overall;
+  overall.reserve(static_cast<std::size_t>(expected));
   auto evaluate = [&](const std::vector<char>& inA, bool observed) {
     sumA.setZero();
     sqA.setZero();
     for (int i = 0; i < N; ++i)
       if (inA[static_cast<std::size_t>(i)]) {
         sumA += units[static_cast<std::size_t>(i)]->array();
-        sqA += units[static_cast<std::size_t>(i)]->array().square();
+        sqA += squares[static_cast<std::size_t>(i)];
       }
-    welch(sumA, sqA, nA, total - sumA, totalSq - sqA, nB, t);
-    if (observed) t_ = t.matrix();
-    const Eigen::ArrayXd colMax = t.abs().colwise().maxCoeff().transpose();
-    for (Eigen::Index d = 0; d < n; ++d) maxima[static_cast<std::size_t>(d)].push_back(colMax(d));
-    overall.push_back(colMax.maxCoeff());
+    double all = 0.0;
+    for (Eigen::Index d = 0; d < n; ++d) {
+      double top = 0.0;
+      for (Eigen::Index u = 0; u < U; ++u) {
+        const double sa = sumA(u, d), qa = sqA(u, d);
+        const double t = welchT(sa, qa, nA, total(u, d) - sa, totalSq(u, d) - qa, nB);
+        if (observed) t_(u, d) = t;
+        top = std::max(top, std::abs(t));
+      }
+      maxima[static_cast<std::size_t>(d)].push_back(top);
+      all = std::max(all, top);
+    }
+    overall.push_back(all);
   };
 
   std::vector<char> labels(static_cast<std::size_t>(N), 0);

@@ -95,10 +95,12 @@ StrideComparison& StrideComparison::compute(const std::vector<Eigen::MatrixXd>& 
   CurvePermutationTest test({options_.alpha, options_.permutations, options_.seed});
   TrialBootstrap boot({options_.bootstrap, 1.0 - options_.alpha, options_.seed});
   if (inf.trialsA < options_.minTrials || inf.trialsB < options_.minTrials) {
-    inf.reason = "descriptive only: A has " + std::to_string(inf.trialsA) + " trial(s), B " + std::to_string(inf.trialsB) +
-                 "; inference (permutation over trials, trial bootstrap) needs at least " +
-                 std::to_string(options_.minTrials) + " trials per performer" +
-                 (inf.bands ? "" : "; one stride on a side: no SD band");
+    const std::string& ua = options_.unitA;
+    const std::string& ub = options_.unitB;
+    const std::string plural = ua == ub ? ua + "s" : "units", single = ua == ub ? ua : "unit";
+    inf.reason = "descriptive only: A has " + std::to_string(inf.trialsA) + " " + ua + "(s), B " + std::to_string(inf.trialsB) +
+                 " " + ub + "(s); inference (permutation over " + plural + ", " + single + " bootstrap) needs at least " +
+                 std::to_string(options_.minTrials) + " " + plural + " per performer" + (inf.bands ? "" : "; one stride on a side: no SD band");
   } else if (test.compute(unitsA, unitsB).info() != CurvePermutationTest::Status::Ok) {
     inf.reason = "descriptive only: the permutation test failed on the trial means";
   } else {

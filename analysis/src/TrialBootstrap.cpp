@@ -17,13 +17,18 @@ struct SplitMix {  // the same small generator as CurvePermutationTest: library-
   int below(int n) { return static_cast<int>(next() % static_cast<std::uint64_t>(n)); }
 };
 
-// Percentile with linear interpolation between order statistics.
+// Percentile with linear interpolation between order statistics i and i + 1. Only those two are
+// placed (nth_element, then the smallest above), not the whole vector sorted: the same values as a
+// sort gives, at a fraction of the cost (the intervals sort 3700 columns of 1000 resamples).
 double percentile(std::vector<double>& v, double q) {
-  std::sort(v.begin(), v.end());
   const double x = q * static_cast<double>(v.size() - 1);
   const auto i = static_cast<std::size_t>(std::floor(x));
   const std::size_t j = std::min(i + 1, v.size() - 1);
-  return v[i] + (x - static_cast<double>(i)) * (v[j] - v[i]);
+  const auto at = v.begin() + static_cast<std::ptrdiff_t>(i);
+  std::nth_element(v.begin(), at, v.end());
+  const double vi = *at;
+  const double vj = j == i ? vi : *std::min_element(at + 1, v.end());
+  return vi + (x - static_cast<double>(i)) * (vj - vi);
 }
 
 }  // namespace

@@ -185,6 +185,16 @@ void fillFile(const analysis::ActionModel& model, proto::ActionModelFile& file) 
       out->set_high_pct(k.highPercent);
     }
     st->set_unmatched_key_frames(static_cast<std::uint32_t>(model.stability.unmatchedKeyFrames));
+    st->set_min_presence(model.stability.minPresence);
+    for (const auto& d : model.stability.dropped) {
+      auto* out = st->add_dropped_key_frames();
+      out->set_detected_index(static_cast<std::uint32_t>(d.detectedIndex));
+      out->set_p(d.p);
+      out->set_gait_cycle_percent(d.gaitCyclePercent);
+      out->mutable_stability()->set_presence(d.stability.presence);
+      out->mutable_stability()->set_low_pct(d.stability.lowPercent);
+      out->mutable_stability()->set_high_pct(d.stability.highPercent);
+    }
   }
   for (const auto& s : model.skipped) {
     auto* out = file.add_skipped();
@@ -333,6 +343,26 @@ analysis::ActionModel fromFile(const proto::ActionModelFile& file, const std::st
       out.keyFrames.push_back({k.presence(), k.low_pct(), k.high_pct()});
     }
     out.unmatchedKeyFrames = static_cast<int>(std::min<std::uint32_t>(st.unmatched_key_frames(), 1u << 30));
+    if (!(st.min_presence() >= 0 && st.min_presence() <= 1))
+      throw ModelFileError(name, "stability.min_presence: expected a share in [0, 1], found " + std::to_string(st.min_presence()));
+    out.minPresence = st.min_presence();
+    if (st.dropped_key_frames_size() > 0 && out.minPresence == 0)
+      throw ModelFileError(name, "stability.dropped_key_frames: " + std::to_string(st.dropped_key_frames_size()) +
+                                     " dropped key-frame(s) but no presence rule (min_presence 0)");
+    const std::uint64_t detected = model.keyFrames.size() + static_cast<std::uint64_t>(st.dropped_key_frames_size());
+    long long previous = -1;
+    for (const auto& d : st.dropped_key_frames()) {
+      const auto& k = d.stability();
+      if (d.detected_index() >= detected || static_cast<long long>(d.detected_index()) <= previous)
+        throw ModelFileError(name, "stability.dropped_key_frames: detected_index " + std::to_string(d.detected_index()) +
+                                       " out of order or not below the " + std::to_string(detected) + " detected key-frames");
+      if (!(d.p() >= 0 && d.p() < 1) || !std::isfinite(d.gait_cycle_percent()) || !(k.presence() >= 0 && k.presence() <= 1) ||
+          !std::isfinite(k.low_pct()) || !std::isfinite(k.high_pct()))
+        throw ModelFileError(name, "stability.dropped_key_frames: p outside [0, 1), presence outside [0, 1] or a non-finite position");
+      previous = d.detected_index();
+      out.dropped.push_back({static_cast<int>(d.detected_index()), d.p(), d.gait_cycle_percent(),
+                             {k.presence(), k.low_pct(), k.high_pct()}});
+    }
   }
   validate(model, name);
   for (int i = 0; i < file.variants_size(); ++i) {

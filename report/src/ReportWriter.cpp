@@ -55,9 +55,13 @@ Eigen::VectorXd reorder(const Eigen::VectorXd& v, const std::vector<int>& order)
 json performerJson(const Performer& p) {
   json skipped = json::array();
   for (const auto& s : p.skipped) skipped.push_back({{"file", s.file}, {"reason", s.reason}});
+  json walkers = json::array();
+  for (const auto& w : p.walkers)
+    walkers.push_back({{"name", w.name.empty() ? json() : json(w.name)}, {"known_from", w.source.empty() ? json() : json(w.source)},
+                       {"file", w.file.empty() ? json() : json(w.file)}, {"trials", w.trials}, {"strides", w.strides}});
   return {{"label", p.label}, {"files", p.files}, {"strides_found", p.stridesFound},
           {"strides_synchronised", p.stridesSynchronised}, {"trials", p.trials}, {"skipped", skipped},
-          {"own_paction", p.ownPActionNote}};
+          {"own_paction", p.ownPActionNote}, {"unit", p.unit}, {"units", p.units}, {"walkers", walkers}};
 }
 
 json rankingJson(const std::vector<analysis::StrideComparison::Limb>& ranking) {
@@ -123,13 +127,18 @@ json offsetVersusShape(const ComparisonResult& r) {
 
 json inferenceJson(const ComparisonResult& r) {
   const auto& i = r.inference;
-  json j = {{"computed", i.computed}, {"units", "trials"}, {"trials_a", i.trialsA}, {"trials_b", i.trialsB},
+  // Units: each performer's trials, or its walkers when it holds several walkers (Performer::unit).
+  const std::string& ua = r.a.unit;
+  const std::string& ub = r.b.unit;
+  const std::string units = ua == ub ? ua + "s" : ua + "s of A, " + ub + "s of B";
+  json j = {{"computed", i.computed}, {"units", units}, {"trials_a", r.a.trials}, {"trials_b", r.b.trials},
             {"strides_a", i.stridesA}, {"strides_b", i.stridesB}, {"bands", i.bands}, {"alpha", r.alpha},
-            {"min_trials", 3}};
+            {"min_trials", 3}, {"unit_a", ua}, {"unit_b", ub}, {"units_a", i.trialsA}, {"units_b", i.trialsB}};
   j["reason"] = i.computed ? json(nullptr) : json(i.reason);
-  j["method"] = "each trial's mean curve is one unit; Welch t of the trial means per sample; significance over the whole "
-                "curve by permutation of the maximum |t| over trials (family-wise error alpha per limb angle); "
-                "intervals (95 %) of offset, shape, RMS and the difference curve by resampling trials within each performer";
+  j["method"] = "each unit's mean curve (a trial's strides, or a walker's when a performer holds several walkers) is one "
+                "unit; Welch t of the unit means per sample; significance over the whole "
+                "curve by permutation of the maximum |t| over units (family-wise error alpha per limb angle); "
+                "intervals (95 %) of offset, shape, RMS and the difference curve by resampling units within each performer";
   if (i.computed) {
     j["permutations"] = i.permutations;
     j["exhaustive"] = i.exhaustive;
@@ -208,8 +217,14 @@ json ReportWriter::summary(const ComparisonResult& r) {
     for (std::size_t k = 0; k < r.modelStability.keyFrames.size() && k < r.keyFramePhasePercent.size(); ++k)
       kf.push_back({{"phase_pct", r.keyFramePhasePercent[k]}, {"presence", r.modelStability.keyFrames[k].presence},
                     {"interval_pct", {r.modelStability.keyFrames[k].lowPercent, r.modelStability.keyFrames[k].highPercent}}});
+    json dropped = json::array();
+    for (const auto& d : r.modelStability.dropped)
+      dropped.push_back({{"detected_index", d.detectedIndex}, {"phase_pct", d.gaitCyclePercent}, {"presence", d.stability.presence},
+                         {"interval_pct", {d.stability.lowPercent, d.stability.highPercent}}});
     j["model_stability"] = {{"resamples", r.modelStability.resamples}, {"m", r.modelStability.m},
-                            {"keyframe_counts", r.modelStability.keyFrameCounts}, {"keyframes", kf}};
+                            {"keyframe_counts", r.modelStability.keyFrameCounts}, {"keyframes", kf},
+                            {"keyframe_presence_rule", r.modelStability.minPresence > 0 ? json(r.modelStability.minPresence) : json()},
+                            {"dropped_keyframes", dropped}};
   } else {
     j["model_stability"] = nullptr;
   }
@@ -423,7 +438,10 @@ performer's own p-action. Grey background: difference significant. Purple dotted
     const p = S.performers[side];
     let html = '<h3 class="' + side + '">' + esc(p.label) + '</h3><div class="big">' + p.strides_synchronised +
       ' strides</div><div class="muted">' + p.files.length + ' file(s); ' + p.strides_found + ' strides found, ' +
-      p.strides_synchronised + ' synchronised</div><div class="muted">own p-action: ' + esc(p.own_paction) + '</div>';
+      p.strides_synchronised + ' synchronised</div><div class="muted">own p-action: ' + esc(p.own_paction) + '</div>' +
+      '<div class="muted">units of inference: ' + p.units + ' ' + p.unit + '(s); walkers: ' +
+      (p.walkers.some((w) => w.name != null) ? p.walkers.map((w) => esc(w.name == null ? 'unknown (' + w.file + ')' : w.name) + ' ' +
+        w.trials + ' trial(s)').join(', ') : 'not known (each trial its own)') + '</div>';
     if (p.skipped.length) html += '<ul class="skipped">' + p.skipped.map((s) => '<li>' + esc(s.file) + ': ' + esc(s.reason) + '</li>').join('') + '</ul>';
     cards.appendChild(el('div', {className: 'card'}, html));
   });
@@ -435,7 +453,12 @@ performer's own p-action. Grey background: difference significant. Purple dotted
     ? ms.resamples + ' resamples of the training trials: m ' + Math.min.apply(null, ms.m) + '–' + Math.max.apply(null, ms.m) +
       ', key-frames ' + Math.min.apply(null, ms.keyframe_counts) + '–' + Math.max.apply(null, ms.keyframe_counts) +
       ms.keyframes.map((k) => '<div>' + fmt(k.phase_pct, 1) + ' %: present in ' + fmt(100 * k.presence, 0) + ' %, [' +
-        fmt(k.interval_pct[0], 1) + ', ' + fmt(k.interval_pct[1], 1) + '] %</div>').join('')
+        fmt(k.interval_pct[0], 1) + ', ' + fmt(k.interval_pct[1], 1) + '] %</div>').join('') +
+      (ms.keyframe_presence_rule == null ? '<div class="muted">presence rule not applied: every detected key-frame kept</div>'
+        : '<div class="muted">rule: key-frames present in &ge; ' + fmt(100 * ms.keyframe_presence_rule, 0) + ' % of resamples kept; ' +
+          ms.dropped_keyframes.length + ' dropped</div>' +
+          ms.dropped_keyframes.map((d) => '<div class="dropped">dropped: ' + fmt(d.phase_pct, 1) + ' % (detected key-frame ' + d.detected_index +
+            '), present in ' + fmt(100 * d.presence, 0) + ' %, below the rule</div>').join(''))
     : '<div class="muted">not measured (aspace train --bootstrap N)</div>')));
   const al = S.alignment;
   if (al.keyframe && al.linear) cards.appendChild(el('div', {className: 'card'}, '<h3>Residual phase variance</h3>' +
@@ -466,10 +489,12 @@ performer's own p-action. Grey background: difference significant. Purple dotted
   // Inference: what was possible, or why the comparison is descriptive.
   const inf = S.inference;
   document.getElementById('inference-note').innerHTML = inf.computed
-    ? '<b>Inference</b> over ' + inf.trials_a + ' trials of <span class="a">' + esc(L[0]) + '</span> and ' + inf.trials_b +
-      ' of <span class="b">' + esc(L[1]) + '</span> (' + inf.strides_a + ' / ' + inf.strides_b + ' strides): ' +
-      inf.permutations + (inf.exhaustive ? ' relabellings (all)' : ' random relabellings') + ' of the trials, smallest attainable p ' +
-      fmt(inf.smallest_p, 4) + '; whole-body p ' + fmt(inf.whole_body_p, 4) + '; ' + inf.bootstrap_resamples + ' trial resamples for the intervals.'
+    ? '<b>Inference</b> over ' + inf.units_a + ' ' + inf.unit_a + 's of <span class="a">' + esc(L[0]) + '</span> and ' + inf.units_b +
+      ' ' + inf.unit_b + 's of <span class="b">' + esc(L[1]) + '</span> (' + inf.trials_a + ' / ' + inf.trials_b + ' trials, ' +
+      inf.strides_a + ' / ' + inf.strides_b + ' strides): ' +
+      inf.permutations + (inf.exhaustive ? ' relabellings (all)' : ' random relabellings') + ' of the ' + inf.units + ', smallest attainable p ' +
+      fmt(inf.smallest_p, 4) + '; whole-body p ' + fmt(inf.whole_body_p, 4) + '; ' + inf.bootstrap_resamples + ' resamples of the ' +
+      inf.units + ' for the intervals.'
     : '<b>Descriptive only</b>: ' + esc(inf.reason) + '. No part of the cycle is called significant.';
   // Offset vs shape: text, chart and table.
   const ovs = S.offset_vs_shape;

@@ -65,6 +65,46 @@ TEST(ActionModelTrainer, TrainsOnSyntheticGait) {
   for (const auto& kf : model.keyFrames) EXPECT_LT(cyclicGap(kf.gaitCyclePercent / 100.0, kf.p), 0.03);
 }
 
+// Options::dropKeyFrames (the presence rule's output): the others keep their phases, are renumbered
+// 0, 1, ..., and the p-action runs through them only; an index past the detected ones is refused.
+TEST(ActionModelTrainer, DroppedKeyFramesLeaveThePAction) {
+  SyntheticGait gait;
+  const auto strides = gait.strides(24);
+  ActionModelTrainer all;
+  all.compute(strides);
+  ASSERT_EQ(all.info(), ActionModelTrainer::Status::Ok) << all.message();
+  const ActionModel& full = all.model();
+  ASSERT_GE(full.keyFrameCount(), 4) << "the synthetic gait needs a key-frame to spare";
+  EXPECT_EQ(all.detectedKeyFrames().size(), static_cast<std::size_t>(full.keyFrameCount()));
+  ActionModelTrainer::Options o;
+  o.dropKeyFrames = {1};
+  ActionModelTrainer without(o);
+  without.compute(strides);
+  ASSERT_EQ(without.info(), ActionModelTrainer::Status::Ok) << without.message();
+  const ActionModel& m = without.model();
+  EXPECT_EQ(without.detectedKeyFrames().size(), all.detectedKeyFrames().size());
+  ASSERT_EQ(m.keyFrameCount(), full.keyFrameCount() - 1);
+  EXPECT_EQ(m.m, full.m);
+  EXPECT_EQ(m.keyFrames[0].p, full.keyFrames[0].p);
+  for (int k = 1; k < m.keyFrameCount(); ++k) {
+    EXPECT_EQ(m.keyFrames[k].p, full.keyFrames[k + 1].p) << k;  // renumbered, same phase
+    EXPECT_EQ(m.keyFrames[k].coords, full.keyFrames[k + 1].coords) << k;
+    EXPECT_GT(m.keyFrames[k].arc, m.keyFrames[k - 1].arc);
+  }
+  EXPECT_EQ(m.pActionControlPoints().rows(), full.keyFrameCount() - 1);
+  o.dropKeyFrames = {full.keyFrameCount()};
+  ActionModelTrainer bad(o);
+  bad.compute(strides);
+  EXPECT_EQ(bad.info(), ActionModelTrainer::Status::KeyFramesFailed);
+  EXPECT_NE(bad.message().find("to drop"), std::string::npos) << bad.message();
+  o.dropKeyFrames.clear();
+  for (int k = 0; k + 2 < full.keyFrameCount(); ++k) o.dropKeyFrames.push_back(k);  // 2 left: no closed p-action
+  ActionModelTrainer tooFew(o);
+  tooFew.compute(strides);
+  EXPECT_EQ(tooFew.info(), ActionModelTrainer::Status::KeyFramesFailed);
+  EXPECT_NE(tooFew.message().find("expected at least 3"), std::string::npos) << tooFew.message();
+}
+
 TEST(ActionModelTrainer, KeyFramesInvariantToPlaybackSpeed) {
   SyntheticGait gait;
   const auto base = gait.strides(20);

@@ -112,6 +112,31 @@ TEST(ModelFile, StabilityRoundTripsAndMismatchIsRefused) {
   EXPECT_EQ(back.stability.keyFrames[1].highPercent, 11.25);
   EXPECT_EQ(back.stability.unmatchedKeyFrames, 2);
   EXPECT_EQ(ModelFile::encode(back), ModelFile::encode(model));
+  EXPECT_EQ(back.stability.minPresence, 0.0);  // no rule applied: every key-frame kept
+  EXPECT_TRUE(back.stability.dropped.empty());
+  EXPECT_TRUE(back.stability.detectedIndex().empty());
+  {  // 1.7: the presence rule and what it dropped
+    ActionModel ruled = model;
+    ruled.stability.minPresence = 0.8;
+    ruled.stability.dropped = {{1, 0.3125, 31.5, {0.625, 27.0, 36.5}}};
+    const ActionModel r = ModelFile::decode(ModelFile::encode(ruled), "ruled.aspm");
+    EXPECT_EQ(r.stability.minPresence, 0.8);
+    ASSERT_EQ(r.stability.dropped.size(), 1u);
+    EXPECT_EQ(r.stability.dropped[0].detectedIndex, 1);
+    EXPECT_EQ(r.stability.dropped[0].p, 0.3125);
+    EXPECT_EQ(r.stability.dropped[0].gaitCyclePercent, 31.5);
+    EXPECT_EQ(r.stability.dropped[0].stability.presence, 0.625);
+    EXPECT_EQ(r.stability.dropped[0].stability.highPercent, 36.5);
+    std::vector<int> expected = {0};
+    for (int k = 2; k <= model.keyFrameCount(); ++k) expected.push_back(k);
+    EXPECT_EQ(r.stability.detectedIndex(), expected);
+    EXPECT_EQ(ModelFile::encode(r), ModelFile::encode(ruled));
+    ruled.stability.dropped.push_back({1, 0.5, 50.0, {0.5, 45.0, 55.0}});  // index given twice
+    EXPECT_THROW(ModelFile::decode(ModelFile::encode(ruled), "twice.aspm"), ModelFileError);
+    ruled.stability.dropped.pop_back();
+    ruled.stability.minPresence = 0.0;  // dropped without a rule
+    EXPECT_THROW(ModelFile::decode(ModelFile::encode(ruled), "norule.aspm"), ModelFileError);
+  }
   model.stability.keyFrames.pop_back();
   try {
     ModelFile::decode(ModelFile::encode(model), "short.aspm");
@@ -222,7 +247,7 @@ TEST(ModelFile, ChecksumAndContentsAreChecked) {
   aspace::proto::ActionModelFile file;
   ASSERT_TRUE(file.ParseFromString(good.substr(16)));
   EXPECT_EQ(file.version().minor(), ModelFile::kMinorVersion);
-  EXPECT_EQ(ModelFile::kMinorVersion, 6u);
+  EXPECT_EQ(ModelFile::kMinorVersion, 7u);
   auto old = file;  // 1.0 to 1.3 files have no checksum and still load
   for (int minor : {0, 1, 2, 3}) {
     old.mutable_version()->set_minor(minor);
@@ -232,11 +257,13 @@ TEST(ModelFile, ChecksumAndContentsAreChecked) {
   EXPECT_NO_THROW(ModelFile::decode(wrap(old), "old.aspm"));
   old.mutable_version()->set_minor(5);
   EXPECT_NO_THROW(ModelFile::decode(wrap(old), "old.aspm"));
+  old.mutable_version()->set_minor(6);  // 1.6: stability, no presence rule
+  EXPECT_NO_THROW(ModelFile::decode(wrap(old), "old.aspm"));
   old.mutable_version()->set_minor(4);
   EXPECT_EQ(expectError(wrap(old, false)),
             "checksum missing: a model file of version 1.4 ends with its CRC-32C (the file is damaged)");
   EXPECT_EQ(expectError(wrap(file, false)),
-            "checksum missing: a model file of version 1.6 ends with its CRC-32C (the file is damaged)");
+            "checksum missing: a model file of version 1.7 ends with its CRC-32C (the file is damaged)");
   auto nanMean = file;
   nanMean.set_mean(0, std::nan(""));
   EXPECT_EQ(expectError(wrap(nanMean)), "mean: expected finite values, found nan at value 0");

@@ -8,6 +8,7 @@
 
 #include "CliFixtures.h"
 #include "ComparisonJob.h"
+#include "aspace/report/ReportWriter.h"
 
 namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
 
@@ -23,6 +24,7 @@ namespace {
 #define GOLDEN_RIGHT_ARM_SHAPE 3.6037243783952313
 #define GOLDEN_SHOULDER_SHAPE 1.0188250728915444
 #define GOLDEN_OFFSET_SHARE 0.61865094003217824
+#define GOLDEN_C3D_SUBJECT "D123"
 
 const cli::TrialStrides& strides7() {
   static const cli::TrialStrides s = cli::collectStrides(subject7(), {});
@@ -252,5 +254,101 @@ TEST(CompareJob, OffsetAndShapeOfSevenVersus35) {
   EXPECT_LT(upperShape2 / upper, lowerShape2 / lower);  // ...shape: the lower body differs more
   EXPECT_EQ(r.rankingByShape.front().name, "right_leg");
   EXPECT_EQ(r.rankingByOffset.front().name, "right_forearm");
+}
+// Who walked which file (issue 18): the explicit option, else the recording's subject, else the CMU
+// file-name rule; nothing else guesses.
+TEST(CompareJob, WalkerOfATrialFromOptionSubjectOrCmuName) {
+  std::string source;
+  EXPECT_EQ(cli::walkerOfTrial(cmu("07_01.amc"), "", {}, source), "cmu-07");
+  EXPECT_EQ(source, "cmu file name");
+  EXPECT_EQ(cli::walkerOfTrial("data/bvh/cmu/131_01.bvh", "", {}, source), "cmu-131");
+  EXPECT_EQ(cli::walkerOfTrial("walk/07_01_x.amc", "", {}, source), "");
+  EXPECT_EQ(source, "");
+  EXPECT_EQ(cli::walkerOfTrial("Walk1.c3d", "", {}, source), "");
+  EXPECT_EQ(cli::walkerOfTrial("07_01.amc.bak", "", {}, source), "");
+  EXPECT_EQ(cli::walkerOfTrial(cmu("07_01.amc"), "  Bob ", {}, source), "Bob");
+  EXPECT_EQ(source, "subject");
+  EXPECT_EQ(cli::walkerOfTrial(cmu("07_01.amc"), "Bob", {{cmu("07_01.amc"), "Alice"}}, source), "Alice");
+  EXPECT_EQ(source, "option");
+  // A real C3D names its subject (SUBJECTS:NAMES), and collectStrides carries it to every stride.
+  const std::string c3d = std::string(ASPACE_DATA_DIR) + "/c3d/c3d.org/sample23/Vicon_analysis.c3d";
+  const cli::TrialStrides t = cli::collectStrides({c3d}, {});
+  ASSERT_EQ(t.trials.size(), 1u);
+  std::cout << "walker of " << c3d << ": '" << t.trials[0].walker << "' (" << t.trials[0].walkerSource << ")\n";
+  EXPECT_EQ(t.walkers.size(), t.strides.size());
+  for (const auto& w : t.walkers) EXPECT_EQ(w, t.trials[0].walker);
+  EXPECT_EQ(t.trials[0].walker, GOLDEN_C3D_SUBJECT);
+  EXPECT_EQ(t.trials[0].walkerSource, "subject");
+}
+
+// A performer whose trials come from several walkers is compared with its walkers as the units
+// (clusters of trials): CMU 02 (2 trials), 07 (3) and 35 (3) pooled as A against 07's other 8 trials.
+TEST(CompareJob, WalkersAreTheUnitsWhenAPerformerHoldsSeveral) {
+  std::vector<std::string> filesA = {cmu("02_01.amc"), cmu("02_02.amc")};
+  for (int i = 1; i <= 3; ++i) filesA.push_back(cmu("07_0" + std::to_string(i) + ".amc"));
+  for (int i = 1; i <= 3; ++i) filesA.push_back(cmu("35_0" + std::to_string(i) + ".amc"));
+  std::vector<std::string> filesB;
+  for (int i = 4; i <= 11; ++i) filesB.push_back(cmu((i < 10 ? "07_0" : "07_") + std::to_string(i) + ".amc"));
+  const cli::TrialStrides a = cli::collectStrides(filesA, {}), b = cli::collectStrides(filesB, {});
+  auto side = [](const std::string& label, const cli::TrialStrides& t) {
+    cli::PerformerStrides p = performer(label, t.strides);
+    p.walkers = t.walkers;
+    p.walkerSources = t.walkerSources;
+    return p;
+  };
+  const report::ComparisonResult r = cli::compareStrides(cmuTraining().model, side("three", a), side("07 rest", b));
+  EXPECT_EQ(r.a.unit, "walker");
+  EXPECT_EQ(r.a.units, 3);
+  EXPECT_EQ(r.a.trials, 8);
+  ASSERT_EQ(r.a.walkers.size(), 3u);
+  EXPECT_EQ(r.a.walkers[0].name, "cmu-02");
+  EXPECT_EQ(r.a.walkers[0].trials, 2);
+  EXPECT_EQ(r.a.walkers[1].name, "cmu-07");
+  EXPECT_EQ(r.a.walkers[1].trials, 3);
+  EXPECT_EQ(r.a.walkers[2].name, "cmu-35");
+  EXPECT_EQ(r.a.walkers[2].source, "cmu file name");
+  EXPECT_EQ(r.b.unit, "trial");  // one walker: his trials are the units
+  EXPECT_EQ(r.b.units, 8);
+  ASSERT_TRUE(r.inference.computed) << r.inference.reason;
+  EXPECT_EQ(r.inference.trialsA, 3);  // the units the test permuted
+  EXPECT_EQ(r.inference.trialsB, 8);
+  EXPECT_TRUE(r.inference.exhaustive);
+  EXPECT_EQ(r.inference.permutations, 165);  // C(11, 3): walkers of A with trials of B, not C(16, 8) trials
+  const nlohmann::json j = report::ReportWriter::summary(r);
+  EXPECT_EQ(j["inference"]["units"], "walkers of A, trials of B");
+  EXPECT_EQ(j["inference"]["unit_a"], "walker");
+  EXPECT_EQ(j["inference"]["units_a"], 3);
+  EXPECT_EQ(j["inference"]["trials_a"], 8);
+  EXPECT_EQ(j["performers"]["a"]["walkers"][0]["name"], "cmu-02");
+  EXPECT_EQ(j["performers"]["a"]["units"], 3);
+
+  // Two walkers are too few units: descriptive, and the reason says walkers.
+  cli::PerformerStrides two = side("07+35", a);
+  std::vector<analysis::Stride> kept;
+  std::vector<std::string> keptWalkers;
+  for (std::size_t i = 0; i < two.strides.size(); ++i)
+    if (two.walkers[i] != "cmu-02") {
+      kept.push_back(two.strides[i]);
+      keptWalkers.push_back(two.walkers[i]);
+    }
+  two.strides = kept;
+  two.walkers = keptWalkers;
+  two.walkerSources.assign(kept.size(), "cmu file name");
+  const report::ComparisonResult d = cli::compareStrides(cmuTraining().model, two, side("07 rest", b));
+  EXPECT_FALSE(d.inference.computed);
+  EXPECT_NE(d.inference.reason.find("07+35 has 2 walker(s), 07 rest 8 trial(s)"), std::string::npos) << d.inference.reason;
+  EXPECT_NE(d.inference.reason.find("at least 3 units per performer"), std::string::npos) << d.inference.reason;
+
+  // Told that one person walked all of A, its 8 trials are the units again.
+  cli::PerformerStrides one = side("one", a);
+  one.walkers.assign(one.strides.size(), "one person");
+  const report::ComparisonResult o = cli::compareStrides(cmuTraining().model, one, side("07 rest", b));
+  EXPECT_EQ(o.a.unit, "trial");
+  EXPECT_EQ(o.a.units, 8);
+  EXPECT_EQ(o.inference.permutations, 2000);  // C(16, 8) = 12870 relabellings: 2000 drawn
+  // Unknown walkers (no walkers given, as before): trials are the units.
+  const report::ComparisonResult u = cli::compareStrides(cmuTraining().model, performer("unknown", a.strides), side("07 rest", b));
+  EXPECT_EQ(u.a.unit, "trial");
+  EXPECT_EQ(u.a.units, 8);
 }
 }  // namespace ASPACE_TEST_FILE

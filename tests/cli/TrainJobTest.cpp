@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <nlohmann/json.hpp>
 
 #include "CliFixtures.h"
@@ -33,6 +34,8 @@ using namespace aspace::testing;
 #define GOLDEN_BOOTSTRAP_M (std::vector<int>{7, 8, 7, 7, 7, 7, 7, 7})
 #define GOLDEN_BOOTSTRAP_K (std::vector<int>{6, 7, 6, 6, 5, 6, 6, 5})
 #define GOLDEN_BOOTSTRAP_PRESENCE_82 0.75
+#define GOLDEN_RULED_PCT {1.4655887144692512, 14.884985751675897, 28.533508185140672, 45.570125621584786, 66.135193979427285}
+#define GOLDEN_RULED_ARC {0.0, 0.16323449499607554, 0.3399880954614119, 0.49379196885825877, 0.66749777583096626}
 
 TEST(TrainJob, CmuSubjects7And35GoldenFigures) {
   const cli::TrainingResult& r = cmuTraining();
@@ -281,5 +284,43 @@ TEST(TrainJob, BootstrapStabilityOfTheCmuModel) {
   EXPECT_EQ(st.keyFrameCounts, GOLDEN_BOOTSTRAP_K);
   EXPECT_DOUBLE_EQ(st.keyFrames[5].presence, GOLDEN_BOOTSTRAP_PRESENCE_82);
   EXPECT_DOUBLE_EQ(st.keyFrames[1].presence, 1.0);
+
+  // The presence rule (issue 18), default share 0.8: over these 8 resamples the 82.6 % key-frame is
+  // present in 6 (0.75), so it leaves the model; the other five keep their phases and are renumbered.
+  const analysis::ActionModel ruled = cli::applyKeyFramePresenceRule(model, st, strides, o, 0.8);
+  ASSERT_EQ(ruled.keyFrameCount(), 5);
+  EXPECT_EQ(ruled.m, model.m);
+  EXPECT_EQ(ruled.stability.minPresence, 0.8);
+  ASSERT_EQ(ruled.stability.dropped.size(), 1u);
+  EXPECT_EQ(ruled.stability.dropped[0].detectedIndex, 5);
+  EXPECT_EQ(ruled.stability.dropped[0].gaitCyclePercent, model.keyFrames[5].gaitCyclePercent);
+  EXPECT_EQ(ruled.stability.dropped[0].p, model.keyFrames[5].p);
+  EXPECT_DOUBLE_EQ(ruled.stability.dropped[0].stability.presence, GOLDEN_BOOTSTRAP_PRESENCE_82);
+  EXPECT_EQ(ruled.stability.detectedIndex(), (std::vector<int>{0, 1, 2, 3, 4}));
+  ASSERT_EQ(ruled.stability.keyFrames.size(), 5u);
+  const std::vector<double> pct = GOLDEN_RULED_PCT, arc = GOLDEN_RULED_ARC;
+  for (int k = 0; k < 5; ++k) {
+    std::cout << "ruled key-frame " << k << " at " << std::setprecision(17) << ruled.keyFrames[k].gaitCyclePercent << " arc "
+              << ruled.keyFrames[k].arc << "\n";
+    EXPECT_EQ(ruled.keyFrames[k].p, model.keyFrames[k].p) << k;
+    EXPECT_EQ(ruled.stability.keyFrames[k].presence, st.keyFrames[k].presence) << k;
+    EXPECT_NEAR(ruled.keyFrames[k].gaitCyclePercent, pct[k], 1e-9) << k;
+    EXPECT_NEAR(ruled.keyFrames[k].arc, arc[k], 1e-9) << k;
+    // Synchronising to five key-frames instead of six leaves the others where they were (to rounding);
+    // their arc lengths change, since the p-action no longer passes through 82.6 %.
+    EXPECT_NEAR(ruled.keyFrames[k].gaitCyclePercent, model.keyFrames[k].gaitCyclePercent, 1e-9) << k;
+  }
+  // The file keeps the rule and the dropped key-frame, and its stability lines up with the kept ones.
+  const analysis::ActionModel back = model::ModelFile::decode(model::ModelFile::encode(ruled), "ruled.aspm");
+  ASSERT_EQ(back.stability.dropped.size(), 1u);
+  EXPECT_EQ(back.stability.dropped[0].detectedIndex, 5);
+  EXPECT_EQ(back.keyFrameCount(), 5);
+  // A share the 82.6 % key-frame reaches keeps the model as trained, with the rule recorded.
+  const analysis::ActionModel kept = cli::applyKeyFramePresenceRule(model, st, strides, o, 0.75);
+  EXPECT_EQ(kept.keyFrameCount(), 6);
+  EXPECT_TRUE(kept.stability.dropped.empty());
+  EXPECT_EQ(kept.stability.minPresence, 0.75);
+  EXPECT_EQ(kept.keyFrames[5].arc, model.keyFrames[5].arc);
+  EXPECT_THROW(cli::applyKeyFramePresenceRule(model, st, strides, o, 1.5), cli::JobError);
 }
 }  // namespace ASPACE_TEST_FILE

@@ -28,12 +28,25 @@ struct ActionModel {
     double presence = 0.0;                   ///< share of resamples with a key-frame matched to this one
     double lowPercent = 0.0, highPercent = 0.0;  ///< 2.5 / 97.5 % percentiles of its position, % of cycle
   };
+  /// A key-frame the presence rule (KeyFramePresenceRule) left out of K and the p-action (model file 1.7).
+  struct DroppedKeyFrame {
+    int detectedIndex = 0;            ///< its index among the key-frames as detected (phase order)
+    double p = 0.0;                   ///< phase on the mean manifold, [0, 1)
+    double gaitCyclePercent = 0.0;    ///< its position as detected, % of cycle
+    KeyFrameStability stability;      ///< why: its presence (below minPresence) and interval
+  };
   struct Stability {
     int resamples = 0;                       ///< 0 = not measured
     std::vector<int> m, keyFrameCounts;      ///< per resample
     std::vector<double> explainedVariance;   ///< per resample, at its own m
-    std::vector<KeyFrameStability> keyFrames;  ///< one per key-frame of this model
-    int unmatchedKeyFrames = 0;              ///< resampled key-frames near none of this model's
+    std::vector<KeyFrameStability> keyFrames;  ///< one per key-frame of this model (the kept ones)
+    int unmatchedKeyFrames = 0;              ///< resampled key-frames near none of the detected ones
+    /// The presence rule's share (model file 1.7): key-frames present in fewer resamples were
+    /// dropped. 0 = no rule applied (1.6 files, `--keyframe-presence 0`): every detected key-frame kept.
+    double minPresence = 0.0;
+    std::vector<DroppedKeyFrame> dropped;    ///< ascending detectedIndex
+    /// Index among the detected key-frames of each key-frame of this model, or empty (nothing dropped).
+    std::vector<int> detectedIndex() const;
   };
   struct SkippedStride {
     int index = 0;       ///< position in the trainer's input

@@ -28,6 +28,9 @@ class ActionModelTrainer {
     /// performer's own mean manifold, key-frames and p-action in the reference aSpace (Eqs. 16-18),
     /// whose p-action curve can then be synchronised to the reference.
     std::optional<ASpace> fixedSpace;
+    /// Key-frames to leave out of K and the p-action: indices among the detected ones (phase order),
+    /// e.g. those KeyFramePresenceRule drops. The others keep their order and are numbered 0, 1, ...
+    std::vector<int> dropKeyFrames;
   };
 
   ActionModelTrainer() = default;
@@ -41,6 +44,8 @@ class ActionModelTrainer {
   const ActionModel& model() const { return model_; }
   /// Per used stride: its key-frame phases p (k values), from the synchronisation.
   const std::vector<Eigen::VectorXd>& strideKeyFramePhases() const { return strideKeyPhases_; }
+  /// The key-frames as detected, before Options::dropKeyFrames (phase order).
+  const std::vector<KeyFrameDetector::Peak>& detectedKeyFrames() const { return detected_; }
 
  private:
   Status fail(Status s, std::string message);
@@ -50,6 +55,7 @@ class ActionModelTrainer {
   std::string message_;
   ActionModel model_;
   std::vector<Eigen::VectorXd> strideKeyPhases_;
+  std::vector<KeyFrameDetector::Peak> detected_;
 };
 
 }  // namespace aspace::analysis

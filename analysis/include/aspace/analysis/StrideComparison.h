@@ -8,7 +8,7 @@
 // removed; rms² = offset² + shape²), RMS and maximum difference, ranges of motion; limbs ranked by
 // RMS, by offset and by shape. Angular dimensions are reported in degrees.
 // Inference respects the design: the units are trials (the mean curve of each trial's strides), not
-// strides. With at least minTrials trials per performer: Welch t of the trial means at each sample,
+// strides, or walkers (clusters of trials) when the caller keys the curves by walker. With at least minTrials trials per performer: Welch t of the trial means at each sample,
 // significance over the whole curve by permutation of the maximum statistic over trials
 // (CurvePermutationTest: family-wise error per limb angle, plus one whole-body threshold), and
 // percentile intervals of offset, shape, RMS and the difference curve by resampling trials
@@ -33,6 +33,9 @@ class StrideComparison {
     int permutations = 2000;        ///< relabellings of the trials (exhaustive when fewer exist)
     int bootstrap = 1000;           ///< trial resamples for the intervals; 0 = none
     std::uint64_t seed = 18;
+    /// What the unit keys of compute() stand for, per performer, in the reason text: "trial", or
+    /// "walker" when the caller groups a performer's curves by walker (clusters of trials).
+    std::string unitA = "trial", unitB = "trial";
   };
   static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   struct Interval {
@@ -79,8 +82,9 @@ class StrideComparison {
   StrideComparison() = default;
   explicit StrideComparison(Options options) : options_(std::move(options)) {}
 
-  /// trialsA/B: trial index of each curve (any integers; equal = same trial). Empty = each curve is
-  /// its own trial (only right when the curves really are independent units).
+  /// trialsA/B: unit of each curve (any integers; equal = same unit): its trial, or its walker when a
+  /// performer holds several walkers (Options::unitA/B say which). Empty = each curve is its own unit
+  /// (only right when the curves really are independent units).
   StrideComparison& compute(const std::vector<Eigen::MatrixXd>& curvesA,
                             const std::vector<Eigen::MatrixXd>& curvesB,
                             const std::vector<std::string>& dimensionNames,

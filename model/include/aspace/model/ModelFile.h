@@ -18,7 +18,7 @@ namespace aspace::model {
 class ModelFile {
  public:
   static constexpr std::uint32_t kMajorVersion = 1;
-  static constexpr std::uint32_t kMinorVersion = 6;
+  static constexpr std::uint32_t kMinorVersion = 7;
   /// Largest model file load() reads (real ones are well under 1 MB).
   static constexpr std::uint64_t kMaxFileBytes = 256ull << 20;
   static constexpr char kMagic[9] = "ASPCMODL";

@@ -24,7 +24,18 @@ struct Performer {
   std::vector<std::string> files;
   int stridesFound = 0;               ///< strides cut from the files
   int stridesSynchronised = 0;        ///< strides that met every key-frame (used for bands and tests)
-  int trials = 0;                     ///< trials (files) those strides come from: the units of inference
+  int trials = 0;                     ///< trials (files) those strides come from
+  /// The units of inference: "trial", or "walker" when the trials come from several walkers and at
+  /// least one walker walked more than one of them (then each walker's strides are one unit).
+  std::string unit = "trial";
+  int units = 0;                      ///< how many
+  struct Walker {
+    std::string name;                 ///< "" = not known (the trial is then its own walker)
+    std::string source;               ///< "option", "subject", "cmu file name"; "" when not known
+    std::string file;                 ///< the trial, when the walker is not known
+    int trials = 0, strides = 0;      ///< of the synchronised strides
+  };
+  std::vector<Walker> walkers;        ///< who walked the synchronised strides, first-seen order
   std::vector<SkippedItem> skipped;   ///< files and strides left out, with the reason
   Eigen::MatrixXd postureProjections; ///< P x 2..3: first aSpace coordinates of the postures (Fig. 7)
   Eigen::MatrixXd ownPAction;         ///< U x m: the performer's own p-action synchronised (Figs. 6, 8); may be empty
