@@ -3,3 +3,6 @@ aspace_module(analysis DEPS Eigen3::Eigen)
 # The belief kernels are written as plain loops for the compiler to vectorise; -O2's cheap cost
 # model leaves loops with a remainder (100 phase bins) scalar.
 set_source_files_properties(src/PhaseBeliefKernels.cpp PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-ffp-contract=off>")
+# The permutation test's Welch loop likewise (issue 18's cost): -O3 vectorises it; without contraction
+# the results are those of the plain loop, bit for bit.
+set_source_files_properties(src/CurvePermutationTest.cpp PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-ffp-contract=off>")

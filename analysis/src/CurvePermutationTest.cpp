@@ -90,8 +90,7 @@ CurvePermutationTest& CurvePermutationTest::compute(const std::vector<Eigen::Mat
     total += u->array();
     totalSq += squares.back();
   }
-  Eigen::ArrayXXd sumA(U, n), sqA(U, n);
-  t_.resize(U, n);
+  Eigen::ArrayXXd sumA(U, n), sqA(U, n), t(U, n);
   const double expected = std::min<double>(binomial(N, nA), options_.maxPermutations);
   // Max |t| per dimension (and overall) of one labelling; `inA` holds the N labels.
   std::vector<std::vector<double>> maxima(static_cast<std::size_t>(n));
@@ -108,16 +107,20 @@ CurvePermutationTest& CurvePermutationTest::compute(const std::vector<Eigen::Mat
       }
     double all = 0.0;
     for (Eigen::Index d = 0; d < n; ++d) {
+      // A plain loop over one column the compiler vectorises (-O3 for this file; IEEE division and
+      // square root, no contraction: the same t as element by element), then its maximum |t|.
+      const double* sa = sumA.col(d).data();
+      const double* qa = sqA.col(d).data();
+      const double* st = total.col(d).data();
+      const double* qt = totalSq.col(d).data();
+      double* tc = t.col(d).data();
+      for (Eigen::Index u = 0; u < U; ++u) tc[u] = welchT(sa[u], qa[u], nA, st[u] - sa[u], qt[u] - qa[u], nB);
       double top = 0.0;
-      for (Eigen::Index u = 0; u < U; ++u) {
-        const double sa = sumA(u, d), qa = sqA(u, d);
-        const double t = welchT(sa, qa, nA, total(u, d) - sa, totalSq(u, d) - qa, nB);
-        if (observed) t_(u, d) = t;
-        top = std::max(top, std::abs(t));
-      }
+      for (Eigen::Index u = 0; u < U; ++u) top = std::max(top, std::abs(tc[u]));
       maxima[static_cast<std::size_t>(d)].push_back(top);
       all = std::max(all, top);
     }
+    if (observed) t_ = t.matrix();
     overall.push_back(all);
   };
 
