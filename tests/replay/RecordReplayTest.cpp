@@ -235,6 +235,13 @@ TEST(Record, SigkillAtRandomMomentsLosesAtMostTheFlushInterval) {
     recorder.signal(SIGKILL);
     ASSERT_EQ(recorder.wait(10), 128 + SIGKILL);
     ++trials;
+    if (!std::filesystem::exists(out)) {
+      // No file at all only when the recorder was killed before a process start completes here
+      // (a sanitizer build under load has been seen to take longer than the shortest delay).
+      EXPECT_LT(kill_ns - started, 2 * start_ns + 100'000'000)
+          << "trial " << trial << ": no file (a process start takes " << start_ns / 1'000'000 << " ms here)";
+      continue;
+    }
     SessionFile f(out);  // must open: the header is written before anything else
     EXPECT_FALSE(f.closedCleanly());
     EXPECT_EQ(f.corruptRecords(), 0u) << out;

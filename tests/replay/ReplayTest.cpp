@@ -188,26 +188,35 @@ TEST_F(Replay, LoopRenumbersPassesSoSequencesKeepIncreasing) {
 TEST_F(Replay, StateEndpointServesTheLatestSessionInfoAndFrame) {
   const std::string ep = dir_->endpoint("statepub"), state = dir_->endpoint("state");
   Child replayer({"replay", paced_, "--publish", ep, "--state", state}, dir_->file("state_p.log"));
-  std::this_thread::sleep_for(std::chrono::milliseconds(1200));
   zmq::context_t context(1);
   stream::StateClient client(context);
-  std::vector<stream::Envelope> snapshot;
-  ASSERT_EQ(client.fetch(state, "walk", 2000, snapshot), stream::SnapshotStatus::Ok) << client.lastError();
+  // Latest, not first: two snapshots 0.7 s apart (counted from the first answer, so a slow process
+  // start does not matter) must show the replay ~21 frames further on at 30 Hz.
+  auto latest = [&](proto::SessionInfo& info, proto::MarkerFrame& frame) {
+    std::vector<stream::Envelope> snapshot;
+    ASSERT_EQ(client.fetch(state, "walk", 5000, snapshot), stream::SnapshotStatus::Ok) << client.lastError();
+    bool has_info = false, has_frame = false;
+    for (const auto& e : snapshot) {
+      if (auto* i = std::get_if<proto::SessionInfo>(&e.message)) info = *i, has_info = true;
+      if (auto* f = std::get_if<proto::MarkerFrame>(&e.message)) frame = *f, has_frame = true;
+    }
+    ASSERT_TRUE(has_info);
+    ASSERT_TRUE(has_frame);
+  };
+  proto::SessionInfo first_info, info_storage;
+  proto::MarkerFrame first_frame, frame_storage;
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_NO_FATAL_FAILURE(latest(first_info, first_frame));
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  ASSERT_NO_FATAL_FAILURE(latest(info_storage, frame_storage));
   replayer.signal(SIGINT);
   EXPECT_EQ(replayer.wait(10), 0);
-  const proto::SessionInfo* info = nullptr;
-  const proto::MarkerFrame* frame = nullptr;
-  for (const auto& e : snapshot) {
-    if (auto* i = std::get_if<proto::SessionInfo>(&e.message)) info = i;
-    if (auto* f = std::get_if<proto::MarkerFrame>(&e.message)) frame = f;
-  }
-  ASSERT_NE(info, nullptr);
-  ASSERT_NE(frame, nullptr);
+  const proto::SessionInfo* info = &info_storage;
+  const proto::MarkerFrame* frame = &frame_storage;
   EXPECT_EQ(info->session(), "walk");
   EXPECT_EQ(frame->epoch(), info->epoch());
-  // About 1.2 s into a 30 Hz replay: frame ~36 of 76 (a wide margin for a loaded machine).
-  EXPECT_GT(frame->frame(), 20u);
-  EXPECT_LT(frame->frame(), 60u);
+  EXPECT_GT(frame->frame(), first_frame.frame() + 5) << "the state endpoint kept an old frame";
+  EXPECT_LT(frame->frame(), first_frame.frame() + 40);
   const auto original = framesOf(paced_).at("walk");
   EXPECT_TRUE(sameContent(original[frame->sequence()].second, *frame));
 }

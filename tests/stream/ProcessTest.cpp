@@ -195,6 +195,7 @@ TEST(CaptureListen, SigtermStopsEachProcessCleanlyWithinASecond) {
   EXPECT_EQ(lastStats(listen)["interrupted"], true);
   // SIGINT too.
   ChildProcess again("listen", {kBinary, "listen", ep});
+  ASSERT_TRUE(again.waitForHandler(SIGINT, 10000)) << again.err();
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   again.signal(SIGINT);
   EXPECT_EQ(again.wait(1000), 0) << again.err();
