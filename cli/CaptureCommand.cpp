@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "Command.h"
+#include "CurveOptions.h"
 #include "MarkerSetOption.h"
 #include "NatNetCaptureOptions.h"
 #include "UsbCaptureOptions.h"
@@ -47,6 +48,7 @@ struct CaptureOptions {
   std::string marker_set;
   double source_rate = 0.0;
   std::string subject;
+  CurveOptions curve;
 };
 
 /// A session id: characters outside [A-Za-z0-9._-] become '_', at most 64.
@@ -115,6 +117,10 @@ int runCaptureLoop(const CaptureOptions& o, CaptureLoop& loop, StatefulPublisher
               << bus.publisher().counters().subscriptions;
     if (c.ticks > 0 && !o.max) std::cerr << ", max lateness " << c.max_late_ns / 1000 << " us";
     if (bus.stateServer()) std::cerr << ", snapshots served " << bus.stateServer()->counters().snapshots;
+    if (stream::TransportSecurity::serving() || bus.publisher().counters().handshakes_failed > 0)
+      std::cerr << ", handshakes refused " << bus.publisher().counters().handshakes_failed << " (curve: "
+                << stream::TransportSecurity::admitted() << " admitted, " << stream::TransportSecurity::refused()
+                << " refused by the allow-list)";
     for (std::size_t i = 0; i < loop.size(); ++i) {
       const auto sc = loop.source(i).counters();
       if (sc.gaps + sc.errors > 0)
@@ -158,6 +164,7 @@ int runCapture(const CaptureOptions& o) {
     }
   }
   zmq::context_t context(1);
+  const auto security = applyCurveOptions(&context, o.curve, o.quiet ? nullptr : &std::cerr);
   StatefulPublisher bus(context, o.publish, stateEndpoint(o), PublisherOptions{o.hwm, 1000});
   CaptureLoopOptions lo;
   lo.rate_hz = o.rate, lo.speed = o.speed, lo.max = o.max;
@@ -187,6 +194,7 @@ void checkOneLiveSession(const CaptureOptions& o, const std::string& option, con
 int runLiveCapture(const CaptureOptions& o, std::unique_ptr<acquisition::FrameSource> source, const std::string& session,
                    const std::string& description) {
   zmq::context_t context(1);
+  const auto security = applyCurveOptions(&context, o.curve, o.quiet ? nullptr : &std::cerr);
   StatefulPublisher bus(context, o.publish, stateEndpoint(o), PublisherOptions{o.hwm, 1000});
   CaptureLoopOptions lo;
   lo.info_interval_s = o.info_interval_s, lo.wait_subscriber_s = o.wait_subscriber_s;
@@ -250,6 +258,7 @@ std::function<int()> configureCapture(CLI::App& sub) {
   sub.add_option("--info-interval", o->info_interval_s, "Seconds between SessionInfo messages")->default_val(1.0)->check(CLI::PositiveNumber);
   sub.add_option("--hwm", o->hwm, "Send high-water mark, messages per subscriber")->default_val(10000)->check(CLI::Range(1, 10000000));
   sub.add_flag("--quiet", o->quiet, "No progress lines on stderr");
+  addCurveOptions(sub, o->curve, true, false);
   sub.add_option("--marker-set", o->marker_set,
                  "Marker-set preset or JSON file, sent with each session (default: the best preset per file)");
   sub.add_option("--source-rate", o->source_rate,

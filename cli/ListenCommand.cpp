@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "Command.h"
+#include "CurveOptions.h"
 #include "aspace/stream/Endpoint.h"
 #include "aspace/stream/MonotonicClock.h"
 #include "aspace/stream/SequenceTracker.h"
@@ -32,6 +33,7 @@ struct ListenOptions {
   std::uint64_t count = 0;
   double timeout_s = 0.0;
   int snapshot_timeout_ms = 500;
+  CurveOptions curve;
 };
 
 json latencyJson(const proto::LatencyRecord& l) {
@@ -126,6 +128,7 @@ int runListen(const ListenOptions& o) {
   if (!o.session.empty() && !Topic::isValidSession(o.session))
     throw UsageError("--session '" + o.session + "': expected 1-64 characters of A-Z a-z 0-9 . _ -");
   zmq::context_t context(1);
+  const auto security = applyCurveOptions(&context, o.curve, &std::cerr);
   Subscriber subscriber(context);
   if (o.events_only) {
     subscriber.subscribe(Topic::prefix(TopicKind::Events, o.session));
@@ -243,6 +246,7 @@ std::function<int()> configureListen(CLI::App& sub) {
   sub.add_option("--timeout", o->timeout_s, "Stop after S seconds (0 = no limit)")->default_val(0.0);
   sub.add_option("--state", o->state, "State endpoint for the start-up snapshot; default: endpoint port + 1");
   sub.add_flag("--no-state", o->no_state, "Do not ask for a snapshot");
+  addCurveOptions(sub, o->curve, false, true);
   sub.add_option("--snapshot-timeout-ms", o->snapshot_timeout_ms, "How long to wait for the snapshot")->default_val(500);
   return [o] { return runListen(*o); };
 }

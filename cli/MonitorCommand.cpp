@@ -3,11 +3,15 @@
 // on loopback by default; prints its URL, and on exit one stats line on stderr. docs/monitor.md.
 #include <signal.h>
 
+#include <cctype>
+
 #include <iostream>
 #include <memory>
 #include <thread>
 
 #include "Command.h"
+#include "CurveOptions.h"
+#include "aspace/base/RegularFile.h"
 #include "aspace/monitor/MonitorServer.h"
 #include "aspace/stream/MonotonicClock.h"
 #include "aspace/stream/ShutdownSignal.h"
@@ -22,12 +26,28 @@ struct MonitorCommandOptions {
   MonitorOptions monitor;
   double seconds = 0;
   bool quiet = false;
+  CurveOptions curve;
+  std::string http_token_file;
 };
+
+// The --http-token file: one line of at least 16 characters usable in a cookie and a URL.
+std::string readHttpToken(const std::string& path) {
+  std::string token = base::RegularFile::read(path, 4096, "HTTP token file");
+  while (!token.empty() && (token.back() == '\n' || token.back() == '\r' || token.back() == ' ')) token.pop_back();
+  if (token.size() < 16) throw base::FileError(path, "token shorter than 16 characters (e.g. openssl rand -hex 16 > FILE)");
+  for (char c : token)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.' || c == '~'))
+      throw base::FileError(path, "token characters must be A-Z a-z 0-9 - _ . ~ (it travels in URLs and cookies)");
+  return token;
+}
 
 int runMonitor(MonitorCommandOptions& o) {
   stream::ShutdownSignal::install();
   ::signal(SIGPIPE, SIG_IGN);  // a browser that goes away mid-write is an error return, not a signal
   if (o.monitor.update_hz <= 0 || o.monitor.update_hz > 240) throw UsageError("--update-hz: expected 0 < Hz <= 240");
+  // The monitor only connects on the bus: its key pair, if any, is its client identity.
+  const auto security = applyCurveOptions(nullptr, o.curve, o.quiet ? nullptr : &std::cerr);
+  if (!o.http_token_file.empty()) o.monitor.http_token = readHttpToken(o.http_token_file);
   MonitorServer server(o.monitor);
   server.start();
   std::cout << "monitor: " << server.url() << "\n" << std::flush;
@@ -61,6 +81,10 @@ std::function<int()> configureMonitor(CLI::App& sub) {
   sub.add_option("--seconds", o->seconds, "Stop after S seconds (default: until SIGINT/SIGTERM)");
   sub.add_flag("--log-requests", m.log_requests, "One stderr line per HTTP request");
   sub.add_flag("--quiet", o->quiet, "No start-up line on stderr");
+  addCurveOptions(sub, o->curve, false, true);
+  sub.add_option("--http-token", o->http_token_file,
+                 "File holding a token every HTTP request must carry (needed to serve off loopback)");
+  sub.add_flag("--insecure", m.http_insecure, "Serve the page off loopback without a token");
   return [o] { return runMonitor(*o); };
 }
 

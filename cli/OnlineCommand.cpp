@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "Command.h"
+#include "CurveOptions.h"
 #include "WalkerTraining.h"
 #include "aspace/model/ModelFile.h"
 #include "aspace/stream/MonotonicClock.h"
@@ -27,6 +28,7 @@ struct OnlineCommandOptions {
   double report_s = 0;
   int realtime = 0;  // SCHED_FIFO priority; 0 = the ordinary scheduler
   bool quiet = false;
+  CurveOptions curve;
 };
 
 int runOnline(OnlineCommandOptions& o) {
@@ -34,6 +36,7 @@ int runOnline(OnlineCommandOptions& o) {
   const auto model = analysis::OnlineModel::fromActionModel(model::ModelFile::load(o.model), o.calibration);
   if (o.realtime > 0) RealtimePriority::apply(o.realtime);  // before the context: its I/O thread inherits it
   zmq::context_t context(1);
+  const auto security = applyCurveOptions(&context, o.curve, o.quiet ? nullptr : &std::cerr);
   if (!o.quiet) o.stage.log = &std::cerr;  // two publishers of a session, refused and expired sessions
   OnlineStage stage(context, model, o.stage);
   if (!o.quiet)
@@ -92,6 +95,9 @@ int runOnline(OnlineCommandOptions& o) {
                           {"subscriptions", stage.publisherCounters().distinct_subscriptions},
                           {"peer_drops", stage.publisherCounters().peer_drops},
                           {"peers_cut", stage.publisherCounters().peers_cut},
+                          {"handshakes_failed", stage.publisherCounters().handshakes_failed},
+                          {"curve_admitted", TransportSecurity::admitted()},
+                          {"curve_refused", TransportSecurity::refused()},
                           {"garbage", w.garbage},
                           {"input_disconnects", stage.inputDisconnects()},
                           {"wrong_schema", w.wrong_schema}};
@@ -140,6 +146,7 @@ std::function<int()> configureOnline(CLI::App& sub) {
   sub.add_option("--seconds", o->seconds, "Stop after S seconds (default: run until SIGINT/SIGTERM)");
   sub.add_option("--report", o->report_s, "Print per-session status every S seconds");
   sub.add_flag("--quiet", o->quiet, "No status lines on stderr");
+  addCurveOptions(sub, o->curve, true, true);
   return [o] { return runOnline(*o); };
 }
 

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "Command.h"
+#include "CurveOptions.h"
 #include "aspace/replay/SessionRecorder.h"
 #include "aspace/stream/MonotonicClock.h"
 #include "aspace/stream/ShutdownSignal.h"
@@ -16,11 +17,13 @@ struct RecordOptions {
   std::string out;
   double duration_s = 0.0;
   bool quiet = false;
+  CurveOptions curve;
 };
 
 int runRecord(RecordOptions& o) {
   stream::ShutdownSignal::install();
   zmq::context_t context(1);
+  const auto security = applyCurveOptions(&context, o.curve, o.quiet ? nullptr : &std::cerr);
   replay::SessionRecorder recorder(context, o.out, o.recorder);
   if (!o.quiet)
     std::cerr << "record: writing " << o.out << " from " << o.recorder.endpoints.size()
@@ -50,6 +53,7 @@ std::function<int()> configureRecord(CLI::App& sub) {
   sub.add_option("--duration", o->duration_s, "Stop after S seconds (default: until SIGINT/SIGTERM)")->default_val(0.0);
   sub.add_option("--hwm", o->recorder.receive_hwm, "Receive high-water mark (messages)")->default_val(100000);
   sub.add_flag("--quiet", o->quiet, "No progress lines on stderr");
+  addCurveOptions(sub, o->curve, false, true);
   return [o] { return runRecord(*o); };
 }
 

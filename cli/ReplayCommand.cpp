@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "Command.h"
+#include "CurveOptions.h"
 #include "aspace/replay/McapSession.h"
 #include "aspace/replay/SessionReplayer.h"
 #include "aspace/stream/Endpoint.h"
@@ -23,6 +24,7 @@ struct ReplayCliOptions {
   double wait_subscriber_s = -1.0;  // < 0: kDefaultMaxWaitS with --max, else none
   int hwm = 100000;
   bool quiet = false;
+  CurveOptions curve;
 };
 
 int runReplay(ReplayCliOptions& o) {
@@ -38,6 +40,7 @@ int runReplay(ReplayCliOptions& o) {
               << " corrupt record(s) skipped; their frames show downstream as sequence gaps\n";
   replay::SessionReplayer replayer(file, o.replay);
   zmq::context_t context(1);
+  const auto security = applyCurveOptions(&context, o.curve, o.quiet ? nullptr : &std::cerr);
   std::string state = o.state == "-" ? "" : o.state;
   if (state.empty() && o.state != "-" && stream::Endpoint::normalise(o.publish).starts_with("tcp://"))
     state = stream::Endpoint::withPortOffset(o.publish, 1);  // as `aspace capture`
@@ -87,6 +90,7 @@ std::function<int()> configureReplay(CLI::App& sub) {
       ->check(CLI::NonNegativeNumber);
   sub.add_option("--hwm", o->hwm, "Send high-water mark (messages per subscriber)")->default_val(100000);
   sub.add_flag("--quiet", o->quiet, "No progress lines on stderr");
+  addCurveOptions(sub, o->curve, true, false);
   return [o] { return runReplay(*o); };
 }
 

@@ -29,6 +29,30 @@ double wallMs() {
   return std::chrono::duration<double, std::milli>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
+bool isLoopbackHost(const std::string& host) {
+  return host.starts_with("127.") || host == "localhost" || host == "::1";
+}
+
+// The token a request carries: Authorization: Bearer, ?token=, or the cookie set by the latter.
+std::string tokenOf(const httplib::Request& req) {
+  if (const std::string auth = req.get_header_value("Authorization"); auth.starts_with("Bearer ")) return auth.substr(7);
+  if (req.has_param("token")) return req.get_param_value("token");
+  const std::string cookies = req.get_header_value("Cookie");
+  for (std::size_t at = cookies.find("aspace_token="); at != std::string::npos; at = cookies.find("aspace_token=", at + 1)) {
+    if (at > 0 && cookies[at - 1] != ' ' && cookies[at - 1] != ';') continue;
+    const std::size_t start = at + 13, end = cookies.find(';', start);
+    return cookies.substr(start, end == std::string::npos ? std::string::npos : end - start);
+  }
+  return {};
+}
+
+// Compared in time independent of where they differ: the token is a password.
+bool sameToken(const std::string& given, const std::string& expected) {
+  unsigned char diff = given.size() == expected.size() ? 0 : 1;
+  for (std::size_t i = 0; i < expected.size(); ++i) diff |= static_cast<unsigned char>(expected[i] ^ (i < given.size() ? given[i] : 0));
+  return diff == 0;
+}
+
 std::string peer(const httplib::Request& req) { return req.remote_addr + ":" + std::to_string(req.remote_port); }
 
 /// The sessions of a watch message, or an error saying what is wrong with it.
@@ -68,7 +92,7 @@ struct MonitorServer::Impl {
   bool started = false;
   double started_ms = wallMs();
   // HTTP counters (any handler thread).
-  std::atomic<std::uint64_t> requests{0}, not_found{0};
+  std::atomic<std::uint64_t> requests{0}, not_found{0}, unauthorised{0};
   // Tick thread: how long it held the board's lock (the longest the bus thread can wait).
   std::atomic<std::int64_t> tick_hold_max_us{0}, tick_hold_last_us{0};
   std::atomic<std::uint64_t> ticks{0};
@@ -76,6 +100,10 @@ struct MonitorServer::Impl {
   explicit Impl(MonitorOptions o)
       : options(std::move(o)), address(HttpAddress::parse(options.http)), board(options.limits),
         hub(options.max_clients) {
+    if (!isLoopbackHost(address.host) && options.http_token.empty() && !options.http_insecure)
+      throw std::runtime_error("monitor: refusing to serve " + address.host + ":" + std::to_string(address.port) +
+                               " off loopback without a token: anyone on the network could watch every walker (give "
+                               "--http-token FILE, or --insecure)");
     if (!options.model.empty()) {
       const auto model = model::ModelFile::load(options.model);
       model_json = ModelView::json(model, options.model);
@@ -125,7 +153,7 @@ struct MonitorServer::Impl {
                      {"dropped_stalled", h.dropped_stalled}, {"updates", h.updates}, {"coalesced", h.coalesced},
                      {"events_dropped", h.events_dropped}, {"trail_dropped", h.trail_dropped},
                      {"watch_requests", h.watch_requests}, {"bad_messages", h.bad_messages}}},
-        {"http", {{"requests", requests.load()}, {"not_found", not_found.load()}}},
+        {"http", {{"requests", requests.load()}, {"not_found", not_found.load()}, {"unauthorised", unauthorised.load()}}},
         {"ticks", ticks.load()},
         {"tick_hold_us", {{"last", tick_hold_last_us.load()}, {"max", tick_hold_max_us.load()}}},
         {"started_ms", static_cast<std::int64_t>(started_ms)}};
@@ -138,9 +166,22 @@ struct MonitorServer::Impl {
   }
 
   void routes() {
-    http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response&) {
+    http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
       ++requests;
       if (options.log_requests) std::cerr << "monitor: " << req.method << " " << req.path << " from " << peer(req) << "\n";
+      if (!options.http_token.empty()) {
+        const std::string given = tokenOf(req);
+        if (!sameToken(given, options.http_token)) {
+          ++unauthorised;
+          res.status = 401;
+          res.set_header("WWW-Authenticate", "Bearer");
+          res.set_content("401: this monitor needs its token (?token=... once, or Authorization: Bearer ...)\n",
+                          "text/plain");
+          return httplib::Server::HandlerResponse::Handled;
+        }
+        if (req.has_param("token"))  // the page's own requests (EventSource cannot set headers) carry the cookie
+          res.set_header("Set-Cookie", "aspace_token=" + options.http_token + "; HttpOnly; SameSite=Strict; Path=/");
+      }
       return httplib::Server::HandlerResponse::Unhandled;
     });
     http.Get("/", [this](const httplib::Request&, httplib::Response& res) { serveAsset(res, indexHtml(), "text/html; charset=utf-8"); });

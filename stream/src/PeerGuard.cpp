@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstring>
 #include <iostream>
+#include <set>
 #include <vector>
 
 namespace aspace::stream {
@@ -71,7 +72,11 @@ PeerGuard::PeerGuard(zmq::context_t& context, zmq::socket_t& socket, int port, P
     : port_(port), budget_(budget) {
   const std::string endpoint = "inproc://aspace-peer-guard-" + std::to_string(reinterpret_cast<std::uintptr_t>(this));
   // Connections and disconnections only; the value of each event is the connection's descriptor.
-  if (zmq_socket_monitor(socket.handle(), endpoint.c_str(), ZMQ_EVENT_ACCEPTED | ZMQ_EVENT_DISCONNECTED) != 0)
+  // Failed handshakes too (a peer without CURVE, with another server's key, or a client key the ZAP
+  // handler refused): counted, and the first of each peer's logged.
+  constexpr int kEvents = ZMQ_EVENT_ACCEPTED | ZMQ_EVENT_DISCONNECTED | ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL |
+                          ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL | ZMQ_EVENT_HANDSHAKE_FAILED_AUTH;
+  if (zmq_socket_monitor(socket.handle(), endpoint.c_str(), kEvents) != 0)
     throw zmq::error_t();
   socket_ = socket.handle();
   // Connected here, before any peer can arrive: the monitor's PAIR would block ZeroMQ's I/O thread
@@ -94,6 +99,8 @@ void PeerGuard::run(zmq::socket_t events) {
   std::vector<Peer> peers;
   Clock::time_point last_log{};
   std::uint64_t cut_since_log = 0;
+  int unexplained_failures = 0;      // handshake failures whose connection has not closed yet
+  std::set<std::string> reported;    // peer addresses whose failed handshake was logged
 
   auto cut = [&](std::size_t i, std::uint64_t sent) {
     // Shut down, never close: the descriptor is ZeroMQ's, which sees the end of the stream, drops
@@ -130,6 +137,25 @@ void PeerGuard::run(zmq::socket_t events) {
         std::memcpy(&event, head.data(), 2);
         std::memcpy(&fd, static_cast<const char*>(head.data()) + 2, 4);
         const int descriptor = static_cast<int>(fd);
+        if (event == ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL || event == ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL ||
+            event == ZMQ_EVENT_HANDSHAKE_FAILED_AUTH) {
+          // The value is an error code, not a descriptor; the connection closes next (DISCONNECTED).
+          handshakes_failed_.fetch_add(1, std::memory_order_relaxed);
+          if (event != ZMQ_EVENT_HANDSHAKE_FAILED_AUTH) ++unexplained_failures;  // the ZAP handler logs its own
+          continue;
+        }
+        if (event == ZMQ_EVENT_DISCONNECTED && unexplained_failures > 0) {
+          --unexplained_failures;
+          const auto it = std::find_if(peers.begin(), peers.end(), [&](const Peer& p) { return p.fd == descriptor; });
+          if (it != peers.end()) {
+            std::string host = describe(*it);
+            host.resize(host.rfind(':'));  // once per address, whatever port it reconnects from
+            if (reported.size() < 1024 && reported.insert(host).second)
+              std::cerr << "publisher: refused peer " << host << " on port " << port_
+                        << ": its handshake failed (no CURVE, or not this server's public key); further attempts are "
+                           "counted, not logged\n";
+          }
+        }
         peers.erase(std::remove_if(peers.begin(), peers.end(), [&](const Peer& p) { return p.fd == descriptor; }), peers.end());
         if (event == ZMQ_EVENT_ACCEPTED) {
           Peer peer;

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "aspace/stream/Endpoint.h"
+#include "aspace/stream/TransportSecurity.h"
 #include "aspace/stream/WireLimits.h"
 
 namespace aspace::stream {
@@ -17,6 +18,7 @@ Publisher::Publisher(zmq::context_t& context, std::string_view endpoint, Publish
   socket_.set(zmq::sockopt::linger, options.linger_ms);
   socket_.set(zmq::sockopt::xpub_verbose, 1);  // see every subscriber's subscription, not only the first
   socket_.set(zmq::sockopt::maxmsgsize, WireLimits::kMaxSubscriptionBytes);  // what peers send: subscriptions
+  TransportSecurity::prepareBind(socket_, address);
   try {
     socket_.bind(address);
   } catch (const zmq::error_t& e) {

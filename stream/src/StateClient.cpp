@@ -3,6 +3,7 @@
 #include <charconv>
 
 #include "aspace/stream/Endpoint.h"
+#include "aspace/stream/TransportSecurity.h"
 #include "aspace/stream/WireLimits.h"
 
 namespace aspace::stream {
@@ -15,6 +16,7 @@ SnapshotStatus StateClient::fetch(std::string_view endpoint, std::string_view se
   socket.set(zmq::sockopt::linger, 0);
   socket.set(zmq::sockopt::maxmsgsize, WireLimits::kMaxMessageBytes);  // each frame is one topic or payload
   const std::string address = Endpoint::normalise(endpoint);
+  TransportSecurity::prepareConnect(socket);
   try {
     socket.connect(address);
     socket.send(zmq::str_buffer("SNAPSHOT"), session.empty() ? zmq::send_flags::none : zmq::send_flags::sndmore);

@@ -5,6 +5,7 @@
 
 #include "aspace/stream/Endpoint.h"
 #include "aspace/stream/Topic.h"
+#include "aspace/stream/TransportSecurity.h"
 #include "aspace/stream/WireLimits.h"
 
 namespace aspace::stream {
@@ -16,6 +17,7 @@ StateServer::StateServer(zmq::context_t& context, std::string_view endpoint)
   socket_.set(zmq::sockopt::sndhwm, 1000);
   socket_.set(zmq::sockopt::rcvhwm, 1000);
   socket_.set(zmq::sockopt::maxmsgsize, WireLimits::kMaxRequestBytes);  // requests are two short frames
+  TransportSecurity::prepareBind(socket_, address);
   try {
     socket_.bind(address);
   } catch (const zmq::error_t& e) {

@@ -7,6 +7,7 @@
 
 #include "aspace/stream/Endpoint.h"
 #include "aspace/stream/MonotonicClock.h"
+#include "aspace/stream/TransportSecurity.h"
 
 namespace aspace::stream {
 
@@ -17,6 +18,7 @@ Subscriber::Subscriber(zmq::context_t& context, SubscriberOptions options)
   // A larger frame disconnects its sender: a protocol error, after which ZeroMQ does not reconnect
   // by itself. The monitor below sees the disconnection, and maintainConnections() connects again.
   socket_.set(zmq::sockopt::maxmsgsize, options.max_message_bytes);
+  TransportSecurity::prepareConnect(socket_);  // CURVE client when a server key is configured
   static std::atomic<unsigned> instances{0};
   const std::string monitor = "inproc://aspace-subscriber-monitor-" + std::to_string(instances++);
   if (zmq_socket_monitor(socket_.handle(), monitor.c_str(), ZMQ_EVENT_DISCONNECTED) != 0)

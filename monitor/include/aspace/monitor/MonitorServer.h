@@ -32,6 +32,12 @@ struct MonitorOptions {
   int send_buffer_bytes = 256 * 1024;   ///< SO_SNDBUF of each connection: what one may hold unread
   BoardLimits limits;
   bool log_requests = false;
+  /// Off loopback, every request (the page, the API, the event stream) must carry this token: an
+  /// `Authorization: Bearer TOKEN` header, a `token=TOKEN` query parameter (which sets an HttpOnly
+  /// cookie, so the page's own requests carry it), or that cookie. Empty: loopback only, unless
+  /// http_insecure. docs/monitor.md, "Off loopback".
+  std::string http_token;
+  bool http_insecure = false;  ///< serve off loopback without a token
 };
 
 class MonitorServer {

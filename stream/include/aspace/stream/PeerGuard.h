@@ -36,6 +36,9 @@ class PeerGuard {
 
   /// Peers cut so far for sending more than their budget (any thread).
   std::uint64_t peersCut() const { return cut_.load(std::memory_order_relaxed); }
+  /// Handshakes of peers that failed (no CURVE against a CURVE server, a wrong server key, a client
+  /// key the ZAP handler refused): the peer got nothing. Every attempt counts (any thread).
+  std::uint64_t handshakesFailed() const { return handshakes_failed_.load(std::memory_order_relaxed); }
 
  private:
   void run(zmq::socket_t events);
@@ -44,6 +47,7 @@ class PeerGuard {
   PeerBudget budget_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> cut_{0};
+  std::atomic<std::uint64_t> handshakes_failed_{0};
   std::thread thread_;
 };
 

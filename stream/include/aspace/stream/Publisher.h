@@ -32,6 +32,7 @@ struct PublisherCounters {
   std::uint64_t distinct_subscriptions = 0;  ///< prefixes some peer holds now
   std::uint64_t peer_drops = 0;     ///< times every peer was dropped for holding too many subscriptions
   std::uint64_t peers_cut = 0;      ///< peers cut, alone, for sending beyond their byte budget (PeerGuard)
+  std::uint64_t handshakes_failed = 0;  ///< tcp:// peers refused at the handshake (CURVE: no key, wrong key, not allowed)
 };
 
 class Publisher {
@@ -66,7 +67,7 @@ class Publisher {
   /// The address actually bound (resolves port 0).
   const std::string& endpoint() const { return endpoint_; }
   const PublisherCounters& counters() const {
-    if (guard_) counters_.peers_cut = guard_->peersCut();
+    if (guard_) counters_.peers_cut = guard_->peersCut(), counters_.handshakes_failed = guard_->handshakesFailed();
     return counters_;
   }
   zmq::socket_t& socket() { return socket_; }

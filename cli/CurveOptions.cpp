@@ -1,0 +1,35 @@
+#include "CurveOptions.h"
+
+#include "Command.h"
+
+namespace aspace::cli {
+
+void addCurveOptions(CLI::App& sub, CurveOptions& o, bool binds, bool connects) {
+  sub.add_option("--curve-secret", o.secret_file,
+                 binds ? "CURVE key pair (aspace keygen's NAME.key, mode 0600): every bound socket is a CURVE server"
+                       : "CURVE key pair of this client (aspace keygen's NAME.key), for the server's allow-list");
+  if (connects)
+    sub.add_option("--curve-server", o.server_key,
+                   "Public key of the publishers this connects to (40 Z85 characters, or a .pub file): CURVE client");
+  if (binds) {
+    sub.add_option("--curve-allow", o.allow_file,
+                   "Client public keys admitted (one a line, or concatenated .pub files); others are refused and counted");
+    sub.add_flag("--insecure", o.insecure, "Allow binding TCP off loopback without CURVE and an allow-list");
+  }
+}
+
+std::unique_ptr<stream::TransportSecurity> applyCurveOptions(zmq::context_t* context, const CurveOptions& o,
+                                                             std::ostream* log) {
+  stream::CurveSettings s;
+  if (!o.secret_file.empty()) s.own = stream::CurveKeys::readSecret(o.secret_file);
+  if (!o.server_key.empty()) s.server_key = stream::CurveKeys::readPublic(o.server_key);
+  if (!o.allow_file.empty()) {
+    if (o.secret_file.empty()) throw UsageError("--curve-allow needs --curve-secret (the server's own key pair)");
+    s.allowed = stream::CurveKeys::readAllowList(o.allow_file);
+  }
+  s.insecure = o.insecure;
+  s.log = log;
+  return std::make_unique<stream::TransportSecurity>(context, std::move(s));
+}
+
+}  // namespace aspace::cli
