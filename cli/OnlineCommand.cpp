@@ -42,7 +42,8 @@ int runOnline(OnlineCommandOptions& o) {
   if (!o.quiet)
     std::cerr << "online: model " << o.model << " (m = " << model->m() << ", "
               << model->reference.keyframe_phase.size() << " key-frames), frames from " << o.stage.frame_endpoints.size()
-              << " endpoint(s), publishing on " << stage.publishEndpoint() << ", state on " << stage.stateEndpoint()
+              << " endpoint(s)" << (o.stage.shard.sharded() ? ", shard " + o.stage.shard.str() : std::string())
+              << ", publishing on " << stage.publishEndpoint() << ", state on " << stage.stateEndpoint()
               << "\n";
   if (!o.quiet) {
     std::cerr << "online: outputs in bursts of up to " << o.stage.publish_batch << ", held up to " << o.stage.hold_us
@@ -100,7 +101,10 @@ int runOnline(OnlineCommandOptions& o) {
                           {"curve_refused", TransportSecurity::refused()},
                           {"garbage", w.garbage},
                           {"input_disconnects", stage.inputDisconnects()},
-                          {"wrong_schema", w.wrong_schema}};
+                          {"wrong_schema", w.wrong_schema},
+                          {"shard", o.stage.shard.str()},
+                          {"infos_other_shard", c.infos_other_shard},
+                          {"frames_other_shard", c.frames_other_shard}};
   if (!o.quiet) {
     for (const auto& line : stage.sessionSummaries()) std::cerr << "online: " << line << "\n";
     std::cerr << "online: " << stats.dump() << "\n";
@@ -144,6 +148,19 @@ std::function<int()> configureOnline(CLI::App& sub) {
       ->default_val(o->stage.session_idle_s)
       ->check(CLI::NonNegativeNumber);
   sub.add_option("--seconds", o->seconds, "Stop after S seconds (default: run until SIGINT/SIGTERM)");
+  sub.add_option_function<std::string>(
+         "--shard", [o](const std::string& text) { o->stage.shard = Shard::parse(text); },
+         "Track only the sessions of shard K of N (FNV-1a of the name mod N = K - 1); frames of others are not sent here")
+      ->check(CLI::Validator(
+          [](std::string& t) -> std::string {
+            try {
+              (void)Shard::parse(t);
+            } catch (const std::invalid_argument& e) {
+              return e.what();
+            }
+            return {};
+          },
+          "K/N"));
   sub.add_option("--report", o->report_s, "Print per-session status every S seconds");
   sub.add_flag("--quiet", o->quiet, "No status lines on stderr");
   addCurveOptions(sub, o->curve, true, true);

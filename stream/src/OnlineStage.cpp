@@ -70,7 +70,8 @@ OnlineStage::OnlineStage(zmq::context_t& context, std::shared_ptr<const analysis
         context, options_.state.empty() ? Endpoint::withPortOffset(publisher_.endpoint(), 1) : options_.state);
   if (options_.frame_state_endpoints.empty())
     for (const auto& e : options_.frame_endpoints) options_.frame_state_endpoints.push_back(Endpoint::withPortOffset(e, 1));
-  subscriber_.subscribe(Topic::prefix(TopicKind::Frames));
+  // Sharded: frames/<s> is subscribed to as each session of the shard appears (onSessionInfo).
+  if (!options_.shard.sharded()) subscriber_.subscribe(Topic::prefix(TopicKind::Frames));
   subscriber_.subscribe(Topic::prefix(TopicKind::Session));
   for (const auto& e : options_.frame_endpoints) subscriber_.connect(e);
 }
@@ -97,6 +98,10 @@ void OnlineStage::note(const std::string& line) {
 }
 
 void OnlineStage::onSessionInfo(const proto::SessionInfo& info) {
+  if (!options_.shard.owns(info.session())) {
+    ++counters_.infos_other_shard;
+    return;
+  }
   const std::int64_t now = MonotonicClock::nowNs();
   auto it = sessions_.find(info.session());
   if (it != sessions_.end() && it->second->sequence->rival_epoch != 0 &&
@@ -127,6 +132,7 @@ void OnlineStage::onSessionInfo(const proto::SessionInfo& info) {
     it = sessions_.emplace(s->name, std::move(s)).first;
     session_index_.insert(&it->second->name, it->second.get());
     ++counters_.sessions;
+    if (options_.shard.sharded()) subscriber_.subscribe(Topic::prefix(TopicKind::Frames, it->second->name));
   }
   Session& s = *it->second;
   s.last_input_ns = now;
@@ -173,6 +179,10 @@ void OnlineStage::onSessionInfo(const proto::SessionInfo& info) {
 void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received_ns) {
   ++counters_.frames_received;
   Session* found = session_index_.find(frame.session());
+  if (!found && !options_.shard.owns(frame.session())) {
+    ++counters_.frames_other_shard;  // another shard's session whose name starts with one of ours
+    return;
+  }
   if (!found || !found->has_info) {
     ++counters_.frames_without_info;
     // At the session cap a snapshot could add nothing: do not ask (each answer may be thousands).
@@ -427,6 +437,7 @@ void OnlineStage::expireIdle(std::int64_t now_ns) {
       note("session " + s.name + " expired: no frame or SessionInfo for " + idle + " s (--session-idle)");
     cache_.eraseSession(s.name);
     sequences_.erase(s.name);
+    if (options_.shard.sharded()) subscriber_.unsubscribe(Topic::prefix(TopicKind::Frames, s.name));
     it = sessions_.erase(it);
     ++counters_.sessions_expired;
   }

@@ -60,6 +60,7 @@ int Subscriber::maintainConnections() {
 }
 
 void Subscriber::subscribe(std::string_view prefix) { socket_.set(zmq::sockopt::subscribe, prefix); }
+void Subscriber::unsubscribe(std::string_view prefix) { socket_.set(zmq::sockopt::unsubscribe, prefix); }
 
 ReceiveStatus Subscriber::receive(Envelope& out, int timeout_ms) {
   const std::int64_t deadline = MonotonicClock::nowNs() + std::int64_t(timeout_ms) * 1'000'000;

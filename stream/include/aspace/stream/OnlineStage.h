@@ -33,6 +33,7 @@
 #include "aspace/analysis/OnlineModel.h"
 #include "aspace/stream/Publisher.h"
 #include "aspace/stream/SequenceTracker.h"
+#include "aspace/stream/Shard.h"
 #include "aspace/analysis/SessionTracker.h"
 #include "aspace/stream/StateCache.h"
 #include "aspace/stream/StateServer.h"
@@ -67,6 +68,11 @@ struct OnlineStageOptions {
   std::size_t max_sessions = 4096;
   /// A session without a frame or SessionInfo for this long is dropped (0: never).
   double session_idle_s = 60;
+  /// Sessions of this shard only (aspace::stream::Shard): SessionInfos of others are counted and
+  /// ignored, and frames/<s> is subscribed to per session of the shard, so the publisher sends
+  /// this stage no other session's frames (but those whose names start with one of its own:
+  /// ZeroMQ filters by prefix; counted and dropped).
+  Shard shard;
   /// Where two publishers of one session, refused and expired sessions are reported (null: quiet).
   std::ostream* log = nullptr;
 };
@@ -91,6 +97,8 @@ struct OnlineStageCounters {
   std::uint64_t phase_published = 0;
   std::uint64_t events_published = 0;
   std::uint64_t snapshot_requests = 0;
+  std::uint64_t infos_other_shard = 0;   ///< SessionInfos of sessions of other shards (ignored)
+  std::uint64_t frames_other_shard = 0;  ///< frames of other shards' sessions (a prefix of ours), dropped
 };
 
 class OnlineStage {

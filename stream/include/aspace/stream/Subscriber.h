@@ -31,6 +31,8 @@ class Subscriber {
   void connect(std::string_view endpoint);
   /// Adds a topic prefix ("" = everything). See Topic::prefix.
   void subscribe(std::string_view prefix);
+  /// Removes a prefix given to subscribe().
+  void unsubscribe(std::string_view prefix);
 
   /// Waits up to timeout_ms for the next valid message, skipping (and counting) invalid ones.
   /// Interrupted: a signal arrived (EINTR) — check ShutdownSignal.
@@ -43,6 +45,11 @@ class Subscriber {
   int maintainConnections();
   /// Connections lost so far (publisher restarts, oversized frames, network errors).
   std::uint64_t disconnects() const { return disconnects_; }
+
+  /// The frames of the message receive() returned last, as they arrived (valid until the next
+  /// receive()): what a proxy forwards without serialising again.
+  std::string_view lastTopic() const { return topic_.to_string_view(); }
+  std::string_view lastPayload() const { return payload_.to_string_view(); }
 
   const WireCounters& counters() const { return codec_.counters(); }
   const std::string& lastError() const { return codec_.lastError(); }
