@@ -16,9 +16,9 @@ nlohmann::json summary(const ComparisonResult& result);
 std::string csvRows(const ComparisonResult& result);
 /// The page's data for the section (embedded as data.clinical).
 nlohmann::json pageData(const ComparisonResult& result);
-/// The section's markup (headings, containers).
+/// The section's markup (report/web/clinical.html: headings, containers).
 const char* sectionHtml();
-/// The section's script: runs inside the report's script, with its helpers (make, el, esc, fmt, pts,
+/// The section's script (report/web/clinical.js): runs inside the report's script, with its helpers (make, el, esc, fmt, pts,
 /// D, L, colours) in scope, before the render check.
 const char* sectionScript();
 
