@@ -178,150 +178,193 @@ PointQuantities pointQuantities(const C3dParameters& params, const std::vector<s
   return q;
 }
 
-}  // namespace
+constexpr std::size_t block = C3dHeader::block_size;
+// The header's 16-bit last-frame word when the real count does not fit (ezc3d #372).
+constexpr int header_frame_limit = 65535;
 
-Recording C3dReader::read(const std::string& path) {
-  const std::string bytes = readTextFile(path);  // regular files only, bounded (TextParsing.h)
-  return read(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()), path);
-}
+// Where the parameter section starts and which processor wrote the file: what must be known
+// before the header's numbers can be decoded.
+struct FileStart {
+  std::size_t param_block = 0;
+  std::size_t param_offset = 0;
+  C3dProcessor processor = C3dProcessor::intel;
+};
 
-Recording C3dReader::read(std::span<const std::uint8_t> bytes, const std::string& name) {
-  Recording rec;
-  rec.file = name;
-  rec.format = "c3d";
+FileStart checkStart(std::span<const std::uint8_t> bytes, const std::string& name) {
   const std::size_t size = bytes.size();
-  constexpr std::size_t block = C3dHeader::block_size;
   if (size == 0) throw ReadError(name, "file is empty (expected a 512-byte C3D header)");
   if (size < block)
     throw ReadError(name, "expected a 512-byte C3D header, found only " + std::to_string(size) + " bytes");
   if (bytes[1] != 0x50)
     throw ReadError(name, "not a C3D file: expected key 0x50 in byte 2, found " + hexByte(bytes[1]));
-  const std::size_t param_block = bytes[0];
-  if (param_block == 0) throw ReadError(name, "header points to parameter block 0 (blocks start at 1)");
-  const std::size_t param_offset = (param_block - 1) * block;
-  if (param_offset + 4 > size)
-    throw ReadError(name, "parameter section at block " + std::to_string(param_block) + " lies beyond the end of the file (" +
+  FileStart start;
+  start.param_block = bytes[0];
+  if (start.param_block == 0) throw ReadError(name, "header points to parameter block 0 (blocks start at 1)");
+  start.param_offset = (start.param_block - 1) * block;
+  if (start.param_offset + 4 > size)
+    throw ReadError(name, "parameter section at block " + std::to_string(start.param_block) + " lies beyond the end of the file (" +
                               std::to_string(size) + " bytes)");
-  const unsigned proc_byte = bytes[param_offset + 3];
+  const unsigned proc_byte = bytes[start.param_offset + 3];
   if (proc_byte < 84 || proc_byte > 86)
     throw ReadError(name, "unknown processor type: expected byte 84 (Intel), 85 (DEC) or 86 (MIPS) at parameter byte 4, found " +
                               std::to_string(proc_byte));
-  const auto processor = static_cast<C3dProcessor>(proc_byte);
-  const C3dNumberDecoder decoder(processor);
-  rec.processor = C3dNumberDecoder::name(processor);
+  start.processor = static_cast<C3dProcessor>(proc_byte);
+  return start;
+}
 
-  const C3dHeader header = C3dHeader::parse(bytes.first(block), decoder);
-
-  // Parameters: bounded by the data section when it follows them, else by the file.
+// Parameters: bounded by the data section when it follows them, else by the file.
+C3dParameters readParameters(std::span<const std::uint8_t> bytes, const FileStart& start, const C3dHeader& header,
+                             const C3dNumberDecoder& decoder, const std::string& name, std::vector<std::string>& warnings) {
+  const std::size_t size = bytes.size();
   std::size_t param_end = size;
-  if (header.data_start_block > static_cast<int>(param_block))
+  if (header.data_start_block > static_cast<int>(start.param_block))
     param_end = std::min(size, static_cast<std::size_t>(header.data_start_block - 1) * block);
-  const std::size_t declared_param_bytes = static_cast<std::size_t>(bytes[param_offset + 2]) * block;
+  const std::size_t declared_param_bytes = static_cast<std::size_t>(bytes[start.param_offset + 2]) * block;
   C3dParameters params;
-  params.parse(bytes.subspan(param_offset, param_end - param_offset), declared_param_bytes, decoder, name, rec.warnings);
+  params.parse(bytes.subspan(start.param_offset, param_end - start.param_offset), declared_param_bytes, decoder, name, warnings);
+  return params;
+}
 
-  // --- layout: points, analog, storage, scale, rate -------------------------------------------
-  const int points = header.point_count;
+// How the point section is laid out: points, analog words, storage, scale and rate.
+struct PointFormat {
+  int points = 0;
+  int analog_per_frame = 0;
+  double scale = 0;
+  bool float_storage = false;
+  double rate = 0;
+
+  std::size_t frameBytes(bool is_float) const {
+    return (static_cast<std::size_t>(points) * 4 + static_cast<std::size_t>(analog_per_frame)) * (is_float ? 4 : 2);
+  }
+};
+
+PointFormat pointFormat(const C3dHeader& header, const C3dParameters& params, const std::string& name,
+                        std::vector<std::string>& warnings) {
+  PointFormat f;
+  f.points = header.point_count;
   const double used = params.number("POINT", "USED", -1);
-  if (used >= 0 && static_cast<int>(params.find("POINT", "USED")->unsignedNumber(0)) != points)
-    rec.warnings.push_back("POINT:USED is " + std::to_string(static_cast<int>(used)) + " but the header says " +
-                           std::to_string(points) + " points; using the header (it defines the frame layout)");
-  double scale = params.number("POINT", "SCALE", std::numeric_limits<double>::quiet_NaN());
-  if (!std::isfinite(scale)) {
-    scale = header.scale;
-    if (!params.find("POINT", "SCALE")) rec.warnings.push_back("POINT:SCALE missing; using the header scale");
+  if (used >= 0 && static_cast<int>(params.find("POINT", "USED")->unsignedNumber(0)) != f.points)
+    warnings.push_back("POINT:USED is " + std::to_string(static_cast<int>(used)) + " but the header says " +
+                       std::to_string(f.points) + " points; using the header (it defines the frame layout)");
+  f.scale = params.number("POINT", "SCALE", nan_value);
+  if (!std::isfinite(f.scale)) {
+    f.scale = header.scale;
+    if (!params.find("POINT", "SCALE")) warnings.push_back("POINT:SCALE missing; using the header scale");
   }
-  if (!std::isfinite(scale)) throw ReadError(name, "point scale is not a finite number");
-  bool float_storage = scale < 0;
-  double rate = params.number("POINT", "RATE", std::numeric_limits<double>::quiet_NaN());
-  if (!std::isfinite(rate) || rate <= 0) {
-    if (!params.find("POINT", "RATE")) rec.warnings.push_back("POINT:RATE missing; using the header rate");
-    rate = header.rate_hz;
+  if (!std::isfinite(f.scale)) throw ReadError(name, "point scale is not a finite number");
+  f.float_storage = f.scale < 0;
+  f.rate = params.number("POINT", "RATE", nan_value);
+  if (!std::isfinite(f.rate) || f.rate <= 0) {
+    if (!params.find("POINT", "RATE")) warnings.push_back("POINT:RATE missing; using the header rate");
+    f.rate = header.rate_hz;
   }
-  const int analog_per_frame = header.analog_per_frame;
+  f.analog_per_frame = header.analog_per_frame;
+  return f;
+}
 
-  // --- frame range ------------------------------------------------------------------------------
-  std::int64_t first = header.first_frame;
-  std::int64_t count = static_cast<std::int64_t>(header.last_frame) - header.first_frame + 1;
+// The declared frames: the header's, unless TRIAL:ACTUAL_*_FIELD, POINT:LONG_FRAMES or POINT:FRAMES
+// (written when the 16-bit header words overflow) say otherwise.
+struct FrameRange {
+  std::int64_t first = 0;
+  std::int64_t count = 0;
+};
+
+FrameRange frameRange(const C3dHeader& header, const C3dParameters& params, const std::string& name,
+                      std::vector<std::string>& warnings) {
+  FrameRange r{header.first_frame, static_cast<std::int64_t>(header.last_frame) - header.first_frame + 1};
   const std::int64_t actual_start = twoWordField(params.find("TRIAL", "ACTUAL_START_FIELD"));
   const std::int64_t actual_end = twoWordField(params.find("TRIAL", "ACTUAL_END_FIELD"));
   const double long_frames = frameCountParameter(params, params.find("POINT", "LONG_FRAMES"));
   const double point_frames = frameCountParameter(params, params.find("POINT", "FRAMES"));
   if (actual_start >= 1 && actual_end >= actual_start) {
-    if (actual_start != first || actual_end - actual_start + 1 != count) {
-      if (header.last_frame != 65535 && count > 0)
-        rec.warnings.push_back("TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD (" + std::to_string(actual_start) + "-" +
-                               std::to_string(actual_end) + ") differ from the header frames; using TRIAL");
-      first = actual_start;
-      count = actual_end - actual_start + 1;
+    if (actual_start != r.first || actual_end - actual_start + 1 != r.count) {
+      if (header.last_frame != header_frame_limit && r.count > 0)
+        warnings.push_back("TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD (" + std::to_string(actual_start) + "-" +
+                           std::to_string(actual_end) + ") differ from the header frames; using TRIAL");
+      r.first = actual_start;
+      r.count = actual_end - actual_start + 1;
     }
-  } else if (long_frames > 0 && std::llround(long_frames) != count) {
-    count = std::llround(long_frames);
-  } else if (point_frames > 0 && std::llround(point_frames) != count) {
-    if (count > 0 && header.last_frame != 65535)
-      rec.warnings.push_back("POINT:FRAMES is " + std::to_string(std::llround(point_frames)) + " but the header spans " +
-                             std::to_string(count) + " frames; using POINT:FRAMES");
-    count = std::llround(point_frames);
+  } else if (long_frames > 0 && std::llround(long_frames) != r.count) {
+    r.count = std::llround(long_frames);
+  } else if (point_frames > 0 && std::llround(point_frames) != r.count) {
+    if (r.count > 0 && header.last_frame != header_frame_limit)
+      warnings.push_back("POINT:FRAMES is " + std::to_string(std::llround(point_frames)) + " but the header spans " +
+                         std::to_string(r.count) + " frames; using POINT:FRAMES");
+    r.count = std::llround(point_frames);
   }
-  if (count < 0) {
-    rec.warnings.push_back("header last frame " + std::to_string(header.last_frame) + " precedes first frame " +
-                           std::to_string(header.first_frame) + "; no frames read");
-    count = 0;
+  if (r.count < 0) {
+    warnings.push_back("header last frame " + std::to_string(header.last_frame) + " precedes first frame " +
+                       std::to_string(header.first_frame) + "; no frames read");
+    r.count = 0;
   }
-  if (first > std::numeric_limits<int>::max()) throw ReadError(name, "first frame " + std::to_string(first) + " out of range");
-  rec.first_frame = static_cast<int>(first);
+  if (r.first > std::numeric_limits<int>::max()) throw ReadError(name, "first frame " + std::to_string(r.first) + " out of range");
+  return r;
+}
 
-  // --- data section -----------------------------------------------------------------------------
+// Where the point data starts and how many complete frames the file holds.
+struct DataSection {
+  std::size_t data_block = 0;
+  std::size_t frame_bytes = 0;
+  std::int64_t frames = 0;
+};
+
+std::size_t dataStartBlock(const C3dHeader& header, const C3dParameters& params, std::vector<std::string>& warnings) {
   std::size_t data_block = static_cast<std::size_t>(header.data_start_block);
   const C3dParameter* data_start = params.find("POINT", "DATA_START");
   if (data_block == 0 && data_start && !data_start->numbers.empty())
     data_block = static_cast<std::size_t>(data_start->unsignedNumber(0));
   else if (data_start && !data_start->numbers.empty() && data_start->unsignedNumber(0) != data_block)
-    rec.warnings.push_back("POINT:DATA_START is " + std::to_string(static_cast<long>(data_start->unsignedNumber(0))) +
-                           " but the header says block " + std::to_string(data_block) + "; using the header");
-  auto frameBytes = [&](bool is_float) {
-    return (static_cast<std::size_t>(points) * 4 + static_cast<std::size_t>(analog_per_frame)) * (is_float ? 4 : 2);
-  };
-  std::size_t frame_bytes = frameBytes(float_storage);
-  std::int64_t frames = 0;
-  if (count > 0 && frame_bytes > 0) {
-    if (data_block == 0) throw ReadError(name, "data start block is 0 (blocks start at 1)");
-    const std::size_t data_offset = (data_block - 1) * block;
-    if (data_offset >= size)
-      throw ReadError(name, "data section at block " + std::to_string(data_block) + " lies beyond the end of the file (" +
-                                std::to_string(size) + " bytes)");
-    const std::size_t available_bytes = size - data_offset;
-    // A file whose SCALE sign names the wrong storage: the data size tells which one was written.
-    if (static_cast<std::size_t>(count) * frame_bytes > available_bytes &&
-        static_cast<std::size_t>(count) * frameBytes(!float_storage) <= available_bytes &&
-        static_cast<std::size_t>(count) * frameBytes(!float_storage) + block > available_bytes) {
-      rec.warnings.push_back(std::string("POINT:SCALE sign says ") + (float_storage ? "float" : "int16") +
-                             " storage but the data section holds exactly the declared frames as " +
-                             (float_storage ? "int16" : "float") + "; reading it as such");
-      float_storage = !float_storage;
-      frame_bytes = frameBytes(float_storage);
-    }
-    const auto complete_frames = static_cast<std::int64_t>(available_bytes / frame_bytes);
-    // Writers that overflow the 16-bit header leave 65535 there (ezc3d #372); with no parameter
-    // giving the real count, the complete frames in the file are the count.
-    if (header.last_frame == 65535 && count == 65535 && complete_frames > count) {
-      rec.warnings.push_back("header last frame is 65535 (16-bit limit) and no parameter gives the real count; reading the " +
-                             std::to_string(complete_frames) + " complete frames the file holds");
-      count = complete_frames;
-    }
-    frames = std::min<std::int64_t>(count, complete_frames);
-    if (frames < count)
-      rec.warnings.push_back("file truncated: " + std::to_string(count) + " frames declared, " + std::to_string(frames) +
-                             " complete frames present; reading those");
-    if (!(std::isfinite(rate) && rate > 0))
-      throw ReadError(name, "point rate: expected a positive number of Hz, found " + std::to_string(rate));
-    if (!float_storage && scale == 0) throw ReadError(name, "POINT:SCALE is 0 for int16 storage (all coordinates would be 0)");
-    if (frames > std::numeric_limits<int>::max()) throw ReadError(name, "more frames than supported");
-    (void)data_offset;
-  }
-  rec.storage = float_storage ? "float" : "int";
+    warnings.push_back("POINT:DATA_START is " + std::to_string(static_cast<long>(data_start->unsignedNumber(0))) +
+                       " but the header says block " + std::to_string(data_block) + "; using the header");
+  return data_block;
+}
 
-  // --- units -------------------------------------------------------------------------------------
+// May correct the storage (a SCALE sign naming the wrong one) and the count (a header at its 16-bit limit).
+DataSection dataSection(std::size_t size, const C3dHeader& header, const C3dParameters& params, PointFormat& format,
+                        FrameRange& range, const std::string& name, std::vector<std::string>& warnings) {
+  DataSection d;
+  d.data_block = dataStartBlock(header, params, warnings);
+  d.frame_bytes = format.frameBytes(format.float_storage);
+  std::int64_t& count = range.count;
+  if (count <= 0 || d.frame_bytes == 0) return d;
+  if (d.data_block == 0) throw ReadError(name, "data start block is 0 (blocks start at 1)");
+  const std::size_t data_offset = (d.data_block - 1) * block;
+  if (data_offset >= size)
+    throw ReadError(name, "data section at block " + std::to_string(d.data_block) + " lies beyond the end of the file (" +
+                              std::to_string(size) + " bytes)");
+  const std::size_t available_bytes = size - data_offset;
+  // A file whose SCALE sign names the wrong storage: the data size tells which one was written.
+  const std::size_t other_bytes = static_cast<std::size_t>(count) * format.frameBytes(!format.float_storage);
+  if (static_cast<std::size_t>(count) * d.frame_bytes > available_bytes && other_bytes <= available_bytes &&
+      other_bytes + block > available_bytes) {
+    warnings.push_back(std::string("POINT:SCALE sign says ") + (format.float_storage ? "float" : "int16") +
+                       " storage but the data section holds exactly the declared frames as " +
+                       (format.float_storage ? "int16" : "float") + "; reading it as such");
+    format.float_storage = !format.float_storage;
+    d.frame_bytes = format.frameBytes(format.float_storage);
+  }
+  const auto complete_frames = static_cast<std::int64_t>(available_bytes / d.frame_bytes);
+  // Writers that overflow the 16-bit header leave 65535 there (ezc3d #372); with no parameter
+  // giving the real count, the complete frames in the file are the count.
+  if (header.last_frame == header_frame_limit && count == header_frame_limit && complete_frames > count) {
+    warnings.push_back("header last frame is 65535 (16-bit limit) and no parameter gives the real count; reading the " +
+                       std::to_string(complete_frames) + " complete frames the file holds");
+    count = complete_frames;
+  }
+  d.frames = std::min<std::int64_t>(count, complete_frames);
+  if (d.frames < count)
+    warnings.push_back("file truncated: " + std::to_string(count) + " frames declared, " + std::to_string(d.frames) +
+                       " complete frames present; reading those");
+  if (!(std::isfinite(format.rate) && format.rate > 0))
+    throw ReadError(name, "point rate: expected a positive number of Hz, found " + std::to_string(format.rate));
+  if (!format.float_storage && format.scale == 0)
+    throw ReadError(name, "POINT:SCALE is 0 for int16 storage (all coordinates would be 0)");
+  if (d.frames > std::numeric_limits<int>::max()) throw ReadError(name, "more frames than supported");
+  return d;
+}
+
+// POINT:UNITS into rec.units; returns metres per stored unit (mm when not recognised).
+double pointUnit(const C3dParameters& params, Recording& rec) {
   std::vector<std::string> unit_strings = params.strings("POINT", "UNITS");
   rec.units = unit_strings.empty() ? std::string() : unit_strings[0];
   if (unit_strings.size() > 1 && std::any_of(unit_strings.begin(), unit_strings.end(),
@@ -333,18 +376,15 @@ Recording C3dReader::read(std::span<const std::uint8_t> bytes, const std::string
                            "; assuming mm");
     unit_m = 0.001;
   }
+  return unit_m;
+}
 
-  // --- labels ------------------------------------------------------------------------------------
-  std::vector<std::string> labels = pointLabels(params);
-  if (static_cast<int>(labels.size()) < points)
-    rec.warnings.push_back("POINT:LABELS holds " + std::to_string(labels.size()) + " labels for " + std::to_string(points) +
-                           " points; the rest are named P<n>");
-  labels.resize(static_cast<std::size_t>(points));
-  const std::vector<std::string> stored_labels = labels;  // before duplicates are renamed
+// One label a point: empty ones named P<n>, repeated ones given a suffix (_2, _3...).
+std::vector<std::string> uniqueLabels(std::vector<std::string> labels, std::vector<std::string>& warnings) {
   std::map<std::string, int> seen;
   std::vector<std::string> duplicates;
-  for (int i = 0; i < points; ++i) {
-    std::string& l = labels[static_cast<std::size_t>(i)];
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    std::string& l = labels[i];
     if (l.empty()) l = "P" + std::to_string(i + 1);
     int& n = seen[l];
     if (++n > 1) {
@@ -360,65 +400,70 @@ Recording C3dReader::read(std::span<const std::uint8_t> bytes, const std::string
   if (!duplicates.empty()) {
     std::string list;
     for (auto& d : duplicates) list += (list.empty() ? "" : ", ") + d;
-    rec.warnings.push_back("duplicate point labels renamed: " + list);
+    warnings.push_back("duplicate point labels renamed: " + list);
   }
+  return labels;
+}
 
-  // --- point data --------------------------------------------------------------------------------
-  analysis::MarkerSequence& seq = rec.markers;
-  seq.labels = std::move(labels);
-  seq.rate_hz = rate;
-  const int nframes = static_cast<int>(frames);
+void decodePointData(std::span<const std::uint8_t> bytes, C3dProcessor processor, const PointFormat& format,
+                     const DataSection& data, double unit_m, analysis::MarkerSequence& seq,
+                     std::vector<std::string>& warnings) {
+  const int nframes = static_cast<int>(data.frames);
+  const int points = format.points;
   seq.positions.resize(nframes, 3 * points);
   seq.missing.resize(nframes, points);
   seq.residual.resize(nframes, points);
-  if (nframes > 0 && points > 0) {
-    PointLayout layout;
-    layout.data = bytes.data() + (data_block - 1) * block;
-    layout.frame_bytes = frame_bytes;
-    layout.frames = nframes;
-    layout.points = points;
-    layout.coordinate_scale = float_storage ? unit_m : std::abs(scale) * unit_m;
-    layout.residual_scale = std::abs(scale) * unit_m;
-    std::int64_t zero_gaps = 0;
-    switch (processor) {
-      case C3dProcessor::intel: zero_gaps = decodePointsFor<C3dProcessor::intel>(float_storage, layout, seq); break;
-      case C3dProcessor::dec: zero_gaps = decodePointsFor<C3dProcessor::dec>(float_storage, layout, seq); break;
-      case C3dProcessor::mips: zero_gaps = decodePointsFor<C3dProcessor::mips>(float_storage, layout, seq); break;
-    }
-    if (zero_gaps > 0)
-      rec.warnings.push_back(std::to_string(zero_gaps) + " samples stored as (0,0,0) with word 4 = 0 read as missing");
+  if (nframes <= 0 || points <= 0) return;
+  PointLayout layout;
+  layout.data = bytes.data() + (data.data_block - 1) * block;
+  layout.frame_bytes = data.frame_bytes;
+  layout.frames = nframes;
+  layout.points = points;
+  layout.coordinate_scale = format.float_storage ? unit_m : std::abs(format.scale) * unit_m;
+  layout.residual_scale = std::abs(format.scale) * unit_m;
+  std::int64_t zero_gaps = 0;
+  switch (processor) {
+    case C3dProcessor::intel: zero_gaps = decodePointsFor<C3dProcessor::intel>(format.float_storage, layout, seq); break;
+    case C3dProcessor::dec: zero_gaps = decodePointsFor<C3dProcessor::dec>(format.float_storage, layout, seq); break;
+    case C3dProcessor::mips: zero_gaps = decodePointsFor<C3dProcessor::mips>(format.float_storage, layout, seq); break;
   }
+  if (zero_gaps > 0)
+    warnings.push_back(std::to_string(zero_gaps) + " samples stored as (0,0,0) with word 4 = 0 read as missing");
+}
 
-  rec.quantities = pointQuantities(params, stored_labels, seq, unit_m);
-
-  // --- events ------------------------------------------------------------------------------------
+// EVENT:TIMES with its labels, contexts, descriptions and subjects; without it, the header events.
+std::vector<RecordingEvent> readEvents(const C3dParameters& params, const C3dHeader& header) {
+  std::vector<RecordingEvent> events;
   const C3dParameter* times = params.find("EVENT", "TIMES");
-  if (times && !times->numbers.empty()) {
-    std::vector<std::string> ev_labels = params.strings("EVENT", "LABELS");
-    std::vector<std::string> ev_contexts = params.strings("EVENT", "CONTEXTS");
-    std::vector<std::string> ev_descriptions = params.strings("EVENT", "DESCRIPTIONS");
-    std::vector<std::string> ev_subjects = params.strings("EVENT", "SUBJECTS");
-    const double used_events = params.number("EVENT", "USED", -1);
-    // TIMES is (2, USED); some writers (BTK-rewritten FunctionalWalk.c3d) store it flat as 2*USED values.
-    const bool two_rows = (times->dims.size() >= 2 && times->dims[0] == 2) ||
-                          (used_events > 0 && times->numbers.size() == 2 * static_cast<std::size_t>(used_events));
-    std::size_t n = two_rows ? times->numbers.size() / 2 : times->numbers.size();
-    if (used_events >= 0 && static_cast<std::size_t>(used_events) < n) n = static_cast<std::size_t>(used_events);
-    for (std::size_t i = 0; i < n; ++i) {
-      RecordingEvent e;
-      // TIMES(1,i) whole minutes, TIMES(2,i) seconds: the time is their sum.
-      e.time_s = two_rows ? times->numbers[2 * i] * 60.0 + times->numbers[2 * i + 1] : times->numbers[i];
-      e.label = i < ev_labels.size() ? ev_labels[i] : std::string();
-      e.context = i < ev_contexts.size() ? ev_contexts[i] : std::string();
-      e.description = i < ev_descriptions.size() ? ev_descriptions[i] : std::string();
-      e.subject = i < ev_subjects.size() ? ev_subjects[i] : std::string();
-      rec.events.push_back(std::move(e));
-    }
-  } else {
-    for (const auto& he : header.events) rec.events.push_back({he.label, std::string(), he.time_s, std::string()});
+  if (!times || times->numbers.empty()) {
+    for (const auto& he : header.events) events.push_back({he.label, std::string(), he.time_s, std::string(), std::string()});
+    return events;
   }
+  std::vector<std::string> ev_labels = params.strings("EVENT", "LABELS");
+  std::vector<std::string> ev_contexts = params.strings("EVENT", "CONTEXTS");
+  std::vector<std::string> ev_descriptions = params.strings("EVENT", "DESCRIPTIONS");
+  std::vector<std::string> ev_subjects = params.strings("EVENT", "SUBJECTS");
+  const double used_events = params.number("EVENT", "USED", -1);
+  // TIMES is (2, USED); some writers (BTK-rewritten FunctionalWalk.c3d) store it flat as 2*USED values.
+  const bool two_rows = (times->dims.size() >= 2 && times->dims[0] == 2) ||
+                        (used_events > 0 && times->numbers.size() == 2 * static_cast<std::size_t>(used_events));
+  std::size_t n = two_rows ? times->numbers.size() / 2 : times->numbers.size();
+  if (used_events >= 0 && static_cast<std::size_t>(used_events) < n) n = static_cast<std::size_t>(used_events);
+  for (std::size_t i = 0; i < n; ++i) {
+    RecordingEvent e;
+    // TIMES(1,i) whole minutes, TIMES(2,i) seconds: the time is their sum.
+    e.time_s = two_rows ? times->numbers[2 * i] * 60.0 + times->numbers[2 * i + 1] : times->numbers[i];
+    e.label = i < ev_labels.size() ? ev_labels[i] : std::string();
+    e.context = i < ev_contexts.size() ? ev_contexts[i] : std::string();
+    e.description = i < ev_descriptions.size() ? ev_descriptions[i] : std::string();
+    e.subject = i < ev_subjects.size() ? ev_subjects[i] : std::string();
+    events.push_back(std::move(e));
+  }
+  return events;
+}
 
-  // --- metadata ----------------------------------------------------------------------------------
+// Every parameter as stored, and the subject, manufacturer and declared up axis.
+void readMetadata(const C3dParameters& params, Recording& rec) {
   rec.parameters.reserve(params.all().size());
   for (const C3dParameter& p : params.all()) rec.parameters.push_back({p.group, p.name, p.numbers, p.strings});
   auto firstString = [&](const char* g, const char* n) {
@@ -433,6 +478,45 @@ Recording C3dReader::read(std::span<const std::uint8_t> bytes, const std::string
   const std::string y_screen = lower(firstString("POINT", "Y_SCREEN"));
   if (!y_screen.empty() && (y_screen.back() == 'x' || y_screen.back() == 'y' || y_screen.back() == 'z'))
     rec.declared_up_axis = y_screen.back();
+}
+
+}  // namespace
+
+Recording C3dReader::read(const std::string& path) {
+  const std::string bytes = readTextFile(path);  // regular files only, bounded (TextParsing.h)
+  return read(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()), path);
+}
+
+Recording C3dReader::read(std::span<const std::uint8_t> bytes, const std::string& name) {
+  Recording rec;
+  rec.file = name;
+  rec.format = "c3d";
+  const FileStart start = checkStart(bytes, name);
+  const C3dNumberDecoder decoder(start.processor);
+  rec.processor = C3dNumberDecoder::name(start.processor);
+  const C3dHeader header = C3dHeader::parse(bytes.first(block), decoder);
+  const C3dParameters params = readParameters(bytes, start, header, decoder, name, rec.warnings);
+
+  PointFormat format = pointFormat(header, params, name, rec.warnings);
+  FrameRange range = frameRange(header, params, name, rec.warnings);
+  rec.first_frame = static_cast<int>(range.first);
+  const DataSection data = dataSection(bytes.size(), header, params, format, range, name, rec.warnings);
+  rec.storage = format.float_storage ? "float" : "int";
+  const double unit_m = pointUnit(params, rec);
+
+  std::vector<std::string> labels = pointLabels(params);
+  if (static_cast<int>(labels.size()) < format.points)
+    rec.warnings.push_back("POINT:LABELS holds " + std::to_string(labels.size()) + " labels for " +
+                           std::to_string(format.points) + " points; the rest are named P<n>");
+  labels.resize(static_cast<std::size_t>(format.points));
+  analysis::MarkerSequence& seq = rec.markers;
+  seq.labels = uniqueLabels(labels, rec.warnings);
+  seq.rate_hz = format.rate;
+  decodePointData(bytes, start.processor, format, data, unit_m, seq, rec.warnings);
+  rec.quantities = pointQuantities(params, labels, seq, unit_m);  // by the stored labels, before renaming
+
+  rec.events = readEvents(params, header);
+  readMetadata(params, rec);
   replaceInvalidUtf8(rec);
   return rec;
 }
