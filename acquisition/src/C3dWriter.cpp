@@ -143,7 +143,9 @@ std::optional<std::pair<std::string, std::string>> C3dWriter::screenAxes(char up
   }
 }
 
-std::vector<std::uint8_t> C3dWriter::encode(const Recording& rec) {
+namespace {
+
+void checkWritable(const Recording& rec) {
   const analysis::MarkerSequence& m = rec.markers;
   const int points = m.markerCount();
   const int frames = m.frameCount();
@@ -153,18 +155,23 @@ std::vector<std::uint8_t> C3dWriter::encode(const Recording& rec) {
   if (points > 65535) throw std::invalid_argument(rec.file + ": more than 65535 points");
   if (rec.first_frame < 1 || rec.first_frame > 65535)
     throw std::invalid_argument(rec.file + ": first frame " + std::to_string(rec.first_frame) + " outside 1..65535");
-  if (rec.events.size() > kMaxEvents)
+  if (rec.events.size() > C3dWriter::kMaxEvents)
     throw std::invalid_argument(rec.file + ": " + std::to_string(rec.events.size()) + " events, C3D's EVENT group holds " +
-                                std::to_string(kMaxEvents));
-  const bool has_residual = m.residual.rows() == frames && m.residual.cols() == points;
-  const std::int64_t last_frame = static_cast<std::int64_t>(rec.first_frame) + frames - 1;
+                                std::to_string(C3dWriter::kMaxEvents));
+}
 
-  ParameterSection ps;
+std::int64_t lastFrame(const Recording& rec) {
+  return static_cast<std::int64_t>(rec.first_frame) + rec.markers.frameCount() - 1;
+}
+
+void pointParameters(ParameterSection& ps, const Recording& rec) {
+  const analysis::MarkerSequence& m = rec.markers;
+  const int frames = m.frameCount();
   ps.group(kPoint, "POINT", "3-D point parameters");
-  ps.int16(kPoint, "USED", count16(static_cast<std::size_t>(points)));
+  ps.int16(kPoint, "USED", count16(static_cast<std::size_t>(m.markerCount())));
   if (frames <= 65535) ps.int16(kPoint, "FRAMES", count16(static_cast<std::size_t>(frames)));
   else ps.real(kPoint, "LONG_FRAMES", static_cast<float>(frames));  // beyond 16 bits (Vicon's convention)
-  ps.int16(kPoint, "DATA_START", 0);  // patched below once the section size is known
+  ps.int16(kPoint, "DATA_START", 0);  // patched once the section size is known (patchDataStart)
   ps.real(kPoint, "SCALE", kScale);
   ps.real(kPoint, "RATE", static_cast<float>(m.rate_hz));
   ps.strings(kPoint, "UNITS", {"m"}, true);
@@ -173,58 +180,68 @@ std::vector<std::uint8_t> C3dWriter::encode(const Recording& rec) {
   descriptions.reserve(m.labels.size());
   for (const auto& l : m.labels) descriptions.push_back(l.substr(0, 255));
   chunkedStrings(ps, kPoint, "DESCRIPTIONS", descriptions);
-  if (const auto screen = screenAxes(rec.declared_up_axis)) {
+  if (const auto screen = C3dWriter::screenAxes(rec.declared_up_axis)) {
     ps.strings(kPoint, "X_SCREEN", {screen->first}, true);
     ps.strings(kPoint, "Y_SCREEN", {screen->second}, true);
   }
+}
+
+void eventParameters(ParameterSection& ps, const Recording& rec) {
+  const int nevents = static_cast<int>(rec.events.size());
+  ps.group(kEvent, "EVENT", "events");
+  ps.int16(kEvent, "USED", count16(static_cast<std::size_t>(nevents)));
+  if (nevents == 0) return;
+  std::vector<std::string> labels, contexts, event_descriptions, subjects;
+  std::vector<float> times;
+  std::vector<std::int16_t> icons;
+  for (const auto& e : rec.events) {
+    labels.push_back(e.label.empty() ? "Event" : e.label);
+    contexts.push_back(e.context.empty() ? "General" : e.context);
+    event_descriptions.push_back((e.description.empty() ? labels.back() : e.description).substr(0, 255));
+    subjects.push_back(rec.subject.empty() ? " " : rec.subject);
+    const double minutes = std::floor(e.time_s / 60.0);
+    times.push_back(static_cast<float>(minutes));
+    times.push_back(static_cast<float>(e.time_s - minutes * 60.0));
+    icons.push_back(eventIcon(labels.back()));
+  }
+  ps.strings(kEvent, "CONTEXTS", contexts);
+  ps.strings(kEvent, "LABELS", labels);
+  ps.strings(kEvent, "DESCRIPTIONS", event_descriptions);
+  ps.strings(kEvent, "SUBJECTS", subjects);
+  ps.floats(kEvent, "TIMES", {2, nevents}, times);
+  ps.int16s(kEvent, "ICON_IDS", {nevents}, icons);
+  ps.bytes8(kEvent, "GENERIC_FLAGS", {nevents}, std::vector<std::uint8_t>(static_cast<std::size_t>(nevents), 0));
+}
+
+void eventContextParameters(ParameterSection& ps) {
+  ps.group(kEventContext, "EVENT_CONTEXT", "event contexts");
+  ps.int16(kEventContext, "USED", static_cast<std::int16_t>(std::size(kContexts)));
+  std::vector<std::string> labels, context_descriptions;
+  std::vector<std::int16_t> icons, colours;
+  for (std::size_t i = 0; i < std::size(kContexts); ++i) {
+    labels.emplace_back(kContexts[i].label);
+    context_descriptions.emplace_back(kContexts[i].description);
+    icons.push_back(static_cast<std::int16_t>(i));
+    colours.insert(colours.end(), std::begin(kContexts[i].colour), std::end(kContexts[i].colour));
+  }
+  const int n = static_cast<int>(std::size(kContexts));
+  ps.int16s(kEventContext, "ICON_IDS", {n}, icons);
+  ps.strings(kEventContext, "LABELS", labels);
+  ps.strings(kEventContext, "DESCRIPTIONS", context_descriptions);
+  ps.int16s(kEventContext, "COLOURS", {3, n}, colours);
+}
+
+// Every group the writer emits, in file order.
+std::vector<std::uint8_t> parameterRecords(const Recording& rec) {
+  ParameterSection ps;
+  pointParameters(ps, rec);
   // No analog channels: header word 10 (samples per frame) is 0, so ANALOG:RATE is 0 too
   // (ANALOG:RATE = word 10 x POINT:RATE, the rule readers check).
   ps.group(kAnalog, "ANALOG", "analog data parameters");
   ps.int16(kAnalog, "USED", 0);
   ps.real(kAnalog, "RATE", 0.0f);
-
-  const int nevents = static_cast<int>(rec.events.size());
-  ps.group(kEvent, "EVENT", "events");
-  ps.int16(kEvent, "USED", count16(static_cast<std::size_t>(nevents)));
-  if (nevents > 0) {
-    std::vector<std::string> labels, contexts, event_descriptions, subjects;
-    std::vector<float> times;
-    std::vector<std::int16_t> icons;
-    for (const auto& e : rec.events) {
-      labels.push_back(e.label.empty() ? "Event" : e.label);
-      contexts.push_back(e.context.empty() ? "General" : e.context);
-      event_descriptions.push_back((e.description.empty() ? labels.back() : e.description).substr(0, 255));
-      subjects.push_back(rec.subject.empty() ? " " : rec.subject);
-      const double minutes = std::floor(e.time_s / 60.0);
-      times.push_back(static_cast<float>(minutes));
-      times.push_back(static_cast<float>(e.time_s - minutes * 60.0));
-      icons.push_back(eventIcon(labels.back()));
-    }
-    ps.strings(kEvent, "CONTEXTS", contexts);
-    ps.strings(kEvent, "LABELS", labels);
-    ps.strings(kEvent, "DESCRIPTIONS", event_descriptions);
-    ps.strings(kEvent, "SUBJECTS", subjects);
-    ps.floats(kEvent, "TIMES", {2, nevents}, times);
-    ps.int16s(kEvent, "ICON_IDS", {nevents}, icons);
-    ps.bytes8(kEvent, "GENERIC_FLAGS", {nevents}, std::vector<std::uint8_t>(static_cast<std::size_t>(nevents), 0));
-  }
-  ps.group(kEventContext, "EVENT_CONTEXT", "event contexts");
-  ps.int16(kEventContext, "USED", static_cast<std::int16_t>(std::size(kContexts)));
-  {
-    std::vector<std::string> labels, context_descriptions;
-    std::vector<std::int16_t> icons, colours;
-    for (std::size_t i = 0; i < std::size(kContexts); ++i) {
-      labels.emplace_back(kContexts[i].label);
-      context_descriptions.emplace_back(kContexts[i].description);
-      icons.push_back(static_cast<std::int16_t>(i));
-      colours.insert(colours.end(), std::begin(kContexts[i].colour), std::end(kContexts[i].colour));
-    }
-    const int n = static_cast<int>(std::size(kContexts));
-    ps.int16s(kEventContext, "ICON_IDS", {n}, icons);
-    ps.strings(kEventContext, "LABELS", labels);
-    ps.strings(kEventContext, "DESCRIPTIONS", context_descriptions);
-    ps.int16s(kEventContext, "COLOURS", {3, n}, colours);
-  }
+  eventParameters(ps, rec);
+  eventContextParameters(ps);
   ps.group(kSubjects, "SUBJECTS", "subjects");
   ps.int16(kSubjects, "USED", rec.subject.empty() ? 0 : 1);
   if (!rec.subject.empty()) ps.strings(kSubjects, "NAMES", {rec.subject});
@@ -238,15 +255,12 @@ std::vector<std::uint8_t> C3dWriter::encode(const Recording& rec) {
     return std::vector<std::int16_t>{static_cast<std::int16_t>(u & 0xFFFF), static_cast<std::int16_t>(u >> 16)};
   };
   ps.int16s(kTrial, "ACTUAL_START_FIELD", {2}, field(rec.first_frame));
-  ps.int16s(kTrial, "ACTUAL_END_FIELD", {2}, field(last_frame));
+  ps.int16s(kTrial, "ACTUAL_END_FIELD", {2}, field(lastFrame(rec)));
+  return ps.bytes();
+}
 
-  std::vector<std::uint8_t> params = ps.bytes();
-  const std::size_t param_bytes = 4 + params.size() + 2;  // + a zero terminator record
-  const std::size_t param_blocks = (param_bytes + kBlock - 1) / kBlock;
-  if (param_blocks > 255) throw std::invalid_argument(rec.file + ": parameter section exceeds 255 blocks");
-  const std::size_t data_block = 2 + param_blocks;  // 1-based
-  if (data_block > 65535) throw std::invalid_argument(rec.file + ": data start beyond block 65535");
-  // Patch POINT:DATA_START: find its record (name "DATA_START", group 1) and overwrite the value.
+// POINT:DATA_START: finds its record (name "DATA_START", group 1) and overwrites the value.
+void patchDataStart(std::vector<std::uint8_t>& params, std::size_t data_block) {
   for (std::size_t pos = 0; pos + 12 < params.size();) {
     const std::size_t len = params[pos];
     const std::size_t offset = params[pos + 2 + len] | (params[pos + 3 + len] << 8);
@@ -254,50 +268,44 @@ std::vector<std::uint8_t> C3dWriter::encode(const Recording& rec) {
       const std::size_t value_at = pos + 2 + len + 2 + 2;  // offset, type, ndims (0 dims)
       params[value_at] = static_cast<std::uint8_t>(data_block & 0xFF);
       params[value_at + 1] = static_cast<std::uint8_t>(data_block >> 8);
-      break;
+      return;
     }
     pos += 2 + len + offset;
   }
+}
 
-  const std::size_t frame_bytes = static_cast<std::size_t>(points) * 16;
-  const std::size_t data_bytes = frame_bytes * static_cast<std::size_t>(frames);
-  const std::size_t data_blocks = (data_bytes + kBlock - 1) / kBlock;
-  std::vector<std::uint8_t> out((data_block - 1 + data_blocks) * kBlock, 0);
-
-  // Header block (words are 16-bit, 1-based in the manual; byte offset = 2 x (word - 1)).
+// Header block (words are 16-bit, 1-based in the manual; byte offset = 2 x (word - 1)).
+void writeHeader(std::vector<std::uint8_t>& out, const Recording& rec, std::size_t data_block) {
   out[0] = 2;                                   // word 1: parameter section at block 2
   out[1] = 0x50;                                //         C3D key
-  putU16(out, 2, static_cast<std::uint16_t>(points));  // word 2: POINT:USED
+  putU16(out, 2, static_cast<std::uint16_t>(rec.markers.markerCount()));  // word 2: POINT:USED
   putU16(out, 4, 0);                            // word 3: analog samples per frame, all channels
   putU16(out, 6, static_cast<std::uint16_t>(rec.first_frame));  // word 4
-  putU16(out, 8, static_cast<std::uint16_t>(std::min<std::int64_t>(last_frame, 65535)));  // word 5
+  putU16(out, 8, static_cast<std::uint16_t>(std::min<std::int64_t>(lastFrame(rec), 65535)));  // word 5
   putU16(out, 10, 0);                           // word 6: maximum interpolation gap (none made)
   putF32(out, 12, kScale);                      // words 7-8: POINT:SCALE
   putU16(out, 16, static_cast<std::uint16_t>(data_block));  // word 9: POINT:DATA_START
   putU16(out, 18, 0);                           // word 10: analog samples per channel per frame
-  putF32(out, 20, static_cast<float>(m.rate_hz));  // words 11-12: POINT:RATE
-  const int header_events = std::min(nevents, 18);
-  if (header_events > 0) {
-    putU16(out, 298, C3dHeader::event_key);  // word 150: header events present
-    putU16(out, 300, static_cast<std::uint16_t>(header_events));
-    for (int i = 0; i < header_events; ++i) {
-      const auto& e = rec.events[static_cast<std::size_t>(i)];
-      putF32(out, 304 + 4 * i, static_cast<float>(e.time_s));
-      out[376 + i] = 1;  // display flag: on
-      std::string label = e.label.substr(0, 4);
-      label.resize(4, ' ');
-      std::memcpy(&out[396 + 4 * i], label.data(), 4);
-    }
+  putF32(out, 20, static_cast<float>(rec.markers.rate_hz));  // words 11-12: POINT:RATE
+  const int header_events = std::min(static_cast<int>(rec.events.size()), 18);
+  if (header_events == 0) return;
+  putU16(out, 298, C3dHeader::event_key);  // word 150: header events present
+  putU16(out, 300, static_cast<std::uint16_t>(header_events));
+  for (int i = 0; i < header_events; ++i) {
+    const auto& e = rec.events[static_cast<std::size_t>(i)];
+    putF32(out, 304 + 4 * i, static_cast<float>(e.time_s));
+    out[376 + i] = 1;  // display flag: on
+    std::string label = e.label.substr(0, 4);
+    label.resize(4, ' ');
+    std::memcpy(&out[396 + 4 * i], label.data(), 4);
   }
-  // Parameter section.
-  const std::size_t p0 = kBlock;
-  out[p0] = 1;
-  out[p0 + 1] = 0x50;
-  out[p0 + 2] = static_cast<std::uint8_t>(param_blocks);
-  out[p0 + 3] = 84;  // Intel
-  std::memcpy(&out[p0 + 4], params.data(), params.size());
-  // Point data: x, y, z, word 4 per point; word 4 = -1 for a missing sample, else residual (mm).
-  std::uint8_t* d = out.data() + (data_block - 1) * kBlock;
+}
+
+// Point data: x, y, z, word 4 per point; word 4 = -1 for a missing sample, else residual (mm).
+void writePoints(std::uint8_t* d, const analysis::MarkerSequence& m) {
+  const int points = m.markerCount();
+  const int frames = m.frameCount();
+  const bool has_residual = m.residual.rows() == frames && m.residual.cols() == points;
   for (int f = 0; f < frames; ++f) {
     for (int p = 0; p < points; ++p) {
       float v[4];
@@ -315,6 +323,34 @@ std::vector<std::uint8_t> C3dWriter::encode(const Recording& rec) {
       d += 16;
     }
   }
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> C3dWriter::encode(const Recording& rec) {
+  checkWritable(rec);
+  std::vector<std::uint8_t> params = parameterRecords(rec);
+  const std::size_t param_bytes = 4 + params.size() + 2;  // + a zero terminator record
+  const std::size_t param_blocks = (param_bytes + kBlock - 1) / kBlock;
+  if (param_blocks > 255) throw std::invalid_argument(rec.file + ": parameter section exceeds 255 blocks");
+  const std::size_t data_block = 2 + param_blocks;  // 1-based
+  if (data_block > 65535) throw std::invalid_argument(rec.file + ": data start beyond block 65535");
+  patchDataStart(params, data_block);
+
+  const analysis::MarkerSequence& m = rec.markers;
+  const std::size_t frame_bytes = static_cast<std::size_t>(m.markerCount()) * 16;
+  const std::size_t data_bytes = frame_bytes * static_cast<std::size_t>(m.frameCount());
+  const std::size_t data_blocks = (data_bytes + kBlock - 1) / kBlock;
+  std::vector<std::uint8_t> out((data_block - 1 + data_blocks) * kBlock, 0);
+  writeHeader(out, rec, data_block);
+  // Parameter section.
+  const std::size_t p0 = kBlock;
+  out[p0] = 1;
+  out[p0 + 1] = 0x50;
+  out[p0 + 2] = static_cast<std::uint8_t>(param_blocks);
+  out[p0 + 3] = 84;  // Intel
+  std::memcpy(&out[p0 + 4], params.data(), params.size());
+  writePoints(out.data() + (data_block - 1) * kBlock, m);
   return out;
 }
 
