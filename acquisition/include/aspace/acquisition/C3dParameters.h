@@ -48,6 +48,8 @@ class C3dParameters {
   const std::vector<C3dParameter>& all() const { return parameters_; }
 
  private:
+  void addGroup(int id, const std::string& name);  ///< the first name given to an id stands
+  std::string groupName(int id) const;             ///< "GROUP<id>" when no group record names it
   std::vector<C3dParameter> parameters_;
   std::vector<std::pair<int, std::string>> groups_;  // id -> name
 };
