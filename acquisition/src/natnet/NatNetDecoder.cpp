@@ -59,6 +59,14 @@ void readRigidBodyDescription(PacketReader& r, RigidBodyDescription& d) {
     for (auto& m : d.markers) r.string(m.name, "rigid body marker name");
 }
 
+// Force plate and device descriptions end alike: the channels' data type, then their names.
+template <class Description>
+void readChannels(PacketReader& r, Description& d, const char* data_type, const char* count, const char* name) {
+  d.channel_data_type = r.i32(data_type);
+  d.channels.resize(r.count(count, 1));
+  for (auto& c : d.channels) r.string(c, name);
+}
+
 Dataset readDataset(PacketReader& r, std::int32_t type, bool sized) {
   switch (static_cast<DatasetType>(type)) {
     case DatasetType::MarkerSet: {
@@ -91,9 +99,7 @@ Dataset readDataset(PacketReader& r, std::int32_t type, bool sized) {
       for (float& c : d.calibration) c = r.f32("force plate calibration matrix");
       for (Vec3& c : d.corners) c = r.vec3("force plate corners");
       d.plate_type = r.i32("force plate type");
-      d.channel_data_type = r.i32("force plate channel data type");
-      d.channels.resize(r.count("force plate channel count", 1));
-      for (auto& c : d.channels) r.string(c, "force plate channel name");
+      readChannels(r, d, "force plate channel data type", "force plate channel count", "force plate channel name");
       return d;
     }
     case DatasetType::Device: {
@@ -102,9 +108,7 @@ Dataset readDataset(PacketReader& r, std::int32_t type, bool sized) {
       r.string(d.name, "device name");
       r.string(d.serial, "device serial");
       d.device_type = r.i32("device type");
-      d.channel_data_type = r.i32("device channel data type");
-      d.channels.resize(r.count("device channel count", 1));
-      for (auto& c : d.channels) r.string(c, "device channel name");
+      readChannels(r, d, "device channel data type", "device channel count", "device channel name");
       return d;
     }
     case DatasetType::Camera: {
@@ -175,10 +179,8 @@ void readAnalog(PacketReader& r, std::vector<AnalogData>& out, const AnalogNames
   leaveSection(r, s, n.section);
 }
 
-void readFrame(PacketReader& r, FrameOfData& f) {
-  const Version& v = r.version();
-  f.frame_number = r.i32("frame number");
-
+// Count, (4.1: section size), items: the marker sets, the other markers and the rigid bodies.
+void readMarkers(PacketReader& r, FrameOfData& f) {
   f.marker_sets.resize(r.count("marker set count", 5));
   Section s = enterSection(r, "marker set section size");
   for (auto& set : f.marker_sets) {
@@ -193,54 +195,58 @@ void readFrame(PacketReader& r, FrameOfData& f) {
   for (auto& m : f.other_markers) m = r.vec3("other marker position");
   leaveSection(r, s, "other markers");
 
-  f.rigid_bodies.resize(r.count("rigid body count", rigidBodyMinBytes(v)));
+  f.rigid_bodies.resize(r.count("rigid body count", rigidBodyMinBytes(r.version())));
   s = enterSection(r, "rigid body section size");
   for (auto& b : f.rigid_bodies) readRigidBody(r, b);
   leaveSection(r, s, "rigid bodies");
+}
 
+void readSkeletons(PacketReader& r, FrameOfData& f) {
   f.skeletons.clear();
-  if (v.atLeast(2, 1)) {
-    f.skeletons.resize(r.count("skeleton count", 8));
-    s = enterSection(r, "skeleton section size");
-    for (auto& sk : f.skeletons) {
-      sk.id = r.i32("skeleton id");
-      sk.bones.resize(r.count("skeleton bone count", rigidBodyMinBytes(v)));
-      for (auto& b : sk.bones) readRigidBody(r, b);
-    }
-    leaveSection(r, s, "skeletons");
+  if (!r.version().atLeast(2, 1)) return;
+  f.skeletons.resize(r.count("skeleton count", 8));
+  const Section s = enterSection(r, "skeleton section size");
+  for (auto& sk : f.skeletons) {
+    sk.id = r.i32("skeleton id");
+    sk.bones.resize(r.count("skeleton bone count", rigidBodyMinBytes(r.version())));
+    for (auto& b : sk.bones) readRigidBody(r, b);
   }
+  leaveSection(r, s, "skeletons");
+}
 
+// NatNet 4.1 assets: kept as bytes (count and section size checked).
+void readAssets(PacketReader& r, FrameOfData& f) {
   f.asset_count = 0;
   f.assets.clear();
-  if (v.atLeast(4, 1)) {
-    const std::int32_t n = r.i32("asset count");
-    if (n < 0) r.fail("asset count: expected a count >= 0, found " + std::to_string(n));
-    f.asset_count = n;
-    const std::int32_t bytes = r.i32("asset section size");
-    if (bytes < 0) r.fail("asset section size: expected a size >= 0, found " + std::to_string(bytes));
-    r.bytes(static_cast<std::size_t>(bytes), f.assets, "asset section");
-  }
+  if (!r.version().atLeast(4, 1)) return;
+  const std::int32_t n = r.i32("asset count");
+  if (n < 0) r.fail("asset count: expected a count >= 0, found " + std::to_string(n));
+  f.asset_count = n;
+  const std::int32_t bytes = r.i32("asset section size");
+  if (bytes < 0) r.fail("asset section size: expected a size >= 0, found " + std::to_string(bytes));
+  r.bytes(static_cast<std::size_t>(bytes), f.assets, "asset section");
+}
 
+void readLabelledMarkers(PacketReader& r, FrameOfData& f) {
+  const Version& v = r.version();
   f.labelled_markers.clear();
-  if (v.atLeast(2, 3)) {
-    const std::size_t each = 20 + (v.atLeast(2, 6) ? 2 : 0) + (v.atLeast(3, 0) ? 4 : 0);
-    f.labelled_markers.resize(r.count("labelled marker count", each));
-    s = enterSection(r, "labelled marker section size");
-    for (auto& m : f.labelled_markers) {
-      m.id = r.i32("labelled marker id");
-      m.position = r.vec3("labelled marker position");
-      m.size = r.f32("labelled marker size");
-      m.params = v.atLeast(2, 6) ? r.i16("labelled marker params") : std::int16_t(0);
-      m.residual = v.atLeast(3, 0) ? r.f32("labelled marker residual") : 0.0f;
-    }
-    leaveSection(r, s, "labelled markers");
+  if (!v.atLeast(2, 3)) return;
+  const std::size_t each = 20 + (v.atLeast(2, 6) ? 2 : 0) + (v.atLeast(3, 0) ? 4 : 0);
+  f.labelled_markers.resize(r.count("labelled marker count", each));
+  const Section s = enterSection(r, "labelled marker section size");
+  for (auto& m : f.labelled_markers) {
+    m.id = r.i32("labelled marker id");
+    m.position = r.vec3("labelled marker position");
+    m.size = r.f32("labelled marker size");
+    m.params = v.atLeast(2, 6) ? r.i16("labelled marker params") : std::int16_t(0);
+    m.residual = v.atLeast(3, 0) ? r.f32("labelled marker residual") : 0.0f;
   }
+  leaveSection(r, s, "labelled markers");
+}
 
-  f.force_plates.clear();
-  if (v.atLeast(2, 9)) readAnalog(r, f.force_plates, kForcePlateNames);
-  f.devices.clear();
-  if (v.atLeast(2, 11)) readAnalog(r, f.devices, kDeviceNames);
-
+// Timecode, timestamp, (3.0) camera ticks and (4.1) the precision timestamp.
+void readTimes(PacketReader& r, FrameOfData& f) {
+  const Version& v = r.version();
   f.timecode = r.u32("timecode");
   f.timecode_subframe = r.u32("timecode subframe");
   f.timestamp = v.atLeast(2, 7) ? r.f64("timestamp") : static_cast<double>(r.f32("timestamp"));
@@ -257,6 +263,20 @@ void readFrame(PacketReader& r, FrameOfData& f) {
   } else {
     f.precision_seconds = f.precision_fraction = 0;
   }
+}
+
+void readFrame(PacketReader& r, FrameOfData& f) {
+  const Version& v = r.version();
+  f.frame_number = r.i32("frame number");
+  readMarkers(r, f);
+  readSkeletons(r, f);
+  readAssets(r, f);
+  readLabelledMarkers(r, f);
+  f.force_plates.clear();
+  if (v.atLeast(2, 9)) readAnalog(r, f.force_plates, kForcePlateNames);
+  f.devices.clear();
+  if (v.atLeast(2, 11)) readAnalog(r, f.devices, kDeviceNames);
+  readTimes(r, f);
   f.params = r.i16("frame params");
   f.end_tag = r.i32("end-of-data tag");
   if (r.remaining() != 0)
