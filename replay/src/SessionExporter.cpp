@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <stdexcept>
 
@@ -55,12 +56,13 @@ PassEvents passEvents(const RecordedSession& s, const RecordedSession::Pass& pas
       const std::uint32_t n = m.keyframe().index() + 1;
       all.push_back({"Keyframe " + std::to_string(n), "General", m.keyframe().time_s() - offset,
                      "key-frame " + std::to_string(n) + " of the p-action passed (KeyframePassed.index " +
-                         std::to_string(n - 1) + ")"});
+                         std::to_string(n - 1) + ")",
+                     ""});
       ++out.keyframes;
     } else if (m.has_foot()) {  // wire 1.1: the online stage's own foot strikes and foot offs
       const bool off = m.foot().kind() == proto::FOOT_OFF, left = m.foot().foot() == proto::FOOT_LEFT;
       all.push_back({off ? "Foot Off" : "Foot Strike", left ? "Left" : "Right", m.foot().time_s() - offset,
-                     std::string(off ? "foot off" : "foot strike") + " as the online stage detected it (FootEvent)"});
+                     std::string(off ? "foot off" : "foot strike") + " as the online stage detected it (FootEvent)", ""});
       ++out.foot_events;
       ++wire_foot_events;
     } else if (m.stride().duration_s() > 0) {  // 1.0 recordings also hold unmeasured (zero) strides
@@ -72,7 +74,7 @@ PassEvents passEvents(const RecordedSession& s, const RecordedSession::Pass& pas
   for (std::size_t i = 0; i < crossings.size(); ++i) {
     if (i > 0 && crossings[i] - crossings[i - 1] < kSameEventS) continue;  // the end of one stride starts the next
     all.push_back({"Stride Start", "Right", crossings[i] - offset,
-                   "right foot strike as the online tracker placed it (phase 0; StrideCompleted)"});
+                   "right foot strike as the online tracker placed it (phase 0; StrideCompleted)", ""});
     ++out.stride_starts;
   }
   if (wire_foot_events > 0) out.foot_source = "wire";
@@ -86,7 +88,7 @@ PassEvents passEvents(const RecordedSession& s, const RecordedSession::Pass& pas
       const auto trial = analysis::TrialAnalyser(options).analyse(rec.markers, rec.timeOfRow(0), {});
       for (const auto& strike : trial.detected_strikes) {
         all.push_back({"Foot Strike", strike.right ? "Right" : "Left", strike.time_s,
-                       "heel farthest in front of the pelvis (Zeni), detected from the recorded markers"});
+                       "heel farthest in front of the pelvis (Zeni), detected from the recorded markers", ""});
         ++out.foot_events;
       }
       if (!trial.detected_strikes.empty()) out.foot_source = "markers";
@@ -206,17 +208,11 @@ struct RecentInput {
 };
 constexpr std::size_t kRecent = 256;
 
-}  // namespace
+using SessionFilter = std::function<bool(const std::string&)>;
 
-void SessionExporter::writeCsv(const std::string& dir, const std::vector<std::string>& sessions) const {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw std::runtime_error(dir + ": cannot create directory: " + ec.message());
-  auto wanted = [&](const std::string& s) {
-    return sessions.empty() || std::find(sessions.begin(), sessions.end(), s) != sessions.end();
-  };
+CsvPlan planCsv(const SessionFile& file, const SessionFilter& wanted) {
   CsvPlan plan;
-  forEachMessage(file_, [&](const RecordView&, const stream::Envelope& m) {
+  forEachMessage(file, [&](const RecordView&, const stream::Envelope& m) {
     if (!wanted(m.topic.session)) return;
     if (const auto* i = std::get_if<proto::SessionInfo>(&m.message)) {
       plan.labels[m.topic.session].try_emplace(i->epoch(), i->labels().begin(), i->labels().end());
@@ -228,151 +224,217 @@ void SessionExporter::writeCsv(const std::string& dir, const std::vector<std::st
           if (std::find(plan.limbs.begin(), plan.limbs.end(), l.limb()) == plan.limbs.end()) plan.limbs.push_back(l.limb());
     }
   });
+  return plan;
+}
 
-  const auto path = [&](const char* name) { return (std::filesystem::path(dir) / name).string(); };
-  CsvTable frames_csv(path("frames.csv"),
-                      {"session", "epoch", "sequence", "frame", "pass", "time_s", "receive_s", "marker", "x", "y", "z",
-                       "missing", "residual", "marker_index", "source_frame", "capture_ns", "latency_capture_ns",
-                       "latency_received_ns", "latency_computed_ns", "latency_published_ns", "latency_arrived_ns", "schema"});
-  std::vector<std::string> phase_header{"session", "sequence", "frame", "frame_sequence", "time_s", "receive_s", "phase",
-                                        "arc_length", "stride", "phase_rate_hz", "cadence_steps_per_min", "distance",
-                                        "confidence", "status", "frames_lost", "gaps", "epoch", "pass",
-                                        "latency_capture_ns", "latency_received_ns", "latency_computed_ns",
-                                        "latency_published_ns", "latency_arrived_ns", "schema"};
-  for (int k = 1; k <= plan.aspace; ++k) phase_header.push_back("aspace_" + std::to_string(k));
-  CsvTable phase_csv(path("phase.csv"), phase_header);
-  std::vector<std::string> events_header{"type", "session", "sequence", "frame", "keyframe", "stride", "time_s",
-                                         "receive_s", "start_time_s", "duration_s", "cadence_steps_per_min", "detail",
-                                         "epoch", "frame_sequence", "pass", "first_after_acquisition", "tracking_from",
-                                         "tracking_to", "reason", "latency_capture_ns", "latency_received_ns",
-                                         "latency_computed_ns", "latency_published_ns", "latency_arrived_ns", "schema"};
-  for (const auto& l : plan.limbs) events_header.push_back("deviation_" + l + "_rad");
-  CsvTable events_csv(path("events.csv"), events_header);
+std::vector<std::string> framesHeader() {
+  return {"session", "epoch", "sequence", "frame", "pass", "time_s", "receive_s", "marker", "x", "y", "z",
+          "missing", "residual", "marker_index", "source_frame", "capture_ns", "latency_capture_ns",
+          "latency_received_ns", "latency_computed_ns", "latency_published_ns", "latency_arrived_ns", "schema"};
+}
 
-  std::map<std::string, std::vector<std::string>> current;  // labels in force per session
-  std::map<std::string, std::uint64_t> current_epoch;
-  std::map<std::string, RecentInput> recent;
-  const std::int64_t t0 = file_.statistics().firstReceiveNs();
-  forEachMessage(file_, [&](const RecordView& r, const stream::Envelope& m) {
+std::vector<std::string> phaseHeader(const CsvPlan& plan) {
+  std::vector<std::string> h{"session", "sequence", "frame", "frame_sequence", "time_s", "receive_s", "phase",
+                             "arc_length", "stride", "phase_rate_hz", "cadence_steps_per_min", "distance",
+                             "confidence", "status", "frames_lost", "gaps", "epoch", "pass",
+                             "latency_capture_ns", "latency_received_ns", "latency_computed_ns",
+                             "latency_published_ns", "latency_arrived_ns", "schema"};
+  for (int k = 1; k <= plan.aspace; ++k) h.push_back("aspace_" + std::to_string(k));
+  return h;
+}
+
+std::vector<std::string> eventsHeader(const CsvPlan& plan) {
+  std::vector<std::string> h{"type", "session", "sequence", "frame", "keyframe", "stride", "time_s",
+                             "receive_s", "start_time_s", "duration_s", "cadence_steps_per_min", "detail",
+                             "epoch", "frame_sequence", "pass", "first_after_acquisition", "tracking_from",
+                             "tracking_to", "reason", "latency_capture_ns", "latency_received_ns",
+                             "latency_computed_ns", "latency_published_ns", "latency_arrived_ns", "schema"};
+  for (const auto& l : plan.limbs) h.push_back("deviation_" + l + "_rad");
+  return h;
+}
+
+const char* eventType(const proto::PhaseEvent& e) {
+  return e.has_keyframe() ? "keyframe"
+         : e.has_stride() ? "stride"
+         : e.has_tracking() ? "tracking"
+         : e.has_summary() ? "summary"
+         : e.has_foot()    ? "foot"
+                           : "other";
+}
+
+template <class T>
+void optionalUnsigned(CsvTable& t, const std::optional<T>& v) {
+  if (v) t.unsignedInteger(*v);
+  else t.empty();
+}
+
+// The three tables, one row per marker sample, phase state and event of the wanted sessions.
+class CsvWriter {
+ public:
+  CsvWriter(const std::string& dir, const SessionFile& file, CsvPlan plan)
+      : plan_(std::move(plan)),
+        frames_(path(dir, "frames.csv"), framesHeader()),
+        phase_(path(dir, "phase.csv"), phaseHeader(plan_)),
+        events_(path(dir, "events.csv"), eventsHeader(plan_)),
+        t0_(file.statistics().firstReceiveNs()) {}
+
+  void message(const RecordView& r, const stream::Envelope& m) {
     const std::string& s = m.topic.session;
-    if (!wanted(s)) return;
-    const double receive_s = (r.receive_ns - t0) * 1e-9;
-    RecentInput& in = recent[s];
+    const double receive_s = (r.receive_ns - t0_) * 1e-9;
+    RecentInput& in = recent_[s];
     if (const auto* i = std::get_if<proto::SessionInfo>(&m.message)) {
-      current[s].assign(i->labels().begin(), i->labels().end());
-      current_epoch[s] = i->epoch();
+      current_[s].assign(i->labels().begin(), i->labels().end());
+      current_epoch_[s] = i->epoch();
     } else if (const auto* f = std::get_if<proto::MarkerFrame>(&m.message)) {
-      // Labels: the SessionInfo in force for this run, else the first one the run sent (it may come
-      // after its first frames), else the session's first at all.
-      const std::vector<std::string>* l = nullptr;
-      if (auto c = current.find(s); c != current.end() && current_epoch[s] == f->epoch()) l = &c->second;
-      if (!l)
-        if (auto ps = plan.labels.find(s); ps != plan.labels.end() && !ps->second.empty()) {
-          auto pe = ps->second.find(f->epoch());
-          l = pe != ps->second.end() ? &pe->second : &ps->second.begin()->second;
-        }
-      in.frames.emplace_back(f->sequence(), f->pass());
-      if (in.frames.size() > kRecent) in.frames.pop_front();
-      const int markers = f->xyz_size() / 3;
-      for (int k = 0; k < markers; ++k) {
-        const bool missing = (k < f->missing_size() && f->missing(k)) || std::isnan(f->xyz(3 * k));
-        frames_csv.text(s).unsignedInteger(f->epoch()).unsignedInteger(f->sequence()).unsignedInteger(f->frame());
-        frames_csv.unsignedInteger(f->pass()).number(f->time_s()).number(receive_s);
-        frames_csv.text(l && k < static_cast<int>(l->size()) ? std::string_view((*l)[k]) : std::string_view());
-        frames_csv.number(f->xyz(3 * k)).number(f->xyz(3 * k + 1)).number(f->xyz(3 * k + 2)).integer(missing ? 1 : 0);
-        if (k < f->residual_size()) frames_csv.number(f->residual(k));
-        else frames_csv.empty();
-        frames_csv.integer(k).integer(f->source_frame()).integer(f->capture_ns());
-        latency(frames_csv, f->latency());
-        frames_csv.text(schemaText(f->schema()));
-        frames_csv.endRow();
-      }
+      frame(s, receive_s, *f, in);
     } else if (const auto* p = std::get_if<proto::PhaseState>(&m.message)) {
-      in.phases.emplace_back(p->frame(), p->frame_sequence());
-      if (in.phases.size() > kRecent) in.phases.pop_front();
-      phase_csv.text(s).unsignedInteger(p->sequence()).unsignedInteger(p->frame()).unsignedInteger(p->frame_sequence());
-      phase_csv.number(p->time_s()).number(receive_s).number(p->phase()).number(p->arc_length());
-      phase_csv.unsignedInteger(p->stride()).number(p->phase_rate_hz()).number(p->cadence_steps_per_min());
-      phase_csv.number(p->distance()).number(p->confidence()).text(stream::trackingStatusName(p->status()));
-      phase_csv.unsignedInteger(p->frames_lost()).unsignedInteger(p->gaps()).unsignedInteger(p->epoch());
-      const std::optional<std::uint32_t> pass = p->schema().minor() >= stream::WireCodec::kMinorWithPass
-                                                    ? std::optional<std::uint32_t>(p->pass())
-                                                    : in.passOf(p->frame_sequence());
-      if (pass) phase_csv.unsignedInteger(*pass);
-      else phase_csv.empty();
-      latency(phase_csv, p->latency());
-      phase_csv.text(schemaText(p->schema()));
-      for (int k = 0; k < plan.aspace; ++k)
-        if (k < p->aspace_size()) phase_csv.number(p->aspace(k));
-        else phase_csv.empty();
-      phase_csv.endRow();
+      phase(s, receive_s, *p, in);
     } else if (const auto* e = std::get_if<proto::PhaseEvent>(&m.message)) {
-      std::optional<std::uint64_t> frame_sequence;
-      std::optional<std::uint32_t> pass;
-      if (e->schema().minor() >= stream::WireCodec::kMinorWithPass) {
-        frame_sequence = e->frame_sequence();
-        pass = e->pass();
-      } else {
-        for (auto it = in.phases.rbegin(); it != in.phases.rend(); ++it)
-          if (it->first == e->frame()) {
-            frame_sequence = it->second;
-            break;
-          }
-        if (frame_sequence) pass = in.passOf(*frame_sequence);
-      }
-      const char* type = e->has_keyframe() ? "keyframe"
-                         : e->has_stride() ? "stride"
-                         : e->has_tracking() ? "tracking"
-                         : e->has_summary() ? "summary"
-                         : e->has_foot()    ? "foot"
-                                            : "other";
-      events_csv.text(type).text(s).unsignedInteger(e->sequence()).unsignedInteger(e->frame());
-      if (e->has_keyframe()) events_csv.unsignedInteger(e->keyframe().index());
-      else events_csv.empty();
-      if (e->has_stride()) events_csv.unsignedInteger(e->stride().stride());
-      else if (e->has_summary()) events_csv.unsignedInteger(e->summary().stride());
-      else events_csv.empty();
-      events_csv.number(e->time_s()).number(receive_s);
-      if (e->has_stride())
-        events_csv.number(e->stride().start_time_s()).number(e->stride().duration_s()).number(e->stride().cadence_steps_per_min());
-      else
-        events_csv.empty().empty().empty();
-      if (e->has_tracking())
-        events_csv.text(std::string(stream::trackingStatusName(e->tracking().from())) + "->" +
-                        stream::trackingStatusName(e->tracking().to()));
-      else if (e->has_foot())  // "left strike", "right off"
-        events_csv.text(std::string(e->foot().foot() == proto::FOOT_LEFT ? "left" : "right") +
-                        (e->foot().kind() == proto::FOOT_OFF ? " off" : " strike"));
-      else
-        events_csv.empty();
-      events_csv.unsignedInteger(e->epoch());
-      if (frame_sequence) events_csv.unsignedInteger(*frame_sequence);
-      else events_csv.empty();
-      if (pass) events_csv.unsignedInteger(*pass);
-      else events_csv.empty();
-      if (e->has_stride()) events_csv.integer(e->stride().first_after_acquisition() ? 1 : 0);
-      else events_csv.empty();
-      if (e->has_tracking())
-        events_csv.text(stream::trackingStatusName(e->tracking().from()))
-            .text(stream::trackingStatusName(e->tracking().to()))
-            .text(e->tracking().reason());
-      else
-        events_csv.empty().empty().empty();
-      latency(events_csv, e->latency());
-      events_csv.text(schemaText(e->schema()));
-      for (const auto& limb : plan.limbs) {
-        double value = NAN;
-        if (e->has_summary())
-          for (const auto& l : e->summary().limbs())
-            if (l.limb() == limb) value = l.deviation();
-        events_csv.number(value);
-      }
-      events_csv.endRow();
+      event(s, receive_s, *e, in);
     }
+  }
+
+  void finish() {
+    frames_.finish();
+    phase_.finish();
+    events_.finish();
+  }
+
+ private:
+  static std::string path(const std::string& dir, const char* name) { return (std::filesystem::path(dir) / name).string(); }
+
+  // Labels: the SessionInfo in force for this run, else the first one the run sent (it may come
+  // after its first frames), else the session's first at all.
+  const std::vector<std::string>* labelsFor(const std::string& s, const proto::MarkerFrame& f) const {
+    if (auto c = current_.find(s); c != current_.end() && current_epoch_.at(s) == f.epoch()) return &c->second;
+    if (auto ps = plan_.labels.find(s); ps != plan_.labels.end() && !ps->second.empty()) {
+      auto pe = ps->second.find(f.epoch());
+      return pe != ps->second.end() ? &pe->second : &ps->second.begin()->second;
+    }
+    return nullptr;
+  }
+
+  void frame(const std::string& s, double receive_s, const proto::MarkerFrame& f, RecentInput& in) {
+    const std::vector<std::string>* l = labelsFor(s, f);
+    in.frames.emplace_back(f.sequence(), f.pass());
+    if (in.frames.size() > kRecent) in.frames.pop_front();
+    const int markers = f.xyz_size() / 3;
+    for (int k = 0; k < markers; ++k) {
+      const bool missing = (k < f.missing_size() && f.missing(k)) || std::isnan(f.xyz(3 * k));
+      frames_.text(s).unsignedInteger(f.epoch()).unsignedInteger(f.sequence()).unsignedInteger(f.frame());
+      frames_.unsignedInteger(f.pass()).number(f.time_s()).number(receive_s);
+      frames_.text(l && k < static_cast<int>(l->size()) ? std::string_view((*l)[k]) : std::string_view());
+      frames_.number(f.xyz(3 * k)).number(f.xyz(3 * k + 1)).number(f.xyz(3 * k + 2)).integer(missing ? 1 : 0);
+      if (k < f.residual_size()) frames_.number(f.residual(k));
+      else frames_.empty();
+      frames_.integer(k).integer(f.source_frame()).integer(f.capture_ns());
+      latency(frames_, f.latency());
+      frames_.text(schemaText(f.schema()));
+      frames_.endRow();
+    }
+  }
+
+  void phase(const std::string& s, double receive_s, const proto::PhaseState& p, RecentInput& in) {
+    in.phases.emplace_back(p.frame(), p.frame_sequence());
+    if (in.phases.size() > kRecent) in.phases.pop_front();
+    phase_.text(s).unsignedInteger(p.sequence()).unsignedInteger(p.frame()).unsignedInteger(p.frame_sequence());
+    phase_.number(p.time_s()).number(receive_s).number(p.phase()).number(p.arc_length());
+    phase_.unsignedInteger(p.stride()).number(p.phase_rate_hz()).number(p.cadence_steps_per_min());
+    phase_.number(p.distance()).number(p.confidence()).text(stream::trackingStatusName(p.status()));
+    phase_.unsignedInteger(p.frames_lost()).unsignedInteger(p.gaps()).unsignedInteger(p.epoch());
+    optionalUnsigned(phase_, p.schema().minor() >= stream::WireCodec::kMinorWithPass ? std::optional<std::uint32_t>(p.pass())
+                                                                                    : in.passOf(p.frame_sequence()));
+    latency(phase_, p.latency());
+    phase_.text(schemaText(p.schema()));
+    for (int k = 0; k < plan_.aspace; ++k)
+      if (k < p.aspace_size()) phase_.number(p.aspace(k));
+      else phase_.empty();
+    phase_.endRow();
+  }
+
+  void event(const std::string& s, double receive_s, const proto::PhaseEvent& e, const RecentInput& in) {
+    std::optional<std::uint64_t> frame_sequence;
+    std::optional<std::uint32_t> pass;
+    if (e.schema().minor() >= stream::WireCodec::kMinorWithPass) {
+      frame_sequence = e.frame_sequence();
+      pass = e.pass();
+    } else {
+      for (auto it = in.phases.rbegin(); it != in.phases.rend(); ++it)
+        if (it->first == e.frame()) {
+          frame_sequence = it->second;
+          break;
+        }
+      if (frame_sequence) pass = in.passOf(*frame_sequence);
+    }
+    events_.text(eventType(e)).text(s).unsignedInteger(e.sequence()).unsignedInteger(e.frame());
+    if (e.has_keyframe()) events_.unsignedInteger(e.keyframe().index());
+    else events_.empty();
+    if (e.has_stride()) events_.unsignedInteger(e.stride().stride());
+    else if (e.has_summary()) events_.unsignedInteger(e.summary().stride());
+    else events_.empty();
+    events_.number(e.time_s()).number(receive_s);
+    if (e.has_stride())
+      events_.number(e.stride().start_time_s()).number(e.stride().duration_s()).number(e.stride().cadence_steps_per_min());
+    else
+      events_.empty().empty().empty();
+    eventDetail(e);
+    events_.unsignedInteger(e.epoch());
+    optionalUnsigned(events_, frame_sequence);
+    optionalUnsigned(events_, pass);
+    if (e.has_stride()) events_.integer(e.stride().first_after_acquisition() ? 1 : 0);
+    else events_.empty();
+    if (e.has_tracking())
+      events_.text(stream::trackingStatusName(e.tracking().from()))
+          .text(stream::trackingStatusName(e.tracking().to()))
+          .text(e.tracking().reason());
+    else
+      events_.empty().empty().empty();
+    latency(events_, e.latency());
+    events_.text(schemaText(e.schema()));
+    for (const auto& limb : plan_.limbs) {
+      double value = NAN;
+      if (e.has_summary())
+        for (const auto& l : e.summary().limbs())
+          if (l.limb() == limb) value = l.deviation();
+      events_.number(value);
+    }
+    events_.endRow();
+  }
+
+  // "detail": a tracking change ("acquiring->tracking") or a foot event ("left strike", "right off").
+  void eventDetail(const proto::PhaseEvent& e) {
+    if (e.has_tracking())
+      events_.text(std::string(stream::trackingStatusName(e.tracking().from())) + "->" +
+                   stream::trackingStatusName(e.tracking().to()));
+    else if (e.has_foot())
+      events_.text(std::string(e.foot().foot() == proto::FOOT_LEFT ? "left" : "right") +
+                   (e.foot().kind() == proto::FOOT_OFF ? " off" : " strike"));
+    else
+      events_.empty();
+  }
+
+  const CsvPlan plan_;
+  CsvTable frames_, phase_, events_;
+  const std::int64_t t0_;
+  std::map<std::string, std::vector<std::string>> current_;  // labels in force per session
+  std::map<std::string, std::uint64_t> current_epoch_;
+  std::map<std::string, RecentInput> recent_;
+};
+
+}  // namespace
+
+void SessionExporter::writeCsv(const std::string& dir, const std::vector<std::string>& sessions) const {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(dir + ": cannot create directory: " + ec.message());
+  const SessionFilter wanted = [&](const std::string& s) {
+    return sessions.empty() || std::find(sessions.begin(), sessions.end(), s) != sessions.end();
+  };
+  CsvWriter csv(dir, file_, planCsv(file_, wanted));
+  forEachMessage(file_, [&](const RecordView& r, const stream::Envelope& m) {
+    if (wanted(m.topic.session)) csv.message(r, m);
   });
-  frames_csv.finish();
-  phase_csv.finish();
-  events_csv.finish();
+  csv.finish();
 }
 
 }  // namespace aspace::replay
