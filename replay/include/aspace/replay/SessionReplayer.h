@@ -58,7 +58,14 @@ class SessionReplayer {
   static bool pauseRequested();
 
  private:
+  class Run;  // one run(): schedule, epoch map, reused message buffers
   bool selected(const std::string& session) const;
+  void resolveSessions();
+  std::int64_t strideStartNs() const;
+  std::int64_t frameStartNs() const;
+  template <class Accept>
+  std::int64_t firstFrameReceiveNs(Accept&& accept) const;  ///< receive time of the first selected frame accepted; -1
+  void measureWindow();
   const SessionFile& file_;
   ReplayOptions options_;
   std::vector<std::string> sessions_;
