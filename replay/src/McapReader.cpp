@@ -142,90 +142,25 @@ void McapReader::readRecords(std::size_t begin, std::size_t end, bool in_chunk) 
     const std::size_t content = pos + F::kRecordHeadSize;
     if (length > end - content)
       fail(pos, "record declares " + std::to_string(length) + " bytes, " + std::to_string(end - content) + " remain");
-    const std::size_t next = content + static_cast<std::size_t>(length);
+    const Record rec{pos, content, content + static_cast<std::size_t>(length)};
     if (!in_chunk && !header_seen_ && op != McapOp::Header) fail(pos, "expected the header record first");
-    Fields r(*this, bytes_, content, next, &McapReader::fail);
+    if (in_chunk && (op == McapOp::Chunk || op == McapOp::Attachment || op == McapOp::DataEnd))
+      fail(pos, op == McapOp::Chunk        ? "a chunk inside a chunk"
+                : op == McapOp::Attachment ? "an attachment inside a chunk"
+                                           : "a data-end record inside a chunk");
+    Fields r(*this, bytes_, rec.content, rec.next, &McapReader::fail);
     switch (op) {
-      case McapOp::Header: {
+      case McapOp::Header:
         if (in_chunk || header_seen_) fail(pos, "a second header record");
         header_seen_ = true;
         profile_ = r.string("header profile");
         library_ = r.string("header library");
         break;
-      }
-      case McapOp::Schema: {
-        McapSchema s;
-        s.id = r.get<std::uint16_t>("schema id");
-        s.name = r.string("schema name");
-        s.encoding = r.string("schema encoding");
-        s.data = r.string("schema data");
-        if (s.id == 0) fail(pos, "schema id 0 (reserved for 'no schema')");
-        auto [it, added] = schemas_.try_emplace(s.id, s);
-        if (!added && (it->second.name != s.name || it->second.data != s.data)) fail(pos, "schema " + std::to_string(s.id) + " redefined differently");
-        break;
-      }
-      case McapOp::Channel: {
-        McapChannel c;
-        c.id = r.get<std::uint16_t>("channel id");
-        c.schema = r.get<std::uint16_t>("channel schema id");
-        c.topic = r.string("channel topic");
-        c.message_encoding = r.string("channel message encoding");
-        c.metadata = r.stringMap("channel metadata");
-        if (c.schema != 0 && !schemas_.count(c.schema)) fail(pos, "channel '" + c.topic + "' on schema " + std::to_string(c.schema) + ", not defined before it");
-        auto [it, added] = channels_.try_emplace(c.id, c);
-        if (!added && (it->second.topic != c.topic || it->second.schema != c.schema)) fail(pos, "channel " + std::to_string(c.id) + " redefined differently");
-        break;
-      }
-      case McapOp::Message: {
-        McapMessage m;
-        m.channel = r.get<std::uint16_t>("message channel");
-        m.sequence = r.get<std::uint32_t>("message sequence");
-        m.log_time_ns = r.get<std::uint64_t>("message log time");
-        m.publish_time_ns = r.get<std::uint64_t>("message publish time");
-        m.data = r.bytes(r.left(), "message data");
-        if (!channels_.count(m.channel)) fail(pos, "message on channel " + std::to_string(m.channel) + ", not defined before it");
-        messages_.push_back(m);
-        break;
-      }
-      case McapOp::Chunk: {
-        if (in_chunk) fail(pos, "a chunk inside a chunk");
-        r.get<std::uint64_t>("chunk start time");
-        r.get<std::uint64_t>("chunk end time");
-        const auto uncompressed = r.get<std::uint64_t>("chunk uncompressed size");
-        const auto crc = r.get<std::uint32_t>("chunk CRC");
-        const std::string compression = r.string("chunk compression");
-        const auto records = r.get<std::uint64_t>("chunk records length");
-        r.bytes(records, "chunk records");
-        const std::size_t records_begin = r.pos() - static_cast<std::size_t>(records);
-        if (!compression.empty())
-          fail(pos, "chunk compressed with '" + compression + "': only uncompressed chunks are read (convert the file without compression)");
-        if (uncompressed != records)
-          fail(pos, "chunk uncompressed size " + std::to_string(uncompressed) + " differs from its " + std::to_string(records) + " bytes of records");
-        if (crc != 0) {
-          const std::uint32_t computed = crcOf(bytes_, records_begin, records_begin + static_cast<std::size_t>(records));
-          if (computed != crc) fail(pos, "chunk CRC " + hex(crc) + ", computed " + hex(computed));
-        }
-        ++chunks_;
-        readRecords(records_begin, records_begin + static_cast<std::size_t>(records), true);
-        break;
-      }
-      case McapOp::Attachment: {
-        if (in_chunk) fail(pos, "an attachment inside a chunk");
-        McapAttachment a;
-        a.log_time_ns = r.get<std::uint64_t>("attachment log time");
-        a.create_time_ns = r.get<std::uint64_t>("attachment create time");
-        a.name = r.string("attachment name");
-        a.media_type = r.string("attachment media type");
-        a.data = r.bytes(r.get<std::uint64_t>("attachment data length"), "attachment data");
-        const std::size_t crc_at = r.pos();
-        const auto crc = r.get<std::uint32_t>("attachment CRC");
-        if (crc != 0) {
-          const std::uint32_t computed = crcOf(bytes_, content, crc_at);
-          if (computed != crc) fail(pos, "attachment '" + a.name + "' CRC " + hex(crc) + ", computed " + hex(computed));
-        }
-        attachments_.push_back(std::move(a));
-        break;
-      }
+      case McapOp::Schema: readSchema(rec); break;
+      case McapOp::Channel: readChannel(rec); break;
+      case McapOp::Message: readMessage(rec); break;
+      case McapOp::Chunk: readChunk(rec); break;
+      case McapOp::Attachment: readAttachment(rec); break;
       case McapOp::Metadata: {
         McapMetadata m;
         m.name = r.string("metadata name");
@@ -234,7 +169,6 @@ void McapReader::readRecords(std::size_t begin, std::size_t end, bool in_chunk) 
         break;
       }
       case McapOp::DataEnd: {
-        if (in_chunk) fail(pos, "a data-end record inside a chunk");
         const auto crc = r.get<std::uint32_t>("data section CRC");
         if (crc != 0) {
           const std::uint32_t computed = crcOf(bytes_, 0, pos);
@@ -248,8 +182,88 @@ void McapReader::readRecords(std::size_t begin, std::size_t end, bool in_chunk) 
       default:
         break;  // message and chunk indexes, and records of later versions: not needed to read
     }
-    pos = next;
+    pos = rec.next;
   }
+}
+
+void McapReader::readSchema(const Record& rec) {
+  Fields r(*this, bytes_, rec.content, rec.next, &McapReader::fail);
+  McapSchema s;
+  s.id = r.get<std::uint16_t>("schema id");
+  s.name = r.string("schema name");
+  s.encoding = r.string("schema encoding");
+  s.data = r.string("schema data");
+  if (s.id == 0) fail(rec.pos, "schema id 0 (reserved for 'no schema')");
+  auto [it, added] = schemas_.try_emplace(s.id, s);
+  if (!added && (it->second.name != s.name || it->second.data != s.data))
+    fail(rec.pos, "schema " + std::to_string(s.id) + " redefined differently");
+}
+
+void McapReader::readChannel(const Record& rec) {
+  Fields r(*this, bytes_, rec.content, rec.next, &McapReader::fail);
+  McapChannel c;
+  c.id = r.get<std::uint16_t>("channel id");
+  c.schema = r.get<std::uint16_t>("channel schema id");
+  c.topic = r.string("channel topic");
+  c.message_encoding = r.string("channel message encoding");
+  c.metadata = r.stringMap("channel metadata");
+  if (c.schema != 0 && !schemas_.count(c.schema))
+    fail(rec.pos, "channel '" + c.topic + "' on schema " + std::to_string(c.schema) + ", not defined before it");
+  auto [it, added] = channels_.try_emplace(c.id, c);
+  if (!added && (it->second.topic != c.topic || it->second.schema != c.schema))
+    fail(rec.pos, "channel " + std::to_string(c.id) + " redefined differently");
+}
+
+void McapReader::readMessage(const Record& rec) {
+  Fields r(*this, bytes_, rec.content, rec.next, &McapReader::fail);
+  McapMessage m;
+  m.channel = r.get<std::uint16_t>("message channel");
+  m.sequence = r.get<std::uint32_t>("message sequence");
+  m.log_time_ns = r.get<std::uint64_t>("message log time");
+  m.publish_time_ns = r.get<std::uint64_t>("message publish time");
+  m.data = r.bytes(r.left(), "message data");
+  if (!channels_.count(m.channel)) fail(rec.pos, "message on channel " + std::to_string(m.channel) + ", not defined before it");
+  messages_.push_back(m);
+}
+
+// An uncompressed chunk: its records are read in place (CRC checked when it has one).
+void McapReader::readChunk(const Record& rec) {
+  Fields r(*this, bytes_, rec.content, rec.next, &McapReader::fail);
+  r.get<std::uint64_t>("chunk start time");
+  r.get<std::uint64_t>("chunk end time");
+  const auto uncompressed = r.get<std::uint64_t>("chunk uncompressed size");
+  const auto crc = r.get<std::uint32_t>("chunk CRC");
+  const std::string compression = r.string("chunk compression");
+  const auto records = r.get<std::uint64_t>("chunk records length");
+  r.bytes(records, "chunk records");
+  const std::size_t records_begin = r.pos() - static_cast<std::size_t>(records);
+  if (!compression.empty())
+    fail(rec.pos, "chunk compressed with '" + compression + "': only uncompressed chunks are read (convert the file without compression)");
+  if (uncompressed != records)
+    fail(rec.pos, "chunk uncompressed size " + std::to_string(uncompressed) + " differs from its " + std::to_string(records) + " bytes of records");
+  if (crc != 0) {
+    const std::uint32_t computed = crcOf(bytes_, records_begin, records_begin + static_cast<std::size_t>(records));
+    if (computed != crc) fail(rec.pos, "chunk CRC " + hex(crc) + ", computed " + hex(computed));
+  }
+  ++chunks_;
+  readRecords(records_begin, records_begin + static_cast<std::size_t>(records), true);
+}
+
+void McapReader::readAttachment(const Record& rec) {
+  Fields r(*this, bytes_, rec.content, rec.next, &McapReader::fail);
+  McapAttachment a;
+  a.log_time_ns = r.get<std::uint64_t>("attachment log time");
+  a.create_time_ns = r.get<std::uint64_t>("attachment create time");
+  a.name = r.string("attachment name");
+  a.media_type = r.string("attachment media type");
+  a.data = r.bytes(r.get<std::uint64_t>("attachment data length"), "attachment data");
+  const std::size_t crc_at = r.pos();
+  const auto crc = r.get<std::uint32_t>("attachment CRC");
+  if (crc != 0) {
+    const std::uint32_t computed = crcOf(bytes_, rec.content, crc_at);
+    if (computed != crc) fail(rec.pos, "attachment '" + a.name + "' CRC " + hex(crc) + ", computed " + hex(computed));
+  }
+  attachments_.push_back(std::move(a));
 }
 
 void McapReader::readSummary(std::uint64_t summary_start, std::size_t summary_end) {

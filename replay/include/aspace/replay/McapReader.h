@@ -64,7 +64,15 @@ class McapReader {
 
  private:
   void readDataSection();
+  struct Record {
+    std::size_t pos, content, next;  ///< where the record, its content and the next record start
+  };
   void readRecords(std::size_t begin, std::size_t end, bool in_chunk);
+  void readSchema(const Record& rec);
+  void readChannel(const Record& rec);
+  void readMessage(const Record& rec);
+  void readChunk(const Record& rec);
+  void readAttachment(const Record& rec);
   void readSummary(std::uint64_t summary_start, std::size_t summary_end);
   [[noreturn]] void fail(std::size_t at, const std::string& why) const;
 
