@@ -18,6 +18,26 @@ constexpr std::int64_t kLateNs = 30'000'000'000;
 RecordedSession::RecordedSession(const SessionFile& file, const std::string& session) : file_(file.path()), name_(session) {
   std::vector<std::pair<proto::SessionInfo, std::uint64_t>> infos;  // with their epochs
   std::vector<std::int64_t> event_hint;  // 1.0 events: frame_sequence of the last phase state of their frame, or -1
+  const std::uint64_t epoch = collect(file, infos, event_hint);
+  if (frames_.empty()) throw std::invalid_argument(file_ + ": no frames of session '" + session + "' recorded");
+  auto info = std::find_if(infos.begin(), infos.end(), [&](const auto& i) { return i.second == epoch; });
+  if (info == infos.end()) info = infos.begin();
+  if (info == infos.end())
+    throw std::invalid_argument(file_ + ": session '" + session + "' has frames but no SessionInfo (labels unknown)");
+  info_ = info->first;
+  if (!(info_.rate_hz() > 0))
+    throw std::invalid_argument(file_ + ": session '" + session + "' SessionInfo rate " + std::to_string(info_.rate_hz()) +
+                                " Hz, expected a positive rate");
+  for (std::size_t i = 0; i < frames_.size(); ++i) {
+    const std::uint32_t p = frames_[i].message.pass();
+    if (passes_.empty() || passes_.back().pass != p) passes_.push_back({p, i, i});
+    else passes_.back().last = i;
+  }
+  matchOutputs(event_hint);
+}
+
+std::uint64_t RecordedSession::collect(const SessionFile& file, std::vector<std::pair<proto::SessionInfo, std::uint64_t>>& infos,
+                                       std::vector<std::int64_t>& event_hint) {
   // The first publisher run, judged as a live receiver judges it (stream::SequenceTracker): a later
   // run is another trial; stale, suspect (an implausible jump) and rival frames are not rows.
   stream::SequenceStats sequence;
@@ -28,7 +48,7 @@ RecordedSession::RecordedSession(const SessionFile& file, const std::string& ses
     if (r.type != RecordType::Message) return true;
     std::string_view topic, payload;
     if (!SessionFile::splitMessage(r.body, topic, payload) || codec.decode(topic, payload, m) != stream::DecodeStatus::Ok ||
-        m.topic.session != session)
+        m.topic.session != name_)
       return true;
     if (auto* f = std::get_if<proto::MarkerFrame>(&m.message)) {
       const auto seen = stream::SequenceTracker::observe(sequence, f->epoch(), f->sequence());
@@ -49,34 +69,22 @@ RecordedSession::RecordedSession(const SessionFile& file, const std::string& ses
     } else if (auto* p = std::get_if<proto::PhaseState>(&m.message)) {
       phases_.push_back({std::move(*p), r.receive_ns, npos});
     } else if (auto* e = std::get_if<proto::PhaseEvent>(&m.message)) {
-      std::int64_t hint = -1;
-      if (e->schema().minor() < stream::WireCodec::kMinorWithPass)
-        for (std::size_t k = phases_.size(), seen = 0; k-- > 0 && seen < 64; ++seen)
-          if (phases_[k].message.frame() == e->frame()) {
-            hint = static_cast<std::int64_t>(phases_[k].message.frame_sequence());
-            break;
-          }
-      event_hint.push_back(hint);
+      event_hint.push_back(eventHint(*e));
       events_.push_back({std::move(*e), r.receive_ns, npos});
     }
     return true;
   });
-  if (frames_.empty()) throw std::invalid_argument(file_ + ": no frames of session '" + session + "' recorded");
-  auto info = std::find_if(infos.begin(), infos.end(), [&](const auto& i) { return i.second == epoch; });
-  if (info == infos.end()) info = infos.begin();
-  if (info == infos.end())
-    throw std::invalid_argument(file_ + ": session '" + session + "' has frames but no SessionInfo (labels unknown)");
-  info_ = info->first;
-  if (!(info_.rate_hz() > 0))
-    throw std::invalid_argument(file_ + ": session '" + session + "' SessionInfo rate " + std::to_string(info_.rate_hz()) +
-                                " Hz, expected a positive rate");
+  return epoch;
+}
 
-  for (std::size_t i = 0; i < frames_.size(); ++i) {
-    const std::uint32_t p = frames_[i].message.pass();
-    if (passes_.empty() || passes_.back().pass != p) passes_.push_back({p, i, i});
-    else passes_.back().last = i;
-  }
+std::int64_t RecordedSession::eventHint(const proto::PhaseEvent& e) const {
+  if (e.schema().minor() >= stream::WireCodec::kMinorWithPass) return -1;
+  for (std::size_t k = phases_.size(), seen = 0; k-- > 0 && seen < 64; ++seen)
+    if (phases_[k].message.frame() == e.frame()) return static_cast<std::int64_t>(phases_[k].message.frame_sequence());
+  return -1;
+}
 
+void RecordedSession::matchOutputs(const std::vector<std::int64_t>& event_hint) {
   auto near = [&](std::size_t k, std::int64_t receive_ns) {
     return k != npos && receive_ns >= frames_[k].receive_ns - kEarlyNs && receive_ns <= frames_[k].receive_ns + kLateNs;
   };
@@ -86,17 +94,18 @@ RecordedSession::RecordedSession(const SessionFile& file, const std::string& ses
   }
   for (std::size_t j = 0; j < events_.size(); ++j) {
     Event& e = events_[j];
-    std::size_t k = npos;
-    if (e.message.schema().minor() >= stream::WireCodec::kMinorWithPass) k = frameBySequence(e.message.frame_sequence());
-    else if (event_hint[j] >= 0) k = frameBySequence(static_cast<std::uint64_t>(event_hint[j]));
-    else  // published without phase states: the latest frame of that number recorded before it arrived
-      for (std::size_t i = frames_.size(); i-- > 0;)
-        if (frames_[i].message.frame() == e.message.frame() && frames_[i].receive_ns <= e.receive_ns + kEarlyNs) {
-          k = i;
-          break;
-        }
+    const std::size_t k = eventFrame(e, event_hint[j]);
     if (near(k, e.receive_ns) && frames_[k].message.frame() == e.message.frame()) e.frame = k;
   }
+}
+
+std::size_t RecordedSession::eventFrame(const Event& e, std::int64_t hint) const {
+  if (e.message.schema().minor() >= stream::WireCodec::kMinorWithPass) return frameBySequence(e.message.frame_sequence());
+  if (hint >= 0) return frameBySequence(static_cast<std::uint64_t>(hint));
+  // Published without phase states: the latest frame of that number recorded before it arrived.
+  for (std::size_t i = frames_.size(); i-- > 0;)
+    if (frames_[i].message.frame() == e.message.frame() && frames_[i].receive_ns <= e.receive_ns + kEarlyNs) return i;
+  return npos;
 }
 
 const RecordedSession::Pass& RecordedSession::pass(std::uint32_t pass) const {

@@ -74,6 +74,14 @@ class RecordedSession {
   double clockOffset(const Pass& pass) const;
 
  private:
+  /// Reads the session's messages: frames of its first run, infos, outputs; returns that run's epoch.
+  std::uint64_t collect(const SessionFile& file, std::vector<std::pair<proto::SessionInfo, std::uint64_t>>& infos,
+                        std::vector<std::int64_t>& event_hint);
+  /// A wire 1.0 event's frame_sequence: that of the latest phase state of its frame, or -1.
+  std::int64_t eventHint(const proto::PhaseEvent& event) const;
+  /// Each phase state and event to the frame it came from, when near it in time.
+  void matchOutputs(const std::vector<std::int64_t>& event_hint);
+  std::size_t eventFrame(const Event& event, std::int64_t hint) const;
   std::string file_, name_;
   proto::SessionInfo info_;
   std::vector<Frame> frames_;
