@@ -21,28 +21,14 @@ const char* RegularFile::kindOf(unsigned mode) {
 RegularFile::RegularFile(const std::string& path) : path_(path) {
   // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer. It changes nothing
   // for a regular file, and anything else is refused below before a byte is read.
-  fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
-  if (fd_ < 0) throw FileError(path, errno == ENOENT ? std::string("no such file") : std::string("cannot open: ") + std::strerror(errno));
+  fd_ = UniqueFd(::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY));
+  if (!fd_.valid()) throw FileError(path, errno == ENOENT ? std::string("no such file") : std::string("cannot open: ") + std::strerror(errno));
   struct stat st {};
-  if (::fstat(fd_, &st) != 0) {
-    const int err = errno;
-    ::close(fd_);
-    throw FileError(path, std::string("cannot stat: ") + std::strerror(err));
-  }
-  if (!S_ISREG(st.st_mode)) {
-    ::close(fd_);
-    throw FileError(path, std::string("is ") + kindOf(st.st_mode) + ", expected a regular file");
-  }
+  if (::fstat(fd_.get(), &st) != 0) throw FileError(path, std::string("cannot stat: ") + std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) throw FileError(path, std::string("is ") + kindOf(st.st_mode) + ", expected a regular file");
   size_ = static_cast<std::uint64_t>(st.st_size);
 }
 
-RegularFile::~RegularFile() {
-  if (fd_ >= 0) ::close(fd_);
-}
-
-RegularFile::RegularFile(RegularFile&& other) noexcept : path_(std::move(other.path_)), fd_(other.fd_), size_(other.size_) {
-  other.fd_ = -1;
-}
 
 std::string RegularFile::readAll(std::uint64_t max_bytes, std::string_view what) const {
   if (size_ > max_bytes)
@@ -51,7 +37,7 @@ std::string RegularFile::readAll(std::uint64_t max_bytes, std::string_view what)
   std::string bytes(static_cast<std::size_t>(size_), '\0');
   std::size_t done = 0;
   while (done < bytes.size()) {
-    const ssize_t n = ::pread(fd_, bytes.data() + done, bytes.size() - done, static_cast<off_t>(done));
+    const ssize_t n = ::pread(fd_.get(), bytes.data() + done, bytes.size() - done, static_cast<off_t>(done));
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) throw FileError(path_, "read failed after " + std::to_string(done) + " bytes: " + std::strerror(errno));
     if (n == 0) break;  // shrank since fstat: what is there is the file

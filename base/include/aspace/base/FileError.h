@@ -1,7 +1,8 @@
 #pragma once
 // aspace::base — building blocks with no domain knowledge that every room may use: reading
 // user-named files only when they are regular files and only up to a size limit (RegularFile),
-// CRC-32C (Crc32c) and UTF-8 checking (Utf8). May use: the standard library and POSIX only.
+// descriptors and maps released on every path (UniqueFd, FileMapping), CRC-32C (Crc32c) and UTF-8
+// checking (Utf8). May use: the standard library and POSIX only.
 //
 // FileError: a file that cannot be opened or read. what() is "FILE: reason"; the rooms above
 // rethrow it as their own typed error (ReadError, ModelFileError, SessionError).

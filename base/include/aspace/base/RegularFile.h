@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "aspace/base/FileError.h"
+#include "aspace/base/UniqueFd.h"
 
 namespace aspace::base {
 
@@ -17,13 +18,12 @@ class RegularFile {
   /// Opens `path`. Throws FileError(path, reason) when it cannot be opened or is not a regular file
   /// (the reason names what it is: directory, FIFO, character device ...).
   explicit RegularFile(const std::string& path);
-  ~RegularFile();
-  RegularFile(RegularFile&& other) noexcept;
+  RegularFile(RegularFile&& other) noexcept = default;
   RegularFile& operator=(RegularFile&&) = delete;
   RegularFile(const RegularFile&) = delete;
   RegularFile& operator=(const RegularFile&) = delete;
 
-  int fd() const { return fd_; }
+  int fd() const { return fd_.get(); }
   /// Size when opened (fstat).
   std::uint64_t size() const { return size_; }
   const std::string& path() const { return path_; }
@@ -39,7 +39,7 @@ class RegularFile {
 
  private:
   std::string path_;
-  int fd_ = -1;
+  UniqueFd fd_;
   std::uint64_t size_ = 0;
 };
 
