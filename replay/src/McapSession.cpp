@@ -9,6 +9,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "aspace/base/UniqueFd.h"
 #include "aspace/replay/McapFormat.h"
 #include "aspace/replay/McapReader.h"
 #include "aspace/replay/McapWriter.h"
@@ -155,45 +156,40 @@ std::unique_ptr<SessionFile> McapSession::open(const std::string& path, McapOpen
     }
     if (auto it = m.values.find("recorder_info"); it != m.values.end()) recorder_info = it->second;
   }
-  const int fd = ::memfd_create("aspace-mcap-session", MFD_CLOEXEC);
-  if (fd < 0) throw SessionError(path, std::string("cannot make an in-memory session: ") + std::strerror(errno));
-  const std::string image = "/proc/self/fd/" + std::to_string(fd);
-  try {
-    {
-      SessionWriter writer(image, WriterOptions{true, false});
-      const std::int64_t first = mcap.messages().empty() ? 0
-                                                          : static_cast<std::int64_t>(mcap.messages().front().log_time_ns) -
-                                                                origin_unix + origin_monotonic;
-      writer.appendRecorderInfo(first, recorder_info.empty() ? nlohmann::json{{"converted_from", path}}.dump() : recorder_info);
-      for (const auto& a : mcap.attachments())
-        if (a.media_type == McapFormat::kModelMediaType)
-          writer.appendAttachment(first, SessionFormat::kAttachmentModel, a.name, a.data);
-      stream::WireCodec codec;
-      stream::Envelope envelope;
-      for (const auto& m : mcap.messages()) {
-        const McapChannel& c = mcap.channels().at(m.channel);
-        const auto topic = stream::Topic::parse(c.topic);
-        const auto schema = mcap.schemas().find(c.schema);
-        if (!topic || c.message_encoding != "protobuf" || schema == mcap.schemas().end() ||
-            schema->second.name != stream::WireSchema::messageName(stream::Topic::kindName(topic->kind)) ||
-            codec.decode(c.topic, m.data, envelope) != stream::DecodeStatus::Ok) {
-          ++counts.skipped;
-          continue;
-        }
-        const std::int64_t receive_ns = static_cast<std::int64_t>(m.log_time_ns) - origin_unix + origin_monotonic;
-        writer.appendMessage(receive_ns, c.topic, m.data, envelope);
-        ++counts.messages;
+  // Closed on every path; the mapping SessionFile makes keeps the bytes.
+  const base::UniqueFd fd(::memfd_create("aspace-mcap-session", MFD_CLOEXEC));
+  if (!fd.valid()) throw SessionError(path, std::string("cannot make an in-memory session: ") + std::strerror(errno));
+  const std::string image = "/proc/self/fd/" + std::to_string(fd.get());
+  {
+    SessionWriter writer(image, WriterOptions{true, false});
+    const std::int64_t first = mcap.messages().empty() ? 0
+                                                        : static_cast<std::int64_t>(mcap.messages().front().log_time_ns) -
+                                                              origin_unix + origin_monotonic;
+    writer.appendRecorderInfo(first, recorder_info.empty() ? nlohmann::json{{"converted_from", path}}.dump() : recorder_info);
+    for (const auto& a : mcap.attachments())
+      if (a.media_type == McapFormat::kModelMediaType)
+        writer.appendAttachment(first, SessionFormat::kAttachmentModel, a.name, a.data);
+    stream::WireCodec codec;
+    stream::Envelope envelope;
+    for (const auto& m : mcap.messages()) {
+      const McapChannel& c = mcap.channels().at(m.channel);
+      const auto topic = stream::Topic::parse(c.topic);
+      const auto schema = mcap.schemas().find(c.schema);
+      if (!topic || c.message_encoding != "protobuf" || schema == mcap.schemas().end() ||
+          schema->second.name != stream::WireSchema::messageName(stream::Topic::kindName(topic->kind)) ||
+          codec.decode(c.topic, m.data, envelope) != stream::DecodeStatus::Ok) {
+        ++counts.skipped;
+        continue;
       }
-      writer.close();
+      const std::int64_t receive_ns = static_cast<std::int64_t>(m.log_time_ns) - origin_unix + origin_monotonic;
+      writer.appendMessage(receive_ns, c.topic, m.data, envelope);
+      ++counts.messages;
     }
-    auto file = std::make_unique<SessionFile>(image, path);
-    ::close(fd);  // the mapping keeps the bytes
-    if (summary) *summary = counts;
-    return file;
-  } catch (...) {
-    ::close(fd);
-    throw;
+    writer.close();
   }
+  auto file = std::make_unique<SessionFile>(image, path);
+  if (summary) *summary = counts;
+  return file;
 }
 
 std::unique_ptr<SessionFile> openRecording(const std::string& path, std::vector<std::string>* notes) {

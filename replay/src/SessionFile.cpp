@@ -4,12 +4,12 @@
 #include <cstring>
 #include <fcntl.h>
 #include <nlohmann/json.hpp>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include "aspace/base/Crc32c.h"
 #include "aspace/base/RegularFile.h"
+#include "aspace/base/UniqueFd.h"
 #include "aspace/replay/SessionError.h"
 
 namespace aspace::replay {
@@ -25,62 +25,38 @@ std::string hex32(std::uint32_t v) {
   return buf;
 }
 
-bool parseIndex(std::string_view body, std::vector<IndexEntry>& out) {
-  if (body.size() < 4) return false;
-  const auto* p = reinterpret_cast<const std::uint8_t*>(body.data());
-  const std::uint32_t count = F::load<std::uint32_t>(p);
-  if (body.size() != 4 + std::size_t(count) * 24) return false;  // the count is checked before use
-  out.resize(count);
-  for (std::uint32_t i = 0; i < count; ++i) {
-    const std::uint8_t* e = p + 4 + std::size_t(i) * 24;
-    out[i] = {F::load<std::uint64_t>(e), F::load<std::int64_t>(e + 8), F::load<std::uint64_t>(e + 16)};
-  }
-  return true;
-}
 }  // namespace
 
 SessionFile::SessionFile(const std::string& path, const std::string& name) : path_(name.empty() ? path : name) {
-  {
-    // Regular files only, opened without blocking: a FIFO or device is refused, never waited on.
-    std::optional<base::RegularFile> file;
-    try {
-      file.emplace(path);
-    } catch (const base::FileError& e) {
-      throw SessionError(path_, e.reason());
-    }
-    size_ = file->size();
-    if (size_ > 0) {
-      void* m = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, file->fd(), 0);
-      if (m == MAP_FAILED) throw SessionError(path_, std::string("cannot map: ") + std::strerror(errno));
-      data_ = static_cast<const std::uint8_t*>(m);
-    }
-  }
   try {
-    if (size_ < F::kHeaderSize)
-      throw SessionError(path_, "expected a " + std::to_string(F::kHeaderSize) + "-byte session header, found " +
-                                   std::to_string(size_) + " bytes");
-    if (std::memcmp(data_, F::kMagic, sizeof F::kMagic) != 0)
-      throw SessionError(path_, "not an aspace session file (expected magic \\x89ASR\\r\\n\\x1a\\n)");
-    if (Crc32c::of(data_, 28) != F::load<std::uint32_t>(data_ + 28))
-      throw SessionError(path_, "session header checksum mismatch (header damaged)");
-    const auto major = F::load<std::uint16_t>(data_ + 8);
-    if (major != F::kMajor)
-      throw SessionError(path_, "session format major " + std::to_string(major) + ", expected " + std::to_string(F::kMajor));
-    created_unix_ns_ = F::load<std::int64_t>(data_ + 16);
-    if (!readFooter()) recover();
-  } catch (...) {
-    if (data_) ::munmap(const_cast<std::uint8_t*>(data_), size_);
-    throw;
+    // Regular files only, opened without blocking: a FIFO or device is refused, never waited on.
+    // The mapping keeps the bytes once the descriptor is closed.
+    const base::RegularFile file(path);
+    size_ = file.size();
+    map_ = base::FileMapping(file.fd(), size_, path);
+    data_ = map_.data();
+  } catch (const base::FileError& e) {
+    throw SessionError(path_, e.reason());
   }
+  if (size_ < F::kHeaderSize)
+    throw SessionError(path_, "expected a " + std::to_string(F::kHeaderSize) + "-byte session header, found " +
+                                 std::to_string(size_) + " bytes");
+  if (std::memcmp(data_, F::kMagic, sizeof F::kMagic) != 0)
+    throw SessionError(path_, "not an aspace session file (expected magic \\x89ASR\\r\\n\\x1a\\n)");
+  if (Crc32c::of(data_, F::kHeaderCrcAt) != F::load<std::uint32_t>(data_ + F::kHeaderCrcAt))
+    throw SessionError(path_, "session header checksum mismatch (header damaged)");
+  const auto major = F::load<std::uint16_t>(data_ + F::kHeaderMajorAt);
+  if (major != F::kMajor)
+    throw SessionError(path_, "session format major " + std::to_string(major) + ", expected " + std::to_string(F::kMajor));
+  created_unix_ns_ = F::load<std::int64_t>(data_ + F::kHeaderCreatedAt);
+  if (!readFooter()) recover();
 }
 
-SessionFile::~SessionFile() {
-  if (data_) ::munmap(const_cast<std::uint8_t*>(data_), size_);
-}
+SessionFile::~SessionFile() = default;
 
 std::size_t SessionFile::validRecordAt(std::uint64_t pos, std::uint64_t end, std::string* why) const {
   if (end - pos < F::kRecordHeadSize) {
-    if (why) *why = "record head cut short: " + std::to_string(end - pos) + " of 24 bytes";
+    if (why) *why = "record head cut short: " + std::to_string(end - pos) + " of " + std::to_string(F::kRecordHeadSize) + " bytes";
     return 0;
   }
   const std::uint8_t* head = data_ + pos;
@@ -89,7 +65,7 @@ std::size_t SessionFile::validRecordAt(std::uint64_t pos, std::uint64_t end, std
     if (why) *why = "expected record sync " + hex32(F::kSync) + ", found " + hex32(sync);
     return 0;
   }
-  const auto length = F::load<std::uint32_t>(head + 4);
+  const auto length = F::load<std::uint32_t>(head + F::kRecordLengthAt);
   if (length > F::kMaxBody) {
     if (why) *why = "record declares " + std::to_string(length) + " bytes, more than the limit";
     return 0;
@@ -101,14 +77,14 @@ std::size_t SessionFile::validRecordAt(std::uint64_t pos, std::uint64_t end, std
     return 0;
   }
   const std::string_view body(reinterpret_cast<const char*>(head + F::kRecordHeadSize), length);
-  const auto stored = F::load<std::uint32_t>(head + 8);
+  const auto stored = F::load<std::uint32_t>(head + F::kRecordCrcAt);
   const auto computed = F::recordCrc(head, body);
   if (stored != computed) {
     if (why) *why = "record checksum " + hex32(stored) + ", computed " + hex32(computed);
     return 0;
   }
-  const auto type = head[12];
-  if (type < 1 || type > 6) {
+  const auto type = F::typeOf(head);
+  if (type < 1 || type > F::kLastRecordType) {
     if (why) *why = "unknown record type " + std::to_string(type);
     return 0;
   }
@@ -134,25 +110,25 @@ bool SessionFile::readFooter() {
   const std::uint64_t footer_pos = size_ - F::kFooterRecordSize;
   if (validRecordAt(footer_pos, size_, nullptr) != F::kFooterRecordSize) return false;
   const std::uint8_t* head = data_ + footer_pos;
-  if (head[12] != static_cast<std::uint8_t>(RecordType::Footer)) return false;
+  if (F::typeOf(head) != static_cast<std::uint8_t>(RecordType::Footer)) return false;
   const std::uint8_t* body = head + F::kRecordHeadSize;
-  if (std::memcmp(body + 24, F::kFooterMagic, 8) != 0) return false;
-  const auto index_offset = F::load<std::uint64_t>(body);
-  const auto summary_offset = F::load<std::uint64_t>(body + 8);
-  const auto data_end = F::load<std::uint64_t>(body + 16);
+  if (std::memcmp(body + F::kFooterMagicAt, F::kFooterMagic, sizeof F::kFooterMagic) != 0) return false;
+  const auto index_offset = F::load<std::uint64_t>(body + F::kFooterIndexAt);
+  const auto summary_offset = F::load<std::uint64_t>(body + F::kFooterSummaryAt);
+  const auto data_end = F::load<std::uint64_t>(body + F::kFooterDataEndAt);
   if (data_end < F::kHeaderSize || index_offset < data_end || summary_offset <= index_offset ||
       summary_offset >= footer_pos)
     return false;
   const std::size_t index_len = validRecordAt(index_offset, footer_pos, nullptr);
   const std::size_t summary_len = validRecordAt(summary_offset, footer_pos, nullptr);
-  if (index_len == 0 || summary_len == 0 || data_[index_offset + 12] != static_cast<std::uint8_t>(RecordType::Index) ||
-      data_[summary_offset + 12] != static_cast<std::uint8_t>(RecordType::Summary))
+  if (index_len == 0 || summary_len == 0 || F::typeOf(data_ + index_offset) != static_cast<std::uint8_t>(RecordType::Index) ||
+      F::typeOf(data_ + summary_offset) != static_cast<std::uint8_t>(RecordType::Summary))
     return false;
   auto bodyOf = [&](std::uint64_t pos, std::size_t len) {
     return std::string_view(reinterpret_cast<const char*>(data_ + pos + F::kRecordHeadSize), len - F::kRecordHeadSize);
   };
   std::vector<IndexEntry> index;
-  if (!parseIndex(bodyOf(index_offset, index_len), index)) return false;
+  if (!F::parseIndex(bodyOf(index_offset, index_len), index)) return false;
   try {
     statistics_ = SessionStatistics::fromJson(nlohmann::json::parse(bodyOf(summary_offset, summary_len)));
   } catch (const std::exception&) {
@@ -193,8 +169,8 @@ void SessionFile::recover() {
       continue;
     }
     const std::uint8_t* head = data_ + pos;
-    const auto type = static_cast<RecordType>(head[12]);
-    const auto receive_ns = F::load<std::int64_t>(head + 16);
+    const auto type = static_cast<RecordType>(F::typeOf(head));
+    const auto receive_ns = F::load<std::int64_t>(head + F::kRecordReceiveAt);
     const std::string_view body(reinterpret_cast<const char*>(head + F::kRecordHeadSize), len - F::kRecordHeadSize);
     if (type == RecordType::Message || type == RecordType::Attachment || type == RecordType::RecorderInfo) {
       if (index_.empty() || receive_ns - last_index_ns >= F::kIndexStrideNs) {
@@ -207,11 +183,12 @@ void SessionFile::recover() {
         std::string_view topic, payload;
         if (splitMessage(body, topic, payload) && codec.decode(topic, payload, envelope) == stream::DecodeStatus::Ok)
           statistics_.observe(envelope, receive_ns);
-      } else if (type == RecordType::Attachment && body.size() >= 3) {
+      } else if (type == RecordType::Attachment && body.size() >= F::kAttachmentHeadSize) {
         const auto name_len = F::load<std::uint16_t>(reinterpret_cast<const std::uint8_t*>(body.data()) + 1);
-        if (body.size() >= 3u + name_len)
-          statistics_.observeAttachment({static_cast<std::uint8_t>(body[0]), std::string(body.substr(3, name_len)), pos,
-                                         body.size() - 3 - name_len});
+        if (body.size() >= F::kAttachmentHeadSize + name_len)
+          statistics_.observeAttachment({static_cast<std::uint8_t>(body[0]),
+                                         std::string(body.substr(F::kAttachmentHeadSize, name_len)), pos,
+                                         body.size() - F::kAttachmentHeadSize - name_len});
       }
       last_data_end = pos + len;
     }
@@ -235,8 +212,8 @@ void SessionFile::forEach(std::uint64_t from, const std::function<bool(const Rec
     const std::uint8_t* head = data_ + pos;
     RecordView r;
     r.offset = pos;
-    r.type = static_cast<RecordType>(head[12]);
-    r.receive_ns = F::load<std::int64_t>(head + 16);
+    r.type = static_cast<RecordType>(F::typeOf(head));
+    r.receive_ns = F::load<std::int64_t>(head + F::kRecordReceiveAt);
     r.body = std::string_view(reinterpret_cast<const char*>(head + F::kRecordHeadSize), len - F::kRecordHeadSize);
     pos += len;
     if (!visit(r)) return;
@@ -264,13 +241,14 @@ std::optional<std::string> SessionFile::attachment(std::uint8_t kind, std::strin
   for (const auto& a : statistics_.attachments()) {
     if (a.kind != kind) continue;
     const std::size_t len = validRecordAt(a.offset, data_end_, nullptr);
-    if (len == 0 || data_[a.offset + 12] != static_cast<std::uint8_t>(RecordType::Attachment)) continue;
+    if (len == 0 || F::typeOf(data_ + a.offset) != static_cast<std::uint8_t>(RecordType::Attachment)) continue;
     const std::uint8_t* body = data_ + a.offset + F::kRecordHeadSize;
     const std::size_t body_len = len - F::kRecordHeadSize;
     const auto name_len = F::load<std::uint16_t>(body + 1);
-    if (body_len < 3u + name_len) continue;
-    if (name) name->assign(reinterpret_cast<const char*>(body + 3), name_len);
-    return std::string(reinterpret_cast<const char*>(body + 3 + name_len), body_len - 3 - name_len);
+    if (body_len < F::kAttachmentHeadSize + name_len) continue;
+    const std::uint8_t* name_at = body + F::kAttachmentHeadSize;
+    if (name) name->assign(reinterpret_cast<const char*>(name_at), name_len);
+    return std::string(reinterpret_cast<const char*>(name_at + name_len), body_len - F::kAttachmentHeadSize - name_len);
   }
   return std::nullopt;
 }
@@ -310,32 +288,14 @@ SessionFile::RepairReport SessionFile::repair(const std::string& path) {
     file.statistics().toJson(j);
     summary = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   }
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
-  if (fd < 0) throw SessionError(path, std::string("cannot open for repair: ") + std::strerror(errno));
+  const base::UniqueFd fd(::open(path.c_str(), O_WRONLY | O_CLOEXEC));
+  if (!fd.valid()) throw SessionError(path, std::string("cannot open for repair: ") + std::strerror(errno));
   std::string tail;
-  std::string index_body;
-  F::put<std::uint32_t>(index_body, static_cast<std::uint32_t>(index.size()));
-  for (const auto& e : index) {
-    F::put<std::uint64_t>(index_body, e.offset);
-    F::put<std::int64_t>(index_body, e.receive_ns);
-    F::put<std::uint64_t>(index_body, e.ordinal);
-  }
-  const std::uint64_t index_offset = data_end;
-  F::appendRecord(tail, RecordType::Index, 0, index_body);
-  const std::uint64_t summary_offset = data_end + tail.size();
-  F::appendRecord(tail, RecordType::Summary, 0, summary);
-  std::string footer;
-  F::put<std::uint64_t>(footer, index_offset);
-  F::put<std::uint64_t>(footer, summary_offset);
-  F::put<std::uint64_t>(footer, data_end);
-  footer.append(F::kFooterMagic, sizeof F::kFooterMagic);
-  F::appendRecord(tail, RecordType::Footer, 0, footer);
-  bool ok = ::ftruncate(fd, static_cast<off_t>(data_end)) == 0 &&
-            ::pwrite(fd, tail.data(), tail.size(), static_cast<off_t>(data_end)) == static_cast<ssize_t>(tail.size()) &&
-            ::fsync(fd) == 0;
-  const int err = errno;
-  ::close(fd);
-  if (!ok) throw SessionError(path, std::string("repair failed: ") + std::strerror(err));
+  F::appendClosingRecords(tail, data_end, 0, index, summary);
+  const bool ok = ::ftruncate(fd.get(), static_cast<off_t>(data_end)) == 0 &&
+                  ::pwrite(fd.get(), tail.data(), tail.size(), static_cast<off_t>(data_end)) == static_cast<ssize_t>(tail.size()) &&
+                  ::fsync(fd.get()) == 0;
+  if (!ok) throw SessionError(path, std::string("repair failed: ") + std::strerror(errno));
   report.size = data_end + tail.size();
   return report;
 }

@@ -17,8 +17,8 @@ SessionWriter::SessionWriter(std::string path, WriterOptions options) : path_(st
   struct stat st {};
   if (::stat(path_.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) throw SessionError(path_, "is a directory, expected a file path");
   const int flags = O_WRONLY | O_CREAT | O_CLOEXEC | (options_.overwrite ? O_TRUNC : O_EXCL);
-  fd_ = ::open(path_.c_str(), flags, 0644);
-  if (fd_ < 0) {
+  fd_ = base::UniqueFd(::open(path_.c_str(), flags, 0644));
+  if (!fd_.valid()) {
     const int err = errno;
     if (err == EEXIST) throw SessionError(path_, "file exists; refusing to overwrite it (use --force)");
     throw SessionError(path_, std::string("cannot create: ") + std::strerror(err));
@@ -30,17 +30,16 @@ SessionWriter::SessionWriter(std::string path, WriterOptions options) : path_(st
 }
 
 SessionWriter::~SessionWriter() {
-  if (fd_ >= 0 && !failed_) {
+  if (fd_.valid() && !failed_) {
     try {
       close();
     } catch (...) {  // destructors must not throw; the file stays recoverable
     }
   }
-  if (fd_ >= 0) ::close(fd_);
 }
 
 void SessionWriter::beginRecord(std::int64_t receive_ns, std::size_t body_size) {
-  if (fd_ < 0) throw SessionError(path_, "append after close");
+  if (!fd_.valid()) throw SessionError(path_, "append after close");
   if (body_size > SessionFormat::kMaxBody)
     throw SessionError(path_, "record of " + std::to_string(body_size) + " bytes exceeds the " +
                                   std::to_string(SessionFormat::kMaxBody) + "-byte limit");
@@ -85,7 +84,7 @@ void SessionWriter::appendRecorderInfo(std::int64_t receive_ns, std::string_view
 
 void SessionWriter::writeAll(const char* data, std::size_t size) {
   while (size > 0) {
-    const ssize_t n = ::write(fd_, data, size);
+    const ssize_t n = ::write(fd_.get(), data, size);
     if (n < 0) {
       if (errno == EINTR) continue;
       const int err = errno;
@@ -101,11 +100,11 @@ void SessionWriter::writeAll(const char* data, std::size_t size) {
 }
 
 void SessionWriter::flush() {
-  if (fd_ < 0 || failed_) return;
+  if (!fd_.valid() || failed_) return;
   if (!buffer_.empty()) {
     writeAll(buffer_.data(), buffer_.size());
     buffer_.clear();
-    if (options_.sync && ::fdatasync(fd_) != 0 && errno != EINVAL && errno != EROFS) {
+    if (options_.sync && ::fdatasync(fd_.get()) != 0 && errno != EINVAL && errno != EROFS) {
       const int err = errno;
       failed_ = true;
       throw SessionError(path_, std::string("fdatasync failed: ") + std::strerror(err));
@@ -116,44 +115,23 @@ void SessionWriter::flush() {
 }
 
 void SessionWriter::close() {
-  if (fd_ < 0) return;
+  if (!fd_.valid()) return;
   if (failed_) {
-    ::close(fd_);
-    fd_ = -1;
+    fd_.reset();
     return;
   }
   flush();
-  const std::uint64_t data_end = file_offset_;
-  const std::int64_t now = statistics_.lastReceiveNs();
-  std::string index;
-  SessionFormat::put<std::uint32_t>(index, static_cast<std::uint32_t>(index_.size()));
-  for (const auto& e : index_) {
-    SessionFormat::put<std::uint64_t>(index, e.offset);
-    SessionFormat::put<std::int64_t>(index, e.receive_ns);
-    SessionFormat::put<std::uint64_t>(index, e.ordinal);
-  }
-  const std::uint64_t index_offset = file_offset_ + buffer_.size();
-  SessionFormat::appendRecord(buffer_, RecordType::Index, now, index);
   nlohmann::json summary;
   statistics_.toJson(summary);
-  const std::uint64_t summary_offset = file_offset_ + buffer_.size();
-  SessionFormat::appendRecord(buffer_, RecordType::Summary, now,
-                              summary.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
-  std::string footer;
-  SessionFormat::put<std::uint64_t>(footer, index_offset);
-  SessionFormat::put<std::uint64_t>(footer, summary_offset);
-  SessionFormat::put<std::uint64_t>(footer, data_end);
-  footer.append(SessionFormat::kFooterMagic, sizeof SessionFormat::kFooterMagic);
-  SessionFormat::appendRecord(buffer_, RecordType::Footer, now, footer);
+  SessionFormat::appendClosingRecords(buffer_, file_offset_, statistics_.lastReceiveNs(), index_,
+                                      summary.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   flush();
-  if (::fsync(fd_) != 0 && errno != EINVAL && errno != EROFS) {
+  if (::fsync(fd_.get()) != 0 && errno != EINVAL && errno != EROFS) {
     const int err = errno;
-    ::close(fd_);
-    fd_ = -1;
+    fd_.reset();
     throw SessionError(path_, std::string("fsync failed: ") + std::strerror(err));
   }
-  ::close(fd_);
-  fd_ = -1;
+  fd_.reset();
 }
 
 }  // namespace aspace::replay

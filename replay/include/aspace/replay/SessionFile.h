@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "aspace/base/FileMapping.h"
 #include "aspace/replay/SessionFormat.h"
 #include "aspace/replay/SessionStatistics.h"
 #include "aspace/replay/SessionWriter.h"
@@ -99,7 +100,8 @@ class SessionFile {
   std::uint64_t nextValidRecord(std::uint64_t from, std::uint64_t end) const;
 
   std::string path_;
-  const std::uint8_t* data_ = nullptr;
+  base::FileMapping map_;
+  const std::uint8_t* data_ = nullptr;  // map_.data()
   std::uint64_t size_ = 0;
   std::uint64_t data_end_ = 0;
   std::int64_t created_unix_ns_ = 0;

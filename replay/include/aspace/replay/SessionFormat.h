@@ -14,6 +14,7 @@
 #include <cstring>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace aspace::replay {
 
@@ -28,18 +29,44 @@ enum class RecordType : std::uint8_t {
   Footer = 6,      ///< u64 index_offset | u64 summary_offset | u64 data_end | "ASRFOOT\n"
 };
 
+/// One Index entry: a record's file offset, its receive time and how many records precede it.
+struct IndexEntry {
+  std::uint64_t offset = 0;
+  std::int64_t receive_ns = 0;
+  std::uint64_t ordinal = 0;  ///< records before this one
+};
+
 struct SessionFormat {
   static constexpr char kMagic[8] = {'\x89', 'A', 'S', 'R', '\r', '\n', '\x1a', '\n'};
   static constexpr std::uint16_t kMajor = 1;
   static constexpr std::uint16_t kMinor = 0;
   static constexpr std::size_t kHeaderSize = 32;
+  // Header fields: byte offsets.
+  static constexpr std::size_t kHeaderMajorAt = 8;
+  static constexpr std::size_t kHeaderCreatedAt = 16;
+  static constexpr std::size_t kHeaderCrcAt = 28;  ///< the CRC covers the bytes before it
   static constexpr std::uint32_t kSync = 0x0D5AE5A5u;
   static constexpr std::size_t kRecordHeadSize = 24;
+  // Record head fields: byte offsets from the sync word.
+  static constexpr std::size_t kRecordLengthAt = 4;
+  static constexpr std::size_t kRecordCrcAt = 8;
+  static constexpr std::size_t kRecordTypeAt = 12;  ///< the CRC covers the length, then from here on
+  static constexpr std::size_t kRecordReceiveAt = 16;
+  /// Record types 1..kLastRecordType are known; any other byte is corruption.
+  static constexpr std::uint8_t kLastRecordType = static_cast<std::uint8_t>(RecordType::Footer);
   /// Largest body a record may declare; anything larger is corruption (a wire message is far smaller).
   static constexpr std::uint32_t kMaxBody = 64u << 20;
   static constexpr std::size_t kFooterBodySize = 32;
   static constexpr std::size_t kFooterRecordSize = kRecordHeadSize + kFooterBodySize;
   static constexpr char kFooterMagic[8] = {'A', 'S', 'R', 'F', 'O', 'O', 'T', '\n'};
+  // Footer body fields: byte offsets.
+  static constexpr std::size_t kFooterIndexAt = 0;
+  static constexpr std::size_t kFooterSummaryAt = 8;
+  static constexpr std::size_t kFooterDataEndAt = 16;
+  static constexpr std::size_t kFooterMagicAt = 24;
+  static constexpr std::size_t kIndexEntrySize = 24;
+  /// Attachment body: u8 kind | u16 name_length, then the name and the bytes.
+  static constexpr std::size_t kAttachmentHeadSize = 3;
   static constexpr std::uint8_t kAttachmentModel = 1;
   /// One index entry per this much receive time (and the first record).
   static constexpr std::int64_t kIndexStrideNs = 250'000'000;
@@ -51,6 +78,14 @@ struct SessionFormat {
   /// Appends a record whose body is the concatenation of two parts (saves a copy for messages).
   static void appendRecord(std::string& out, RecordType type, std::int64_t receive_ns, std::string_view body_a,
                            std::string_view body_b);
+  /// Appends what a clean close writes after the data, which ends at byte `data_end` of the file
+  /// with `out` written from there: the Index, the Summary (JSON text) and the Footer record.
+  static void appendClosingRecords(std::string& out, std::uint64_t data_end, std::int64_t receive_ns,
+                                   const std::vector<IndexEntry>& index, std::string_view summary);
+  /// An Index body; false when its count does not match its size.
+  static bool parseIndex(std::string_view body, std::vector<IndexEntry>& out);
+  /// Type byte of the record at `head`.
+  static std::uint8_t typeOf(const std::uint8_t* head) { return head[kRecordTypeAt]; }
   /// CRC of a record from its head (bytes 0..23) and body.
   static std::uint32_t recordCrc(const std::uint8_t* head, std::string_view body);
 

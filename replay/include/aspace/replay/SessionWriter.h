@@ -9,6 +9,8 @@
 #include <string_view>
 #include <vector>
 
+#include "aspace/base/UniqueFd.h"
+#include "aspace/replay/SessionFormat.h"
 #include "aspace/replay/SessionStatistics.h"
 #include "aspace/stream/WireCodec.h"
 
@@ -17,12 +19,6 @@ namespace aspace::replay {
 struct WriterOptions {
   bool overwrite = false;  ///< replace an existing file (otherwise: error)
   bool sync = true;        ///< fdatasync after each flush (survives power loss, not only a crash)
-};
-
-struct IndexEntry {
-  std::uint64_t offset = 0;
-  std::int64_t receive_ns = 0;
-  std::uint64_t ordinal = 0;  ///< records before this one
 };
 
 class SessionWriter {
@@ -61,7 +57,7 @@ class SessionWriter {
   void writeAll(const char* data, std::size_t size);
   std::string path_;
   WriterOptions options_;
-  int fd_ = -1;
+  base::UniqueFd fd_;
   bool failed_ = false;
   std::string buffer_;
   std::uint64_t file_offset_ = 0;  // bytes written to the fd so far
