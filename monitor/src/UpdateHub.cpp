@@ -154,6 +154,31 @@ void UpdateHub::compose(Client& client, const BoardSnapshot& snapshot, std::stri
   out += ",\"sessions\":";
   appendNumber(out, static_cast<std::uint64_t>(snapshot.sessions.size()));
   out += ",\"rows\":[";
+  composeRows(client, snapshot, out);
+  out += "],\"details\":[";
+  std::vector<const EventEntry*> events;
+  composeDetails(client, snapshot, out, events);
+  // Marker labels, once per label set per page (a detail's dropout is in label order).
+  out += "],\"labels\":{";
+  composeLabels(client, snapshot, out);
+  out += '}';
+  std::sort(events.begin(), events.end(), [](auto* a, auto* b) { return a->seq < b->seq; });
+  out += ",\"events\":[";
+  for (std::size_t k = 0; k < events.size(); ++k) {
+    if (k) out += ',';
+    out += *events[k]->json;
+  }
+  out += "],\"trails\":{";
+  composeTrails(client, snapshot, out);
+  out += "},\"client\":";
+  composeClient(client, snapshot, out);
+  if (snapshot.stats) {
+    out += ",\"stats\":";
+    out += *snapshot.stats;
+  }
+}
+
+void UpdateHub::composeRows(Client& client, const BoardSnapshot& snapshot, std::string& out) {
   bool first = true;
   for (std::size_t i = 0; i < snapshot.sessions.size(); ++i) {
     const SessionSlice& slice = snapshot.sessions[i];
@@ -164,9 +189,12 @@ void UpdateHub::compose(Client& client, const BoardSnapshot& snapshot, std::stri
     first = false;
     out += *slice.row;
   }
-  out += "],\"details\":[";
-  first = true;
-  std::vector<const EventEntry*> events;
+}
+
+// The watched sessions' changed details; their events newer than the cursor go to `events`.
+void UpdateHub::composeDetails(Client& client, const BoardSnapshot& snapshot, std::string& out,
+                               std::vector<const EventEntry*>& events) {
+  bool first = true;
   for (std::size_t i = 0; i < snapshot.sessions.size(); ++i) {
     const SessionSlice& slice = snapshot.sessions[i];
     auto& cursor = client.cursors_[i];
@@ -177,19 +205,19 @@ void UpdateHub::compose(Client& client, const BoardSnapshot& snapshot, std::stri
       first = false;
       out += *slice.detail;
     }
-    if (slice.events) {
-      for (const auto& e : *slice.events) {
-        if (e.number <= cursor.event) continue;
-        // A jump past the cursor: those events left the ring before this connection caught up.
-        if (cursor.event > 0 && e.number > cursor.event + 1) client.events_dropped_ += e.number - cursor.event - 1;
-        cursor.event = e.number;
-        events.push_back(&e);
-      }
+    if (!slice.events) continue;
+    for (const auto& e : *slice.events) {
+      if (e.number <= cursor.event) continue;
+      // A jump past the cursor: those events left the ring before this connection caught up.
+      if (cursor.event > 0 && e.number > cursor.event + 1) client.events_dropped_ += e.number - cursor.event - 1;
+      cursor.event = e.number;
+      events.push_back(&e);
     }
   }
-  // Marker labels, once per label set per page (a detail's dropout is in label order).
-  out += "],\"labels\":{";
-  first = true;
+}
+
+void UpdateHub::composeLabels(Client& client, const BoardSnapshot& snapshot, std::string& out) {
+  bool first = true;
   for (std::size_t i = 0; i < snapshot.sessions.size(); ++i) {
     const SessionSlice& slice = snapshot.sessions[i];
     auto& cursor = client.cursors_[i];
@@ -201,16 +229,11 @@ void UpdateHub::compose(Client& client, const BoardSnapshot& snapshot, std::stri
     out += ':';
     out += *slice.labels;
   }
-  out += '}';
-  std::sort(events.begin(), events.end(), [](auto* a, auto* b) { return a->seq < b->seq; });
-  out += ",\"events\":[";
-  for (std::size_t k = 0; k < events.size(); ++k) {
-    if (k) out += ',';
-    out += *events[k]->json;
-  }
-  // Trajectory points newer than the connection's cursor: [seq, phase, a0, a1, a2, status].
-  out += "],\"trails\":{";
-  first = true;
+}
+
+// Trajectory points newer than the connection's cursor: [seq, phase, a0, a1, a2, status].
+void UpdateHub::composeTrails(Client& client, const BoardSnapshot& snapshot, std::string& out) {
+  bool first = true;
   for (std::size_t i = 0; i < snapshot.sessions.size(); ++i) {
     const SessionSlice& slice = snapshot.sessions[i];
     auto& cursor = client.cursors_[i];
@@ -248,7 +271,11 @@ void UpdateHub::compose(Client& client, const BoardSnapshot& snapshot, std::stri
     }
     out += "]}";
   }
-  out += "},\"client\":{\"id\":";
+}
+
+// The connection's own counters and the sessions it watches.
+void UpdateHub::composeClient(const Client& client, const BoardSnapshot& snapshot, std::string& out) {
+  out += "{\"id\":";
   appendNumber(out, client.id_);
   out += ",\"coalesced\":";
   appendNumber(out, client.coalesced_);
@@ -257,7 +284,7 @@ void UpdateHub::compose(Client& client, const BoardSnapshot& snapshot, std::stri
   out += ",\"trail_dropped\":";
   appendNumber(out, client.trail_dropped_);
   out += ",\"watching\":[";
-  first = true;
+  bool first = true;
   for (std::size_t i = 0; i < snapshot.sessions.size(); ++i) {
     if (!client.cursors_[i].watching) continue;
     if (!first) out += ',';
@@ -265,10 +292,6 @@ void UpdateHub::compose(Client& client, const BoardSnapshot& snapshot, std::stri
     appendName(out, *snapshot.sessions[i].name);
   }
   out += "]}";
-  if (snapshot.stats) {
-    out += ",\"stats\":";
-    out += *snapshot.stats;
-  }
 }
 
 }  // namespace aspace::monitor

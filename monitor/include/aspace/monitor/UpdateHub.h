@@ -87,6 +87,13 @@ class UpdateHub {
 
  private:
   void compose(Client& client, const BoardSnapshot& snapshot, std::string& out);
+  // The parts of one update, each advancing the client's cursors past what it writes.
+  static void composeRows(Client& client, const BoardSnapshot& snapshot, std::string& out);
+  static void composeDetails(Client& client, const BoardSnapshot& snapshot, std::string& out,
+                             std::vector<const EventEntry*>& events);
+  static void composeLabels(Client& client, const BoardSnapshot& snapshot, std::string& out);
+  static void composeTrails(Client& client, const BoardSnapshot& snapshot, std::string& out);
+  static void composeClient(const Client& client, const BoardSnapshot& snapshot, std::string& out);
 
   const int max_clients_;
   const int max_watch_;
