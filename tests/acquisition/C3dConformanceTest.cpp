@@ -235,11 +235,11 @@ void expectPyC3dRead(const Recording& r, nlohmann::json j, bool samples) {
 }
 
 std::vector<RecordingEvent> gaitEvents() {
-  return {{"Foot Strike", "Right", 1.0 + 1 / 60.0, "right heel strike"},
-          {"Foot Off", "Left", 1.2, ""},
-          {"Keyframe 1", "General", 1.3, "key-frame 1"},
-          {"Foot Strike", "Left", 1.55, "left heel strike"},
-          {"Foot Off", "Right", 1.75, ""}};
+  return {{"Foot Strike", "Right", 1.0 + 1 / 60.0, "right heel strike", ""},
+          {"Foot Off", "Left", 1.2, "", ""},
+          {"Keyframe 1", "General", 1.3, "key-frame 1", ""},
+          {"Foot Strike", "Left", 1.55, "left heel strike", ""},
+          {"Foot Off", "Right", 1.75, "", ""}};
 }
 
 }  // namespace
@@ -254,7 +254,7 @@ TEST(C3dConformance, EveryRuleHoldsForZUpYUpXUpAndNoDeclaredAxis) {
 TEST(C3dConformance, EveryRuleHoldsWithoutEventsWithManyEventsAndWithManyPoints) {
   expectConformant(walk(10, 3, 'z', {}));
   std::vector<RecordingEvent> many;
-  for (int i = 0; i < 255; ++i) many.push_back({"Keyframe " + std::to_string(i % 6 + 1), "General", 1.0 + i * 0.01, ""});
+  for (int i = 0; i < 255; ++i) many.push_back({"Keyframe " + std::to_string(i % 6 + 1), "General", 1.0 + i * 0.01, "", ""});
   expectConformant(walk(300, 2, 'y', many));  // more than the 18 header events, up to the 255 limit
   expectConformant(walk(5, 300, 'z', gaitEvents()));  // LABELS2 and DESCRIPTIONS2
 }
@@ -270,7 +270,7 @@ TEST(C3dConformance, PyC3dOpensEveryVariantAndReadsWhatWasWritten) {
   for (char up : {'z', 'y', 'x', '\0'}) variants.push_back(walk(60, 12, up, gaitEvents()));
   variants.push_back(walk(10, 3, 'z', {}));
   std::vector<RecordingEvent> many;
-  for (int i = 0; i < 255; ++i) many.push_back({"Keyframe " + std::to_string(i % 6 + 1), "General", 1.0 + i * 0.01, ""});
+  for (int i = 0; i < 255; ++i) many.push_back({"Keyframe " + std::to_string(i % 6 + 1), "General", 1.0 + i * 0.01, "", ""});
   variants.push_back(walk(300, 2, 'y', many));
   variants.push_back(walk(5, 300, 'z', gaitEvents()));
   variants.push_back(walk(70000, 1, 'z', gaitEvents()));  // read without its samples (long)
@@ -296,7 +296,7 @@ TEST(C3dConformance, PyC3dOpensEveryVariantAndReadsWhatWasWritten) {
 }
 
 TEST(C3dConformance, MoreEventsThanTheFormatHoldsAreRefusedNotDropped) {
-  std::vector<RecordingEvent> too_many(256, {"Keyframe 1", "General", 1.0, ""});
+  std::vector<RecordingEvent> too_many(256, {"Keyframe 1", "General", 1.0, "", ""});
   try {
     C3dWriter::encode(walk(10, 2, 'z', too_many));
     FAIL() << "expected an error";

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "TrainingJob.h"
+#include "common/FileBytes.h"
 
 namespace aspace::testing {
 
@@ -47,12 +48,7 @@ struct RunResult {
   std::string out, err;
 };
 
-inline std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+inline std::string slurp(const std::string& path) { return readBytes(path); }
 
 /// Runs `aspace ARGS` (arguments already shell-safe), capturing stdout and stderr.
 inline RunResult runAspace(const std::string& args, const std::string& tag) {

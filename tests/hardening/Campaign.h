@@ -28,6 +28,8 @@
 #include <thread>
 #include <vector>
 
+#include "common/FileBytes.h"
+
 namespace aspace::harden {
 
 /// The campaign's seed: every generated case is the same on every run.
@@ -45,16 +47,8 @@ inline int count(int n, int n_short) { return full() ? n : n_short; }
 
 inline std::string data(const std::string& rel) { return std::string(ASPACE_DATA_DIR) + "/" + rel; }
 
-inline std::string readBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-inline void writeBytes(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-}
+using aspace::testing::readBytes;
+using aspace::testing::writeBytes;
 
 /// A scratch directory for one class of cases, removed at the end.
 class Scratch {

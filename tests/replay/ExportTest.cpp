@@ -83,12 +83,12 @@ class Export : public ::testing::Test {
           events.publish(pe);
         }
         right.push_back(e.time_s);
-        expected_.push_back({"Stride Start", "Right", e.time_s - start, ""});
+        expected_.push_back({"Stride Start", "Right", e.time_s - start, "", ""});
       } else {
         proto::PhaseEvent pe = event(e.time_s);
         pe.mutable_keyframe()->set_index(keyframe++);
         pe.mutable_keyframe()->set_time_s(e.time_s);
-        expected_.push_back({"Keyframe " + std::to_string(keyframe), "General", e.time_s - start, ""});
+        expected_.push_back({"Keyframe " + std::to_string(keyframe), "General", e.time_s - start, "", ""});
         events.publish(pe);
       }
     }
@@ -474,7 +474,7 @@ TEST(ExportFootEvents, TheStagesFootEventsAreTheC3dsAtTheirTimesFromWire12And13)
         pe.mutable_foot()->set_time_s(e.time_s);
         s.add(pe, "events/" + session, session == "wire13" ? stream::WireCodec::kMinor : 2u);
       }
-      expected.push_back({e.label, e.context, e.time_s - start, ""});
+      expected.push_back({e.label, e.context, e.time_s - start, "", ""});
     }
     s.close();
   }

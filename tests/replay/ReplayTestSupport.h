@@ -17,6 +17,7 @@
 
 #include "aspace/acquisition/FileFrameSource.h"
 #include "aspace/acquisition/TrcReader.h"
+#include "common/FileBytes.h"
 
 namespace aspace::replay::testing {
 
@@ -123,15 +124,7 @@ inline bool waitForFile(const std::string& path, std::uintmax_t bytes, double ti
   return false;
 }
 
-inline std::string readBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-inline void writeBytes(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-}
+using aspace::testing::readBytes;
+using aspace::testing::writeBytes;
 
 }  // namespace aspace::replay::testing
