@@ -226,6 +226,7 @@ TEST_F(Replay, PausedStartsOnlyOnSigusr1) {
   Child recorder({"record", "--from", ep, "--out", out, "--flush-interval", "0.1", "--quiet"}, dir_->file("paused_r.log"));
   testing::waitForFile(out, 32);
   Child replayer({"replay", fast_, "--publish", ep, "--max", "--paused", "--wait-subscriber", "10"}, dir_->file("paused_p.log"));
+  ASSERT_TRUE(replayer.waitForHandler(SIGUSR1, 10000));  // SIGUSR1's default action would end it
   std::this_thread::sleep_for(std::chrono::milliseconds(700));
   const std::int64_t resumed = stream::MonotonicClock::nowNs();
   replayer.signal(SIGUSR1);

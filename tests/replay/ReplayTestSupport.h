@@ -18,6 +18,7 @@
 #include "aspace/acquisition/FileFrameSource.h"
 #include "aspace/acquisition/TrcReader.h"
 #include "common/FileBytes.h"
+#include "common/SignalReadiness.h"
 
 namespace aspace::replay::testing {
 
@@ -72,6 +73,8 @@ class Child {
     }
   }
   void signal(int sig) const { ::kill(pid_, sig); }
+  /// Waits until the process has installed its handler for `sig` (common/SignalReadiness.h).
+  bool waitForHandler(int sig, int timeout_ms) const { return test::waitUntilCatches(pid_, sig, timeout_ms); }
   /// Exit status (or 128 + signal); -1 on timeout (the child is then killed).
   int wait(double timeout_s = 30.0) {
     const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);

@@ -18,6 +18,7 @@
 #include <string>
 #include <thread>
 #include <vector>
+#include "common/SignalReadiness.h"
 
 extern char** environ;
 
@@ -129,22 +130,8 @@ class ChildProcess {
     }
     return false;
   }
-  /// Waits until the process catches `sig` (its SigCgt mask in /proc), i.e. has got as far as
-  /// installing its handler: a signal sent earlier would meet the default action, which a slow start
-  /// (a sanitizer build under load) makes likely for a fixed sleep.
-  bool waitForHandler(int sig, int timeout_ms) {
-    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
-    while (std::chrono::steady_clock::now() < until) {
-      const std::string status = readWholeFile("/proc/" + std::to_string(pid_) + "/status");
-      const auto at = status.find("SigCgt:");
-      if (at != std::string::npos) {
-        const unsigned long long caught = std::stoull(status.substr(at + 7), nullptr, 16);
-        if (caught & (1ULL << (sig - 1))) return true;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return false;
-  }
+  /// Waits until the process has installed its handler for `sig` (common/SignalReadiness.h).
+  bool waitForHandler(int sig, int timeout_ms) const { return waitUntilCatches(pid_, sig, timeout_ms); }
   pid_t pid() const { return pid_; }
 
  private:
