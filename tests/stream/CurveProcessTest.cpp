@@ -10,6 +10,7 @@
 #include <regex>
 
 #include "ChildProcess.h"
+#include "StatsLine.h"
 #include "aspace/base/FileError.h"
 #include "aspace/stream/CurveKeys.h"
 
@@ -38,12 +39,7 @@ std::string keyDirectory(const std::string& name) {
   return dir;
 }
 
-json listenStats(const ChildProcess& listener) {
-  auto all = lines(listener.err());
-  for (auto it = all.rbegin(); it != all.rend(); ++it)
-    if (it->starts_with("{")) return json::parse(*it);
-  return json();
-}
+json listenStats(const ChildProcess& listener) { return aspace::test::lastStatsLine(listener); }
 }  // namespace
 
 TEST(Curve, KeygenWritesASecretFileOnlyItsOwnerMayReadAndNeverOverwrites) {

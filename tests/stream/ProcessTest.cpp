@@ -7,6 +7,7 @@
 #include <zmq.hpp>
 
 #include "ChildProcess.h"
+#include "StatsLine.h"
 #include "aspace/stream/WireCodec.h"
 
 namespace ASPACE_TEST_FILE {  // this file's own names in a unity batch (tests/wrap_test_files.py)
@@ -26,12 +27,7 @@ std::vector<json> jsonLines(const std::string& text) {
   for (const auto& line : lines(text)) out.push_back(json::parse(line));
   return out;
 }
-json lastStats(const ChildProcess& listener) {
-  auto all = lines(listener.err());
-  for (auto it = all.rbegin(); it != all.rend(); ++it)
-    if (it->starts_with("{")) return json::parse(*it);
-  return json();
-}
+json lastStats(const ChildProcess& listener) { return aspace::test::lastStatsLine(listener); }
 }  // namespace
 
 TEST(CaptureListen, EveryFrameOfARecordingInOrderAtMaxSpeed) {
