@@ -300,6 +300,14 @@ void SessionBoard::onEvent(Session& s, const proto::PhaseEvent& e) {
       ++s.summaries;
       break;
     }
+    case proto::PhaseEvent::kFoot: {  // wire 1.1: a detected foot strike or foot off
+      const proto::FootEvent& f = e.foot();
+      j.key("type").string("foot");
+      j.key("foot").string(f.foot() == proto::FOOT_LEFT ? "left" : f.foot() == proto::FOOT_RIGHT ? "right" : "unknown");
+      j.key("kind").string(f.kind() == proto::FOOT_OFF ? "off" : f.kind() == proto::FOOT_STRIKE ? "strike" : "unknown");
+      j.key("foot_time_s").number(f.time_s());
+      break;
+    }
     default: j.key("type").string("event"); break;  // a kind this build does not know (a newer minor)
   }
   j.endObject();

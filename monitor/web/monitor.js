@@ -511,7 +511,8 @@
       if (e.phase_seen === null || now - e.seen_ms > 2000) continue;
       const a = angle(e.phase_seen);
       g.globalAlpha = 1 - (now - e.seen_ms) / 2000;
-      g.fillStyle = e.type === 'stride' ? '#1f8a4c' : e.type === 'tracking' ? '#c62828' : '#2962ff';
+      g.fillStyle = e.type === 'stride' ? '#1f8a4c' : e.type === 'tracking' ? '#c62828'
+        : e.type === 'foot' ? (e.kind === 'strike' ? '#ef6c00' : '#8d6e63') : '#2962ff';
       g.beginPath();
       g.arc(cx + (r - 16) * Math.cos(a), cy + (r - 16) * Math.sin(a), 4, 0, 2 * Math.PI);
       g.fill();
@@ -692,6 +693,7 @@
       else if (e.type === 'stride') text += `stride ${e.stride} completed, ${e.duration_s.toFixed(3)} s, ${e.cadence.toFixed(1)} steps/min`;
       else if (e.type === 'tracking') text += `tracking ${e.from} → ${e.to} (${e.reason})`;
       else if (e.type === 'summary') text += `stride ${e.stride} deviation summary`;
+      else if (e.type === 'foot') text += `${e.foot} foot ${e.kind === 'off' ? 'off' : 'strike'}` + (Math.abs(e.foot_time_s - e.time_s) > 5e-4 ? ` (happened at ${e.foot_time_s.toFixed(3)} s)` : '');
       else text += e.type;
       li.textContent = text;
       items.appendChild(li);

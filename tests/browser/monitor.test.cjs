@@ -84,6 +84,16 @@ async function main() {
     return events.length;
   };
   step(`events in order (${await checkEvents()} checked)`);
+  // Foot events (wire 1.1) reach the page: strikes and offs of both feet, and the list names them.
+  await P.waitFor('strikes and foot offs of both feet in the session view', async () => {
+    const kinds = await page.evaluate(() => (window.aspaceMonitor.state.events.get('02_01') || [])
+      .filter((e) => e.type === 'foot').map((e) => `${e.foot} foot ${e.kind}`));
+    const shown = await page.$$eval('.panel[data-session="02_01"] .events li[data-type="foot"]',
+      (els) => els.filter((e) => /(right|left) foot (strike|off)/.test(e.textContent)).length);
+    return shown > 0 && ['right foot strike', 'left foot strike', 'right foot off', 'left foot off'].every((k) => kinds.includes(k));
+  }, 15000);
+  step('foot strikes and offs of both feet shown');
+
   if (shots) await page.screenshot({ path: path.join(shots, 'monitor.png'), fullPage: true });
 
   // 4. The capture restarts: the page shows the sessions again with a new generation and live phase.

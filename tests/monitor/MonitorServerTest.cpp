@@ -171,7 +171,7 @@ TEST(MonitorServer, AMalformedClientMessageClosesOnlyItsConnection) {
   const std::uint64_t id = helloClient(hello);
   ASSERT_NE(id, 0u) << hello;
 
-  for (const std::string body : {std::string("{not json"), std::string(R"({"client":"x","sessions":[]})"),
+  for (const std::string& body : {std::string("{not json"), std::string(R"({"client":"x","sessions":[]})"),
                                  R"({"client":)" + std::to_string(id) + R"(,"sessions":["bad/name"]})"}) {
     Connection bad(port);
     bad.send("POST /api/watch HTTP/1.1\r\nHost: localhost\r\nContent-Type: application/json\r\nContent-Length: " +

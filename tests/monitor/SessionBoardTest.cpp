@@ -195,6 +195,38 @@ TEST(SessionBoard, EventsAreNumberedPerSessionOrderedAcrossSessionsAndBounded) {
   EXPECT_EQ(board.counters().events, 40u);
 }
 
+TEST(SessionBoard, FootEventsAreShownWithFootKindAndTheirOwnTime) {
+  SessionBoard board(monitor::BoardLimits{});
+  const auto foot = [](std::uint64_t seq, proto::Foot side, proto::FootEventKind kind, double t) {
+    proto::PhaseEvent e;
+    e.set_session("a");
+    e.set_epoch(7);
+    e.set_sequence(seq);
+    e.set_time_s(t + 0.05);  // reported a little after it happened
+    e.mutable_foot()->set_foot(side);
+    e.mutable_foot()->set_kind(kind);
+    e.mutable_foot()->set_time_s(t);
+    stream::WireCodec::stamp(e);
+    return stream::Envelope{{stream::TopicKind::Events, "a"}, e};
+  };
+  board.apply(foot(0, proto::FOOT_RIGHT, proto::FOOT_STRIKE, 1.25), 1);
+  board.apply(foot(1, proto::FOOT_LEFT, proto::FOOT_OFF, 1.5), 1);
+  board.apply(foot(2, proto::FOOT_UNSPECIFIED, proto::FOOT_EVENT_UNSPECIFIED, 1.75), 1);
+  const auto snap = board.snapshot(1, {"a"}, nullptr);
+  const auto& events = *snap->sessions.at(0).events;
+  ASSERT_EQ(events.size(), 3u);
+  const json strike = json::parse(*events[0].json), off = json::parse(*events[1].json), odd = json::parse(*events[2].json);
+  EXPECT_EQ(strike["type"], "foot");
+  EXPECT_EQ(strike["foot"], "right");
+  EXPECT_EQ(strike["kind"], "strike");
+  EXPECT_DOUBLE_EQ(strike["foot_time_s"].get<double>(), 1.25);
+  EXPECT_DOUBLE_EQ(strike["time_s"].get<double>(), 1.3);
+  EXPECT_EQ(off["foot"], "left");
+  EXPECT_EQ(off["kind"], "off");
+  EXPECT_EQ(odd["foot"], "unknown");
+  EXPECT_EQ(odd["kind"], "unknown");
+}
+
 TEST(SessionBoard, ForgedSequenceNumbersAreNotShownAndSessionsAreCapped) {
   // A phase message with sequence 2^64 - 2 (issue 14's forged number) must neither show on the
   // board nor make the genuine messages after it stale.
