@@ -41,7 +41,10 @@ bool Publisher::sendRaw(std::string_view topic, std::string_view payload) {
       ++counters_.send_failures;
       return false;
     }
-  } catch (const zmq::error_t&) {
+  } catch (const zmq::error_t& e) {
+    // Only an interrupted send is an ordinary failure (counted, the caller goes on); anything else
+    // (a closed context, a socket in the wrong state) is a bug or a shutdown the caller must see.
+    if (e.num() != EINTR) throw std::runtime_error("publisher " + endpoint_ + ": send failed: " + e.what());
     ++counters_.send_failures;
     return false;
   }
@@ -84,8 +87,9 @@ int Publisher::pollSubscriptions(int timeout_ms) {
       }
     }
     counters_.distinct_subscriptions = subscribed_.size();
-  } catch (const zmq::error_t&) {
+  } catch (const zmq::error_t& e) {
     // EINTR during shutdown: the caller's loop checks ShutdownSignal.
+    if (e.num() != EINTR) throw std::runtime_error("publisher " + endpoint_ + ": reading subscriptions failed: " + e.what());
   }
   return subscribed;
 }

@@ -53,8 +53,8 @@ int Subscriber::maintainConnections() {
       zmq_disconnect(socket_.handle(), where.c_str());  // the dead session, if it is still there
       if (zmq_connect(socket_.handle(), where.c_str()) == 0) ++renewed;
     }
-  } catch (const zmq::error_t&) {
-    // EINTR: the next call looks again.
+  } catch (const zmq::error_t& e) {
+    if (e.num() != EINTR) throw;  // EINTR: the next call looks again; anything else is not ordinary
   }
   return renewed;
 }
