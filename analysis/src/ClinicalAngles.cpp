@@ -1,4 +1,5 @@
 #include "aspace/analysis/ClinicalAngles.h"
+#include "aspace/analysis/AngleUnits.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -10,7 +11,7 @@ namespace aspace::analysis {
 namespace {
 
 constexpr double nan_value = std::numeric_limits<double>::quiet_NaN();
-constexpr double degrees = 180.0 / std::numbers::pi;
+constexpr double degrees = kDegreesPerRadian;
 
 constexpr std::array<std::string_view, kClinicalChannelCount> channel_names = {
     "left_hip_flexion",    "left_hip_abduction",    "left_hip_rotation",

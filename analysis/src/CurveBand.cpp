@@ -1,5 +1,7 @@
 #include "aspace/analysis/CurveBand.h"
 
+#include "aspace/analysis/CurveStatistics.h"
+
 namespace aspace::analysis {
 
 CurveBand& CurveBand::compute(const std::vector<Eigen::MatrixXd>& curves) {
@@ -11,7 +13,6 @@ CurveBand& CurveBand::compute(const std::vector<Eigen::MatrixXd>& curves) {
     return *this;
   }
   const Eigen::Index U = curves[0].rows(), d = curves[0].cols();
-  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(U, d);
   for (const auto& c : curves) {
     if (c.rows() != U || c.cols() != d || U == 0) {
       status_ = Status::ShapeMismatch;
@@ -21,12 +22,8 @@ CurveBand& CurveBand::compute(const std::vector<Eigen::MatrixXd>& curves) {
       status_ = Status::NonFinite;
       return *this;
     }
-    sum += c;
   }
-  mean_ = sum / double(count_);
-  Eigen::MatrixXd sq = Eigen::MatrixXd::Zero(U, d);
-  for (const auto& c : curves) sq += (c - mean_).cwiseAbs2();
-  sd_ = (sq / double(count_ - 1)).cwiseSqrt();
+  curveMeanSd(curves, mean_, sd_);
   status_ = Status::Ok;
   return *this;
 }

@@ -1,27 +1,22 @@
 #include "aspace/analysis/StrideComparison.h"
 
+#include "aspace/analysis/AngleUnits.h"
 #include <algorithm>
 #include <cmath>
 #include <map>
 
 #include "aspace/analysis/CurvePermutationTest.h"
+#include "aspace/analysis/CurveStatistics.h"
 #include "aspace/analysis/TrialBootstrap.h"
 
 namespace aspace::analysis {
 namespace {
 
-// Mean and sample SD (n − 1; 0 with one curve) of curves of one shape; false when not finite.
+// Mean and sample SD of curves of one shape; false when not finite.
 bool meanSd(const std::vector<Eigen::MatrixXd>& curves, Eigen::MatrixXd& mean, Eigen::MatrixXd& sd) {
-  mean = Eigen::MatrixXd::Zero(curves[0].rows(), curves[0].cols());
-  for (const auto& c : curves) {
+  for (const auto& c : curves)
     if (!c.allFinite()) return false;
-    mean += c;
-  }
-  mean /= static_cast<double>(curves.size());
-  sd = Eigen::MatrixXd::Zero(mean.rows(), mean.cols());
-  if (curves.size() < 2) return true;
-  for (const auto& c : curves) sd += (c - mean).cwiseAbs2();
-  sd = (sd / static_cast<double>(curves.size() - 1)).cwiseSqrt();
+  curveMeanSd(curves, mean, sd);
   return true;
 }
 
@@ -42,6 +37,105 @@ void trialMeans(const std::vector<Eigen::MatrixXd>& curves, const std::vector<in
   }
   for (std::size_t j = 0; j < means.size(); ++j)
     means[j] = (means[j] / static_cast<double>(counts[j])).array().rowwise() * scale.array();
+}
+
+using ScOptions = StrideComparison::Options;
+
+// NamesMismatch when names, angular flags, limbs or trial labels do not match the curves' layout.
+bool scLabelsMatch(Eigen::Index n, const ScOptions& o, const std::vector<std::string>& names,
+                   std::size_t strideCountA, const std::vector<int>& trialsA, std::size_t strideCountB,
+                   const std::vector<int>& trialsB) {
+  return static_cast<Eigen::Index>(names.size()) == n &&
+         (o.angular.empty() || static_cast<Eigen::Index>(o.angular.size()) == n) &&
+         (o.limbs.empty() || static_cast<Eigen::Index>(o.limbs.size()) == n) &&
+         (trialsA.empty() || trialsA.size() == strideCountA) && (trialsB.empty() || trialsB.size() == strideCountB);
+}
+
+// The inference over trial means (the units): the permutation test and, when asked, the bootstrap;
+// descriptive only, with the reason, when a side has too few units or the test fails.
+void scInfer(const ScOptions& o, const std::vector<Eigen::MatrixXd>& unitsA, const std::vector<int>& countA,
+             const std::vector<Eigen::MatrixXd>& unitsB, const std::vector<int>& countB, CurvePermutationTest& test,
+             TrialBootstrap& boot, StrideComparison::Inference& inf) {
+  if (inf.trialsA < o.minTrials || inf.trialsB < o.minTrials) {
+    const std::string& ua = o.unitA;
+    const std::string& ub = o.unitB;
+    const std::string plural = ua == ub ? ua + "s" : "units", single = ua == ub ? ua : "unit";
+    inf.reason = "descriptive only: A has " + std::to_string(inf.trialsA) + " " + ua + "(s), B " + std::to_string(inf.trialsB) +
+                 " " + ub + "(s); inference (permutation over " + plural + ", " + single + " bootstrap) needs at least " +
+                 std::to_string(o.minTrials) + " " + plural + " per performer" + (inf.bands ? "" : "; one stride on a side: no SD band");
+  } else if (test.compute(unitsA, unitsB).info() != CurvePermutationTest::Status::Ok) {
+    inf.reason = "descriptive only: the permutation test failed on the trial means";
+  } else {
+    inf.computed = true;
+    inf.permutations = test.permutations();
+    inf.exhaustive = test.exhaustive();
+    inf.smallestP = 1.0 / test.permutations();
+    inf.overallThreshold = test.overallThreshold();
+    inf.overallPValue = test.overallPValue();
+    if (o.bootstrap > 1 && boot.compute(unitsA, countA, unitsB, countB).info() == TrialBootstrap::Status::Ok)
+      inf.bootstrapResamples = o.bootstrap;
+  }
+}
+
+// The inference's per-dimension part: statistic, threshold, p, significant samples, bootstrap intervals.
+void scDimensionInference(Eigen::Index d, const StrideComparison::Inference& inf, const CurvePermutationTest& test,
+                          const TrialBootstrap& boot, StrideComparison::Dimension& out) {
+  out.t = test.t().col(d);
+  out.threshold = test.threshold()(d);
+  out.pValue = test.pValue()(d);
+  out.significant = out.t.array().abs() > out.threshold;
+  if (inf.bootstrapResamples > 0) {
+    out.offsetInterval = {boot.offsetLow()(d), boot.offsetHigh()(d)};
+    out.shapeInterval = {boot.shapeLow()(d), boot.shapeHigh()(d)};
+    out.rmsInterval = {boot.rmsLow()(d), boot.rmsHigh()(d)};
+    out.differenceLow = boot.differenceLow().col(d);
+    out.differenceHigh = boot.differenceHigh().col(d);
+  }
+}
+
+// One dimension's descriptive figures (in output units): means, SDs, difference and its parts.
+void scDescribeDimension(const Eigen::VectorXd& meanA, const Eigen::VectorXd& sdA, const Eigen::VectorXd& meanB,
+                         const Eigen::VectorXd& sdB, double scale, StrideComparison::Dimension& out) {
+  const Eigen::Index U = meanA.size();
+  out.meanA = meanA * scale;
+  out.meanB = meanB * scale;
+  out.sdA = sdA * scale;
+  out.sdB = sdB * scale;
+  out.difference = out.meanA - out.meanB;
+  const TrialBootstrap::Effect e = TrialBootstrap::effect(out.difference);
+  out.rmsDifference = e.rms;
+  out.offset = e.offset;
+  out.shapeRms = e.shapeRms;
+  Eigen::Index arg;
+  out.maxAbsDifference = out.difference.cwiseAbs().maxCoeff(&arg);
+  out.maxDifferenceSample = static_cast<int>(arg);
+  out.maxDifferencePhase = double(arg) / double(U);
+  out.rangeA = out.meanA.maxCoeff() - out.meanA.minCoeff();
+  out.rangeB = out.meanB.maxCoeff() - out.meanB.minCoeff();
+  out.significant = Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(U, false);
+}
+
+// Limbs in first-seen order, each the RMS over its dimensions (share: the mean).
+std::vector<StrideComparison::Limb> scLimbs(const std::vector<StrideComparison::Dimension>& dimensions) {
+  struct Acc { double rms2 = 0, off2 = 0, shape2 = 0, share = 0; int count = 0; };
+  std::map<std::string, Acc> limbs;
+  std::vector<std::string> order;
+  for (const StrideComparison::Dimension& d : dimensions) {
+    if (!limbs.count(d.limb)) order.push_back(d.limb);
+    Acc& acc = limbs[d.limb];
+    acc.rms2 += d.rmsDifference * d.rmsDifference;
+    acc.off2 += d.offset * d.offset;
+    acc.shape2 += d.shapeRms * d.shapeRms;
+    acc.share += d.significantShare;
+    acc.count += 1;
+  }
+  std::vector<StrideComparison::Limb> out;
+  for (const std::string& name : order) {
+    const Acc& a = limbs[name];
+    out.push_back({name, std::sqrt(a.rms2 / a.count), std::sqrt(a.off2 / a.count), std::sqrt(a.shape2 / a.count),
+                   a.share / a.count});
+  }
+  return out;
 }
 
 }  // namespace
@@ -66,10 +160,7 @@ StrideComparison& StrideComparison::compute(const std::vector<Eigen::MatrixXd>& 
         status_ = Status::ShapeMismatch;
         return *this;
       }
-  if (static_cast<Eigen::Index>(names.size()) != n ||
-      (!options_.angular.empty() && static_cast<Eigen::Index>(options_.angular.size()) != n) ||
-      (!options_.limbs.empty() && static_cast<Eigen::Index>(options_.limbs.size()) != n) ||
-      (!trialsA.empty() && trialsA.size() != curvesA.size()) || (!trialsB.empty() && trialsB.size() != curvesB.size())) {
+  if (!scLabelsMatch(n, options_, names, curvesA.size(), trialsA, curvesB.size(), trialsB)) {
     status_ = Status::NamesMismatch;
     return *this;
   }
@@ -79,7 +170,7 @@ StrideComparison& StrideComparison::compute(const std::vector<Eigen::MatrixXd>& 
     return *this;
   }
   Eigen::RowVectorXd scale(n);
-  for (Eigen::Index d = 0; d < n; ++d) scale(d) = options_.angular.empty() || options_.angular[d] ? 180.0 / M_PI : 1.0;
+  for (Eigen::Index d = 0; d < n; ++d) scale(d) = options_.angular.empty() || options_.angular[d] ? kDegreesPerRadian : 1.0;
 
   // The design: trials are the units of inference.
   std::vector<Eigen::MatrixXd> unitsA, unitsB;
@@ -94,25 +185,7 @@ StrideComparison& StrideComparison::compute(const std::vector<Eigen::MatrixXd>& 
   inf.bands = curvesA.size() >= 2 && curvesB.size() >= 2;
   CurvePermutationTest test({options_.alpha, options_.permutations, options_.seed});
   TrialBootstrap boot({options_.bootstrap, 1.0 - options_.alpha, options_.seed});
-  if (inf.trialsA < options_.minTrials || inf.trialsB < options_.minTrials) {
-    const std::string& ua = options_.unitA;
-    const std::string& ub = options_.unitB;
-    const std::string plural = ua == ub ? ua + "s" : "units", single = ua == ub ? ua : "unit";
-    inf.reason = "descriptive only: A has " + std::to_string(inf.trialsA) + " " + ua + "(s), B " + std::to_string(inf.trialsB) +
-                 " " + ub + "(s); inference (permutation over " + plural + ", " + single + " bootstrap) needs at least " +
-                 std::to_string(options_.minTrials) + " " + plural + " per performer" + (inf.bands ? "" : "; one stride on a side: no SD band");
-  } else if (test.compute(unitsA, unitsB).info() != CurvePermutationTest::Status::Ok) {
-    inf.reason = "descriptive only: the permutation test failed on the trial means";
-  } else {
-    inf.computed = true;
-    inf.permutations = test.permutations();
-    inf.exhaustive = test.exhaustive();
-    inf.smallestP = 1.0 / test.permutations();
-    inf.overallThreshold = test.overallThreshold();
-    inf.overallPValue = test.overallPValue();
-    if (options_.bootstrap > 1 && boot.compute(unitsA, countA, unitsB, countB).info() == TrialBootstrap::Status::Ok)
-      inf.bootstrapResamples = options_.bootstrap;
-  }
+  scInfer(options_, unitsA, countA, unitsB, countB, test, boot, inf);
 
   dimensions_.resize(n);
   for (Eigen::Index d = 0; d < n; ++d) {
@@ -120,54 +193,11 @@ StrideComparison& StrideComparison::compute(const std::vector<Eigen::MatrixXd>& 
     out.name = names[d];
     out.limb = options_.limbs.empty() ? names[d] : options_.limbs[d];
     out.angular = options_.angular.empty() || options_.angular[d];
-    out.meanA = meanA.col(d) * scale(d);
-    out.meanB = meanB.col(d) * scale(d);
-    out.sdA = sdA.col(d) * scale(d);
-    out.sdB = sdB.col(d) * scale(d);
-    out.difference = out.meanA - out.meanB;
-    const TrialBootstrap::Effect e = TrialBootstrap::effect(out.difference);
-    out.rmsDifference = e.rms;
-    out.offset = e.offset;
-    out.shapeRms = e.shapeRms;
-    Eigen::Index arg;
-    out.maxAbsDifference = out.difference.cwiseAbs().maxCoeff(&arg);
-    out.maxDifferenceSample = static_cast<int>(arg);
-    out.maxDifferencePhase = double(arg) / double(U);
-    out.rangeA = out.meanA.maxCoeff() - out.meanA.minCoeff();
-    out.rangeB = out.meanB.maxCoeff() - out.meanB.minCoeff();
-    out.significant = Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(U, false);
-    if (inf.computed) {
-      out.t = test.t().col(d);
-      out.threshold = test.threshold()(d);
-      out.pValue = test.pValue()(d);
-      out.significant = out.t.array().abs() > out.threshold;
-      if (inf.bootstrapResamples > 0) {
-        out.offsetInterval = {boot.offsetLow()(d), boot.offsetHigh()(d)};
-        out.shapeInterval = {boot.shapeLow()(d), boot.shapeHigh()(d)};
-        out.rmsInterval = {boot.rmsLow()(d), boot.rmsHigh()(d)};
-        out.differenceLow = boot.differenceLow().col(d);
-        out.differenceHigh = boot.differenceHigh().col(d);
-      }
-    }
+    scDescribeDimension(meanA.col(d), sdA.col(d), meanB.col(d), sdB.col(d), scale(d), out);
+    if (inf.computed) scDimensionInference(d, inf, test, boot, out);
     out.significantShare = out.significant.cast<double>().mean();
   }
-  struct Acc { double rms2 = 0, off2 = 0, shape2 = 0, share = 0; int count = 0; };
-  std::map<std::string, Acc> limbs;
-  std::vector<std::string> order;
-  for (const Dimension& d : dimensions_) {
-    if (!limbs.count(d.limb)) order.push_back(d.limb);
-    Acc& acc = limbs[d.limb];
-    acc.rms2 += d.rmsDifference * d.rmsDifference;
-    acc.off2 += d.offset * d.offset;
-    acc.shape2 += d.shapeRms * d.shapeRms;
-    acc.share += d.significantShare;
-    acc.count += 1;
-  }
-  for (const std::string& name : order) {
-    const Acc& a = limbs[name];
-    ranking_.push_back({name, std::sqrt(a.rms2 / a.count), std::sqrt(a.off2 / a.count), std::sqrt(a.shape2 / a.count),
-                        a.share / a.count});
-  }
+  ranking_ = scLimbs(dimensions_);
   byOffset_ = ranking_;
   byShape_ = ranking_;
   std::stable_sort(ranking_.begin(), ranking_.end(),

@@ -7,6 +7,102 @@
 
 namespace aspace::analysis {
 
+namespace {
+
+// A usable reference: at least two key-frames at increasing arcs in [0, 1) starting at 0, positive
+// weights, finite values (and phases when timing is weighted).
+bool synReferenceUsable(const Synchroniser::Reference& r, const Synchroniser::Options& o) {
+  const Eigen::Index K = r.keyFrames.rows(), m = r.keyFrames.cols();
+  bool ok = K >= 2 && r.arcs.size() == K && r.weights.size() == m && r.arcs(0) == 0.0 && r.keyFrames.allFinite() &&
+            (r.weights.array() > 0.0).all();
+  if (o.timingWeight != 0.0) ok = ok && o.timingWeight > 0.0 && r.phases.size() == K && r.phases.allFinite();
+  for (Eigen::Index k = 1; ok && k < K; ++k) ok = r.arcs(k) > r.arcs(k - 1) && r.arcs(k) < 1.0;
+  return ok;
+}
+
+// Cost of matching curve sample i (φ = i / S) to key-frame k: weighted squared distance, plus the
+// timing term (circular phase distance) when weighted.
+Eigen::MatrixXd synMatchCosts(const CubicSpline& curve, const Synchroniser::Reference& r, const Synchroniser::Options& o,
+                              int S) {
+  const Eigen::Index K = r.keyFrames.rows();
+  Eigen::MatrixXd cost(S, K);
+  Eigen::VectorXd y(r.keyFrames.cols());
+  const double period = curve.end() - curve.start();
+  for (int i = 0; i < S; ++i) {
+    curve.evaluate(curve.start() + period * i / S, y);
+    for (Eigen::Index k = 0; k < K; ++k) {
+      cost(i, k) = ((y.transpose() - r.keyFrames.row(k)).array().square() * r.weights.transpose().array()).sum();
+      if (o.timingWeight > 0.0) {
+        double gap = std::abs(static_cast<double>(i) / S - r.phases(k));
+        gap -= std::floor(gap);
+        gap = std::min(gap, 1.0 - gap);
+        cost(i, k) += o.timingWeight * gap * gap;
+      }
+    }
+  }
+  return cost;
+}
+
+// The cheapest cyclic monotone alignment: each key-frame's sample in the unrolled cycle.
+struct SynAlignment {
+  double cost = std::numeric_limits<double>::infinity();
+  std::vector<int> samples;
+};
+
+// Key-frame 0 at sample i0, the others strictly after it within one cycle, consecutive ones at least
+// `gap` samples apart. For each start, DP with a running prefix minimum: O(S² K) in total.
+SynAlignment synAlign(const Eigen::MatrixXd& cost, int gap) {
+  const int S = static_cast<int>(cost.rows());
+  const Eigen::Index K = cost.cols();
+  const double inf = std::numeric_limits<double>::infinity();
+  SynAlignment best;
+  best.samples.resize(K);
+  Eigen::MatrixXd D(S, K);
+  Eigen::MatrixXi from(S, K);
+  for (int i0 = 0; i0 < S; ++i0) {
+    D.setConstant(inf);
+    D(0, 0) = cost(i0, 0);
+    for (Eigen::Index k = 1; k < K; ++k) {
+      double runMin = inf;
+      int runArg = -1;
+      for (int j = gap; j < S; ++j) {  // j: offset from i0 in the unrolled cycle
+        if (D(j - gap, k - 1) < runMin) { runMin = D(j - gap, k - 1); runArg = j - gap; }
+        if (runArg >= 0) {
+          D(j, k) = runMin + cost((i0 + j) % S, k);
+          from(j, k) = runArg;
+        }
+      }
+    }
+    for (int j = gap; j <= S - gap; ++j)  // the wrap back to key-frame 0 keeps the gap too
+      if (D(j, K - 1) < best.cost) {
+        best.cost = D(j, K - 1);
+        int jj = j;
+        for (Eigen::Index k = K - 1; k >= 1; --k) { best.samples[k] = i0 + jj; jj = from(jj, k); }
+        best.samples[0] = i0;
+      }
+  }
+  return best;
+}
+
+// Sub-sample refinement: parabola through the costs around each match, kept monotone. Phases in the
+// unrolled cycle (before the whole-cycle shift).
+Eigen::VectorXd synRefine(const Eigen::MatrixXd& cost, const std::vector<int>& samples) {
+  const int S = static_cast<int>(cost.rows());
+  const Eigen::Index K = cost.cols();
+  Eigen::VectorXd unrolled(K);
+  for (Eigen::Index k = 0; k < K; ++k) {
+    const int j = samples[k];
+    const double a = cost(((j - 1) % S + S) % S, k), b = cost(j % S, k), c = cost((j + 1) % S, k);
+    const double denom = a - 2.0 * b + c;
+    // Clamped below half a sample so that refined matches stay strictly ordered.
+    const double offset = denom > 0.0 ? std::clamp(0.5 * (a - c) / denom, -0.45, 0.45) : 0.0;
+    unrolled(k) = (j + offset) / S;
+  }
+  return unrolled;
+}
+
+}  // namespace
+
 Synchroniser::Synchroniser(Reference reference, Options options)
     : reference_(std::move(reference)), options_(options) {}
 
@@ -26,14 +122,7 @@ double Synchroniser::phaseOfArc(double a) const {
 Synchroniser& Synchroniser::compute(const CubicSpline& curve) {
   status_ = Status::NotComputed;
   const Eigen::Index K = reference_.keyFrames.rows(), m = reference_.keyFrames.cols();
-  bool refOk = K >= 2 && reference_.arcs.size() == K && reference_.weights.size() == m &&
-               reference_.arcs(0) == 0.0 && reference_.keyFrames.allFinite() &&
-               (reference_.weights.array() > 0.0).all();
-  if (options_.timingWeight != 0.0)
-    refOk = refOk && options_.timingWeight > 0.0 && reference_.phases.size() == K && reference_.phases.allFinite();
-  for (Eigen::Index k = 1; refOk && k < K; ++k)
-    refOk = reference_.arcs(k) > reference_.arcs(k - 1) && reference_.arcs(k) < 1.0;
-  if (!refOk) {
+  if (!synReferenceUsable(reference_, options_)) {
     status_ = Status::InvalidReference;
     return *this;
   }
@@ -59,67 +148,14 @@ Synchroniser& Synchroniser::compute(const CubicSpline& curve) {
     status_ = Status::NoCorrespondence;
     return *this;
   }
-  // Cost of matching curve sample i (φ = i / S) to key-frame k.
-  Eigen::MatrixXd cost(S, K);
-  Eigen::VectorXd y(m);
-  const double period = curve.end() - curve.start();
-  for (int i = 0; i < S; ++i) {
-    curve_.evaluate(curve.start() + period * i / S, y);
-    for (Eigen::Index k = 0; k < K; ++k) {
-      cost(i, k) = ((y.transpose() - reference_.keyFrames.row(k)).array().square() *
-                    reference_.weights.transpose().array()).sum();
-      if (options_.timingWeight > 0.0) {
-        double gap = std::abs(static_cast<double>(i) / S - reference_.phases(k));
-        gap -= std::floor(gap);
-        gap = std::min(gap, 1.0 - gap);
-        cost(i, k) += options_.timingWeight * gap * gap;
-      }
-    }
-  }
-  // Cyclic monotone alignment: key-frame 0 at sample i0, the others strictly after it within one
-  // cycle. For each start, DP with a running prefix minimum: O(S² K) in total.
-  const double inf = std::numeric_limits<double>::infinity();
-  double best = inf;
-  std::vector<int> bestPath(K);
-  Eigen::MatrixXd D(S, K);
-  Eigen::MatrixXi from(S, K);
-  for (int i0 = 0; i0 < S; ++i0) {
-    D.setConstant(inf);
-    D(0, 0) = cost(i0, 0);
-    for (Eigen::Index k = 1; k < K; ++k) {
-      double runMin = inf;
-      int runArg = -1;
-      for (int j = gap; j < S; ++j) {  // j: offset from i0 in the unrolled cycle
-        if (D(j - gap, k - 1) < runMin) { runMin = D(j - gap, k - 1); runArg = j - gap; }
-        if (runArg >= 0) {
-          D(j, k) = runMin + cost((i0 + j) % S, k);
-          from(j, k) = runArg;
-        }
-      }
-    }
-    for (int j = gap; j <= S - gap; ++j)  // the wrap back to key-frame 0 keeps the gap too
-      if (D(j, K - 1) < best) {
-        best = D(j, K - 1);
-        int jj = j;
-        for (Eigen::Index k = K - 1; k >= 1; --k) { bestPath[k] = i0 + jj; jj = from(jj, k); }
-        bestPath[0] = i0;
-      }
-  }
-  if (!std::isfinite(best)) {
+  const Eigen::MatrixXd cost = synMatchCosts(curve_, reference_, options_, S);
+  const SynAlignment best = synAlign(cost, gap);
+  if (!std::isfinite(best.cost)) {
     status_ = Status::NoCorrespondence;
     return *this;
   }
-  cost_ = best;
-  // Sub-sample refinement: parabola through the costs around each match, kept monotone.
-  unrolled_.resize(K);
-  for (Eigen::Index k = 0; k < K; ++k) {
-    const int j = bestPath[k];
-    const double a = cost(((j - 1) % S + S) % S, k), b = cost(j % S, k), c = cost((j + 1) % S, k);
-    const double denom = a - 2.0 * b + c;
-    // Clamped below half a sample so that refined matches stay strictly ordered.
-    const double offset = denom > 0.0 ? std::clamp(0.5 * (a - c) / denom, -0.45, 0.45) : 0.0;
-    unrolled_(k) = (j + offset) / S;
-  }
+  cost_ = best.cost;
+  unrolled_ = synRefine(cost, best.samples);
   const double shift = std::floor(unrolled_(0));
   unrolled_.array() -= shift;
   for (Eigen::Index k = 1; k < K; ++k)
@@ -133,6 +169,8 @@ Synchroniser& Synchroniser::compute(const CubicSpline& curve) {
   ownArcs_(K) = ownArcs_(0) + arc_.totalLength();
   // Resample: reference phase u in segment k maps linearly onto the curve's own arc length.
   const int U = std::max(options_.outputSamples, 1);
+  const double period = curve.end() - curve.start();
+  Eigen::VectorXd y(m);
   samples_.resize(U, m);
   samplePhases_.resize(U);
   for (int i = 0; i < U; ++i) {

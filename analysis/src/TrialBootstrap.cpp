@@ -1,21 +1,12 @@
 #include "aspace/analysis/TrialBootstrap.h"
 
+#include "aspace/analysis/SplitMix64.h"
+
 #include <algorithm>
 #include <cmath>
 
 namespace aspace::analysis {
 namespace {
-
-struct SplitMix {  // the same small generator as CurvePermutationTest: library-independent draws
-  std::uint64_t state;
-  std::uint64_t next() {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  int below(int n) { return static_cast<int>(next() % static_cast<std::uint64_t>(n)); }
-};
 
 // Percentile with linear interpolation between order statistics i and i + 1. Only those two are
 // placed (nth_element, then the smallest above), not the whole vector sorted: the same values as a
@@ -64,13 +55,13 @@ TrialBootstrap& TrialBootstrap::compute(const std::vector<Eigen::MatrixXd>& tria
   const int B = options_.resamples;
   // Draws first, as weights (stride count x times drawn, normalised), the same for every dimension,
   // so all intervals belong to one set of resamples; the means are then one product per dimension.
-  SplitMix rng{options_.seed};
+  SplitMix64 rng{options_.seed};
   auto weights = [&](const std::vector<int>& counts) {
     const int T = static_cast<int>(counts.size());
     Eigen::MatrixXd w = Eigen::MatrixXd::Zero(T, B);
     for (int b = 0; b < B; ++b) {
       for (int i = 0; i < T; ++i) {
-        const int j = rng.below(T);
+        const int j = static_cast<int>(rng.below(static_cast<std::uint64_t>(T)));
         w(j, b) += counts[static_cast<std::size_t>(j)];
       }
       const double total = w.col(b).sum();
