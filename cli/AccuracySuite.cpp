@@ -348,126 +348,143 @@ int compare(const json& now, const json& committed, std::ostream& out) {
   return worse.empty() && checked > 0 ? 0 : 1;
 }
 
-}  // namespace
-
-int runAccuracySuite(const SuiteOptions& o, std::ostream& out, std::ostream& log) {
-  Splits splits = readSplits(o.splits);
-  // Tuning walkers' lab files hold one annotated stride each: for calibration every stride counts.
-  if (o.tuning) splits.min_strides = 1;
+// The runs this call does: the tuning run, or the splits' runs (all, or those --run names).
+std::vector<Run> suiteRunsToDo(const SuiteOptions& o, const Splits& splits) {
   std::vector<Run> runs;
   if (o.tuning) {
     Run r;
     r.name = "tuning: leave one tuning walker out (models of the other tuning walkers only)";
     r.leave_one_out = true;
     runs.push_back(r);
-  } else {
-    for (const Run& r : splits.runs)
-      if (o.runs.empty() || std::find(o.runs.begin(), o.runs.end(), r.name) != o.runs.end()) runs.push_back(r);
-    for (const std::string& name : o.runs)
-      if (std::none_of(runs.begin(), runs.end(), [&](const Run& r) { return r.name == name; }))
-        throw std::runtime_error(o.splits + ": no run named '" + name + "'");
+    return runs;
   }
-  TrialCache cache;
-  json report = {{"splits", relative(o.splits, splits) + " (" + o.splits + ")"}, {"min_strides", splits.min_strides}};
-  report["runs"] = json::array();
-  std::map<std::string, EventTally> detectors;  // "<kind> <foot> vs <truth>", from the first leave-one-out run
-  bool detectors_done = false;
+  for (const Run& r : splits.runs)
+    if (o.runs.empty() || std::find(o.runs.begin(), o.runs.end(), r.name) != o.runs.end()) runs.push_back(r);
+  for (const std::string& name : o.runs)
+    if (std::none_of(runs.begin(), runs.end(), [&](const Run& r) { return r.name == name; }))
+      throw std::runtime_error(o.splits + ": no run named '" + name + "'");
+  return runs;
+}
 
-  for (const Run& run : runs) {
-    json rj = {{"name", run.name}, {"variant", run.variant}, {"walkers", json::array()}};
-    std::map<std::string, Tally> pooled;
-    std::map<std::string, int> pooled_walkers;
-    std::map<std::string, EventTally> run_detectors;
-    // Models: one per held-out walker (leave one out) or one per run (cross-source).
-    std::shared_ptr<const analysis::OnlineModel> shared_model;
-    std::string shared_problem;
-    auto train = [&](const std::vector<const Walker*>& walkers, std::string& problem) {
-      std::vector<std::string> files;
-      for (const Walker* w : walkers)
-        for (const auto& t : w->trials) files.push_back(t);
+// A model trained on the walkers' trials, or null with `problem` saying why not.
+std::shared_ptr<const analysis::OnlineModel> suiteTrain(const std::vector<const Walker*>& walkers, const Run& run,
+                                                        const SuiteOptions& o, std::string& problem) {
+  std::vector<std::string> files;
+  for (const Walker* w : walkers)
+    for (const auto& t : w->trials) files.push_back(t);
+  try {
+    return analysis::OnlineModel::fromActionModel(trainOnRecordings(files, nullptr, run.variant), o.calibration);
+  } catch (const std::exception& e) {
+    problem = std::string("training failed: ") + e.what();
+    return std::shared_ptr<const analysis::OnlineModel>();
+  }
+}
+
+// One run's pooled tallies (per truth) and foot-event detectors.
+struct SuiteRunTallies {
+  std::map<std::string, Tally> pooled;
+  std::map<std::string, int> pooled_walkers;
+  std::map<std::string, EventTally> detectors;
+};
+
+// One walker's trials scored with `model` (null: every trial unscored with `problem`): its JSON row,
+// its tallies merged into the run's pool where scored.
+json suiteScoreWalker(const Walker& w, const std::shared_ptr<const analysis::OnlineModel>& model,
+                      const std::string& problem, const Splits& splits, TrialCache& cache, SuiteRunTallies& run) {
+  std::map<std::string, Tally> tallies;
+  json trials = json::array();
+  for (const std::string& path : w.trials) {
+    const Trial& trial = cache.get(path);
+    json tj;
+    std::string error = trial.error;
+    if (error.empty() && model) {
       try {
-        return analysis::OnlineModel::fromActionModel(trainOnRecordings(files, nullptr, run.variant), o.calibration);
+        tj = evaluateRecording(model, *trial.recording, trial.truth, nullptr);
       } catch (const std::exception& e) {
-        problem = std::string("training failed: ") + e.what();
-        return std::shared_ptr<const analysis::OnlineModel>();
+        error = e.what();
       }
-    };
-    if (!run.leave_one_out) {
-      std::vector<const Walker*> training;
-      for (const Walker& w : splits.walkers)
-        if (w.train && run.train_sources.count(w.source)) training.push_back(&w);
-      shared_model = train(training, shared_problem);
-      json ids = json::array();
-      for (const Walker* w : training) ids.push_back(w->id);
-      rj["trained_on"] = ids;
     }
-    for (const Walker& w : splits.walkers) {
-      const bool scored_here = o.tuning ? w.tuning
-                                        : !w.tuning && (run.leave_one_out || run.score_sources.count(w.source) > 0);
-      if (!scored_here) continue;
-      log << "suite: " << run.name << ": " << w.id << "\n";
-      std::shared_ptr<const analysis::OnlineModel> model = shared_model;
-      std::string problem = shared_problem;
-      if (run.leave_one_out) {
-        std::vector<const Walker*> training;
-        for (const Walker& other : splits.walkers)
-          if (other.id != w.id && other.train && (!o.tuning || other.tuning)) training.push_back(&other);
-        model = train(training, problem);
-      }
-      std::map<std::string, Tally> tallies;
-      json trials = json::array();
-      for (const std::string& path : w.trials) {
-        const Trial& trial = cache.get(path);
-        json tj;
-        std::string error = trial.error;
-        if (error.empty() && model) {
-          try {
-            tj = evaluateRecording(model, *trial.recording, trial.truth, nullptr);
-          } catch (const std::exception& e) {
-            error = e.what();
-          }
-        }
-        if (!model && error.empty()) error = problem;
-        for (const char* truth : kTruths) {
-          if (!error.empty()) {
-            tallies[truth].add({{"scored", false}, {"unscored_reason", error}}, relative(path, splits));
-          } else if (tj["by_truth"].contains(truth)) {
-            tallies[truth].add(tj["by_truth"][truth], relative(path, splits));
-          } else {
-            tallies[truth].add({{"scored", false}, {"unscored_reason", "no annotated right foot strikes"}},
-                               relative(path, splits));
-          }
-        }
-        if (error.empty())
-          for (const auto& [name, d] : tj["detectors"].items())
-            run_detectors[name + " vs " + d["truth"].get<std::string>()].add(d);
-        trials.push_back(relative(path, splits));
-      }
-      json wj = {{"id", w.id}, {"source", w.source}, {"trials", trials}, {"truths", json::object()}};
-      for (const char* truth : kTruths) {
-        wj["truths"][truth] = tallyJson(tallies[truth], splits.min_strides, model ? std::string() : problem);
-        if (wj["truths"][truth]["scored"].get<bool>()) {
-          pooled[truth].merge(tallies[truth]);
-          ++pooled_walkers[truth];
-        }
-      }
-      rj["walkers"].push_back(wj);
-    }
-    rj["pooled"] = json::object();
+    if (!model && error.empty()) error = problem;
+    const std::string name = relative(path, splits);
     for (const char* truth : kTruths) {
-      json p = tallyJson(pooled[truth], 1, pooled_walkers[truth] ? std::string() : "no walker scored");
-      p["walkers"] = pooled_walkers[truth];
-      rj["pooled"][truth] = p;
+      if (!error.empty()) tallies[truth].add({{"scored", false}, {"unscored_reason", error}}, name);
+      else if (tj["by_truth"].contains(truth)) tallies[truth].add(tj["by_truth"][truth], name);
+      else tallies[truth].add({{"scored", false}, {"unscored_reason", "no annotated right foot strikes"}}, name);
     }
-    if (run.leave_one_out && !detectors_done) {
-      detectors = run_detectors;
-      detectors_done = true;
-      report["detectors_run"] = run.name;
-    }
-    report["runs"].push_back(rj);
+    if (error.empty())
+      for (const auto& [detector, d] : tj["detectors"].items())
+        run.detectors[detector + " vs " + d["truth"].get<std::string>()].add(d);
+    trials.push_back(name);
   }
+  json wj = {{"id", w.id}, {"source", w.source}, {"trials", trials}, {"truths", json::object()}};
+  for (const char* truth : kTruths) {
+    wj["truths"][truth] = tallyJson(tallies[truth], splits.min_strides, model ? std::string() : problem);
+    if (wj["truths"][truth]["scored"].get<bool>()) {
+      run.pooled[truth].merge(tallies[truth]);
+      ++run.pooled_walkers[truth];
+    }
+  }
+  return wj;
+}
 
-  // The kinematic truth against every annotated file in the splits (all walkers, every encoding).
+// One run: its models (one per held-out walker for leave one out, one per run for cross-source), each
+// scored walker's row and the pooled figures.
+json suiteRun(const Run& run, const SuiteOptions& o, const Splits& splits, TrialCache& cache,
+              std::map<std::string, EventTally>& detectors, std::ostream& log) {
+  json rj = {{"name", run.name}, {"variant", run.variant}, {"walkers", json::array()}};
+  SuiteRunTallies tallies;
+  std::shared_ptr<const analysis::OnlineModel> shared_model;
+  std::string shared_problem;
+  if (!run.leave_one_out) {
+    std::vector<const Walker*> training;
+    for (const Walker& w : splits.walkers)
+      if (w.train && run.train_sources.count(w.source)) training.push_back(&w);
+    shared_model = suiteTrain(training, run, o, shared_problem);
+    json ids = json::array();
+    for (const Walker* w : training) ids.push_back(w->id);
+    rj["trained_on"] = ids;
+  }
+  for (const Walker& w : splits.walkers) {
+    const bool scored_here = o.tuning ? w.tuning
+                                      : !w.tuning && (run.leave_one_out || run.score_sources.count(w.source) > 0);
+    if (!scored_here) continue;
+    log << "suite: " << run.name << ": " << w.id << "\n";
+    std::shared_ptr<const analysis::OnlineModel> model = shared_model;
+    std::string problem = shared_problem;
+    if (run.leave_one_out) {
+      std::vector<const Walker*> training;
+      for (const Walker& other : splits.walkers)
+        if (other.id != w.id && other.train && (!o.tuning || other.tuning)) training.push_back(&other);
+      model = suiteTrain(training, run, o, problem);
+    }
+    rj["walkers"].push_back(suiteScoreWalker(w, model, problem, splits, cache, tallies));
+  }
+  rj["pooled"] = json::object();
+  for (const char* truth : kTruths) {
+    json p = tallyJson(tallies.pooled[truth], 1, tallies.pooled_walkers[truth] ? std::string() : "no walker scored");
+    p["walkers"] = tallies.pooled_walkers[truth];
+    rj["pooled"][truth] = p;
+  }
+  detectors = std::move(tallies.detectors);
+  return rj;
+}
+
+json suiteErrorSummary(const std::vector<double>& ms) {
+  std::vector<double> magnitude;
+  for (double e : ms) magnitude.push_back(std::fabs(e));
+  json j = {{"n", static_cast<int>(ms.size())}};
+  if (!ms.empty()) {
+    j["median_abs_ms"] = SampleStatistics::median(magnitude);
+    j["p95_abs_ms"] = SampleStatistics::percentile(magnitude, 0.95);
+    j["bias_ms"] = SampleStatistics::median(ms);
+    j["signed_ms"] = sampleJson(ms);
+  }
+  return j;
+}
+
+// The kinematic truth against every annotated file in the splits (all walkers, every encoding):
+// {"files": [...], "all": summary, <landmark>: summary}.
+json suiteTruthValidation(const Splits& splits, TrialCache& cache) {
   json validation = json::array();
   std::map<std::string, std::vector<double>> by_landmark;
   std::vector<double> all_ms;
@@ -492,28 +509,12 @@ int runAccuracySuite(const SuiteOptions& o, std::ostream& out, std::ostream& log
       validation.push_back(v);
     }
   }
-  auto errorSummary = [](const std::vector<double>& ms) {
-    std::vector<double> magnitude;
-    for (double e : ms) magnitude.push_back(std::fabs(e));
-    json j = {{"n", static_cast<int>(ms.size())}};
-    if (!ms.empty()) {
-      j["median_abs_ms"] = SampleStatistics::median(magnitude);
-      j["p95_abs_ms"] = SampleStatistics::percentile(magnitude, 0.95);
-      j["bias_ms"] = SampleStatistics::median(ms);
-      j["signed_ms"] = sampleJson(ms);
-    }
-    return j;
-  };
-  report["truth_validation"] = {{"files", validation}, {"all", errorSummary(all_ms)}};
-  for (const auto& [landmark, ms] : by_landmark) report["truth_validation"][landmark] = errorSummary(ms);
-  json dj = json::object();
-  for (const auto& [name, t] : detectors) dj[name] = t.toJson();
-  report["detectors"] = dj;
+  json out = {{"files", validation}, {"all", suiteErrorSummary(all_ms)}};
+  for (const auto& [landmark, ms] : by_landmark) out[landmark] = suiteErrorSummary(ms);
+  return out;
+}
 
-  // ---- Markdown ----
-  out << "Command: `" << o.command << "`\n\nProtocol: `" << o.splits
-      << "` (walkers, tuning walkers, at least " << splits.min_strides
-      << " strides per walker and truth). Every frame from the first lock is scored; acquire is reported apart.\n";
+void suitePrintRuns(std::ostream& out, const json& report, const SuiteOptions& o) {
   for (const auto& r : report["runs"]) {
     out << "\n### " << r["name"].get<std::string>() << " (" << r["variant"].get<std::string>() << "-body model";
     if (r.contains("trained_on")) {
@@ -525,10 +526,13 @@ int runAccuracySuite(const SuiteOptions& o, std::ostream& out, std::ostream& log
     out << ")\n";
     for (const char* truth : kTruths) printTable(out, r, truth);
   }
+}
+
+void suitePrintTruthValidation(std::ostream& out, const json& tv) {
   out << "\n### The kinematic truth against the annotations (every annotated file)\n\n"
          "| walker | trial | strikes | matched | \\|error\\| median / p95 ms | bias ms | worst, share of a stride | flag |\n"
          "|---|---|---|---|---|---|---|---|\n";
-  for (const auto& v : validation) {
+  for (const auto& v : tv["files"]) {
     if (!v.contains("check")) {
       out << "| " << v["walker"].get<std::string>() << " | " << v["trial"].get<std::string>() << " | | | | | | "
           << v.value("kinematic_problem", std::string("no kinematic truth")) << " |\n";
@@ -543,21 +547,72 @@ int runAccuracySuite(const SuiteOptions& o, std::ostream& out, std::ostream& log
   out << "\n| landmark | strikes | \\|error\\| median / p95 ms | bias (median) ms | signed mean ± SD [95 % CI] ms |\n"
          "|---|---|---|---|---|\n";
   for (const char* key : {"heel", "ankle", "all"}) {
-    if (!report["truth_validation"].contains(key)) continue;
-    const json& s = report["truth_validation"][key];
+    if (!tv.contains(key)) continue;
+    const json& s = tv[key];
     out << "| " << key << " | " << s["n"] << " | " << fixed(s.value("median_abs_ms", json()), 1) << " / "
         << fixed(s.value("p95_abs_ms", json()), 1) << " | " << fixed(s.value("bias_ms", json()), 1) << " | "
         << sampleCell(s.value("signed_ms", json()), 1) << " |\n";
   }
-  if (!detectors.empty()) {
-    out << "\n### The tracker's foot events (" << report.value("detectors_run", std::string())
-        << ", the walkers it scores)\n\n| event | truth events | matched | missed | extra | \\|error\\| median / p95 ms | "
-           "bias (median) ms | signed mean ± SD [95 % CI] ms |\n|---|---|---|---|---|---|---|---|\n";
-    for (const auto& [name, d] : dj.items())
-      out << "| " << name << " | " << d["truth_events"] << " | " << d["matched"] << " | " << d["missed"] << " | "
-          << d["extra"] << " | " << fixed(d.value("median_abs_ms", json()), 1) << " / " << fixed(d.value("p95_abs_ms", json()), 1)
-          << " | " << fixed(d.value("bias_ms", json()), 1) << " | " << sampleCell(d.value("signed_ms", json()), 1) << " |\n";
+}
+
+void suitePrintDetectors(std::ostream& out, const json& report) {
+  const json& dj = report["detectors"];
+  if (dj.empty()) return;
+  out << "\n### The tracker's foot events (" << report.value("detectors_run", std::string())
+      << ", the walkers it scores)\n\n| event | truth events | matched | missed | extra | \\|error\\| median / p95 ms | "
+         "bias (median) ms | signed mean ± SD [95 % CI] ms |\n|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [name, d] : dj.items())
+    out << "| " << name << " | " << d["truth_events"] << " | " << d["matched"] << " | " << d["missed"] << " | "
+        << d["extra"] << " | " << fixed(d.value("median_abs_ms", json()), 1) << " / " << fixed(d.value("p95_abs_ms", json()), 1)
+        << " | " << fixed(d.value("bias_ms", json()), 1) << " | " << sampleCell(d.value("signed_ms", json()), 1) << " |\n";
+}
+
+json suiteReadCommitted(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  json committed;
+  try {
+    committed = json::parse(in);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": not JSON (" + std::string(e.what()) + ")");
   }
+  if (!committed.is_object() || !committed.contains("runs") || !committed["runs"].is_array())
+    throw std::runtime_error(path + ": expected the JSON of --suite-json (an object with \"runs\")");
+  return committed;
+}
+
+}  // namespace
+
+int runAccuracySuite(const SuiteOptions& o, std::ostream& out, std::ostream& log) {
+  Splits splits = readSplits(o.splits);
+  // Tuning walkers' lab files hold one annotated stride each: for calibration every stride counts.
+  if (o.tuning) splits.min_strides = 1;
+  const std::vector<Run> runs = suiteRunsToDo(o, splits);
+  TrialCache cache;
+  json report = {{"splits", relative(o.splits, splits) + " (" + o.splits + ")"}, {"min_strides", splits.min_strides}};
+  report["runs"] = json::array();
+  std::map<std::string, EventTally> detectors;  // "<kind> <foot> vs <truth>", from the first leave-one-out run
+  bool detectors_done = false;
+  for (const Run& run : runs) {
+    std::map<std::string, EventTally> run_detectors;
+    report["runs"].push_back(suiteRun(run, o, splits, cache, run_detectors, log));
+    if (run.leave_one_out && !detectors_done) {
+      detectors = run_detectors;
+      detectors_done = true;
+      report["detectors_run"] = run.name;
+    }
+  }
+  report["truth_validation"] = suiteTruthValidation(splits, cache);
+  json dj = json::object();
+  for (const auto& [name, t] : detectors) dj[name] = t.toJson();
+  report["detectors"] = dj;
+
+  out << "Command: `" << o.command << "`\n\nProtocol: `" << o.splits
+      << "` (walkers, tuning walkers, at least " << splits.min_strides
+      << " strides per walker and truth). Every frame from the first lock is scored; acquire is reported apart.\n";
+  suitePrintRuns(out, report, o);
+  suitePrintTruthValidation(out, report["truth_validation"]);
+  suitePrintDetectors(out, report);
 
   if (!o.json_out.empty()) {
     std::ofstream f(o.json_out);
@@ -565,17 +620,7 @@ int runAccuracySuite(const SuiteOptions& o, std::ostream& out, std::ostream& log
     f << report.dump(1) << "\n";
   }
   if (o.against.empty()) return 0;
-  std::ifstream in(o.against);
-  if (!in) throw std::runtime_error(o.against + ": cannot open");
-  json committed;
-  try {
-    committed = json::parse(in);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(o.against + ": not JSON (" + std::string(e.what()) + ")");
-  }
-  if (!committed.is_object() || !committed.contains("runs") || !committed["runs"].is_array())
-    throw std::runtime_error(o.against + ": expected the JSON of --suite-json (an object with \"runs\")");
-  return compare(report, committed, out);
+  return compare(report, suiteReadCommitted(o.against), out);
 }
 
 }  // namespace aspace::cli

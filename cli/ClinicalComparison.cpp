@@ -7,6 +7,7 @@
 
 #include "ClinicalRecording.h"
 #include "aspace/analysis/FootOffDetector.h"
+#include "aspace/analysis/CurveStatistics.h"
 #include "aspace/analysis/StrideComparison.h"
 
 namespace aspace::cli {
@@ -249,88 +250,96 @@ report::ClinicalPerformer ClinicalAccumulator::performer() const {
   return p;
 }
 
+namespace {
+
+// Mean and SD of one side's strides (left empty when it has none).
+void clinicalMeanSd(const std::vector<Eigen::VectorXd>& v, Eigen::VectorXd& mean, Eigen::VectorXd& sd) {
+  if (!v.empty()) analysis::curveMeanSd(v, mean, sd);
+}
+
+// A channel constant in every stride of both performers (a skeleton joint without that degree of
+// freedom, such as the CMU knee's abduction) has nothing to compare: no variance, no test.
+// "Constant" within 0.001°: the CMU knee's abduction varies by 3e-5° from rounding in the
+// rotation chain, a thousandth of anything a clinician reads.
+bool clinicalConstantEverywhere(const std::vector<Eigen::VectorXd>& ca, const std::vector<Eigen::VectorXd>& cb) {
+  constexpr double kConstantWithinDeg = 1e-3;
+  bool constant = true;
+  for (const auto* set : {&ca, &cb})
+    for (const auto& x : *set) constant = constant && (x.array() - ca.front()(0)).abs().maxCoeff() < kConstantWithinDeg;
+  return constant;
+}
+
+// The compared channel's figures from its comparison (sample i sits at i % of the cycle).
+void clinicalFromComparison(const analysis::StrideComparison& cmp, const Eigen::VectorXd& percent,
+                            report::ClinicalCurve& curve) {
+  const auto& d = cmp.dimensions().front();
+  curve.compared = true;
+  curve.meanA = d.meanA;
+  curve.sdA = d.sdA;
+  curve.meanB = d.meanB;
+  curve.sdB = d.sdB;
+  curve.difference = d.difference;
+  curve.significant = d.significant;
+  curve.rmsDifference = d.rmsDifference;
+  curve.maxAbsDifference = d.maxAbsDifference;
+  Eigen::Index worst = 0;
+  d.difference.cwiseAbs().maxCoeff(&worst);
+  curve.maxDifferencePercent = percent(worst);
+  curve.rangeA = d.rangeA;
+  curve.rangeB = d.rangeB;
+  // The interval of the difference: resampling trials (none when the comparison is descriptive).
+  curve.lower = d.differenceLow;
+  curve.upper = d.differenceHigh;
+  if (!cmp.inference().computed) curve.note = cmp.inference().reason;
+}
+
+// One clinical channel compared (or, when it cannot be, its bands and why not).
+report::ClinicalCurve clinicalChannel(const ClinicalAccumulator& a, const ClinicalAccumulator& b, int c, double alpha,
+                                      const Eigen::VectorXd& percent) {
+  report::ClinicalCurve curve;
+  curve.name = std::string(analysis::clinicalChannelName(c));
+  curve.joint = jointOf(c);
+  curve.plane = planeOf(curve.name);
+  const auto& ca = a.curves()[static_cast<std::size_t>(c)];
+  const auto& cb = b.curves()[static_cast<std::size_t>(c)];
+  curve.stridesA = static_cast<int>(ca.size());
+  curve.stridesB = static_cast<int>(cb.size());
+  const bool oneSideEmpty = ca.empty() || cb.empty();
+  if (oneSideEmpty || clinicalConstantEverywhere(ca, cb)) {
+    clinicalMeanSd(ca, curve.meanA, curve.sdA);
+    clinicalMeanSd(cb, curve.meanB, curve.sdB);
+    curve.note = !oneSideEmpty ? "constant in every stride (the recording gives this joint no such movement)"
+                 : ca.empty() && cb.empty()
+                     ? "not available for either performer"
+                     : "no stride with this angle on one side (" + std::to_string(ca.size()) + " / " + std::to_string(cb.size()) + ")";
+    return curve;
+  }
+  std::vector<Eigen::MatrixXd> xa(ca.begin(), ca.end()), xb(cb.begin(), cb.end());
+  analysis::StrideComparison::Options o;
+  o.alpha = alpha;
+  o.angular = {false};
+  analysis::StrideComparison cmp(o);
+  if (cmp.compute(xa, xb, {curve.name}, a.trials()[static_cast<std::size_t>(c)], b.trials()[static_cast<std::size_t>(c)]).info() !=
+      analysis::StrideComparison::Status::Ok) {
+    curve.note = "comparison failed";
+    return curve;
+  }
+  clinicalFromComparison(cmp, percent, curve);
+  return curve;
+}
+
+}  // namespace
+
 report::ClinicalComparison compareClinical(const ClinicalAccumulator& a, const ClinicalAccumulator& b, double alpha) {
   report::ClinicalComparison out;
   out.alpha = alpha;
   out.a = a.performer();
   out.b = b.performer();
-  const int U = ClinicalAccumulator::kSamples;
-  out.percent = Eigen::VectorXd::LinSpaced(U, 0.0, 100.0);
+  out.percent = Eigen::VectorXd::LinSpaced(ClinicalAccumulator::kSamples, 0.0, 100.0);
   bool any = false;
   for (int c = 0; c < kClinicalChannelCount; ++c) {
-    report::ClinicalCurve curve;
-    curve.name = std::string(analysis::clinicalChannelName(c));
-    curve.joint = jointOf(c);
-    curve.plane = planeOf(curve.name);
-    const auto& ca = a.curves()[static_cast<std::size_t>(c)];
-    const auto& cb = b.curves()[static_cast<std::size_t>(c)];
-    curve.stridesA = static_cast<int>(ca.size());
-    curve.stridesB = static_cast<int>(cb.size());
-    const auto meanSd = [&](const std::vector<Eigen::VectorXd>& v, Eigen::VectorXd& mean, Eigen::VectorXd& sd) {
-      if (v.empty()) return;
-      mean = Eigen::VectorXd::Zero(U);
-      for (const auto& x : v) mean += x;
-      mean /= static_cast<double>(v.size());
-      sd = Eigen::VectorXd::Zero(U);
-      for (const auto& x : v) sd += (x - mean).cwiseAbs2();
-      if (v.size() > 1) sd = (sd / static_cast<double>(v.size() - 1)).cwiseSqrt();
-      else sd.setZero();
-    };
-    if (ca.empty() || cb.empty()) {
-      meanSd(ca, curve.meanA, curve.sdA);
-      meanSd(cb, curve.meanB, curve.sdB);
-      curve.note = ca.empty() && cb.empty() ? "not available for either performer"
-                   : "no stride with this angle on one side (" + std::to_string(ca.size()) + " / " + std::to_string(cb.size()) + ")";
-      out.curves.push_back(std::move(curve));
-      continue;
-    }
-    // A channel constant in every stride of both performers (a skeleton joint without that degree of
-    // freedom, such as the CMU knee's abduction) has nothing to compare: no variance, no test.
-    // "Constant" within 0.001°: the CMU knee's abduction varies by 3e-5° from rounding in the
-    // rotation chain, a thousandth of anything a clinician reads.
-    constexpr double kConstantWithinDeg = 1e-3;
-    bool constant = true;
-    for (const auto* set : {&ca, &cb})
-      for (const auto& x : *set) constant = constant && (x.array() - ca.front()(0)).abs().maxCoeff() < kConstantWithinDeg;
-    if (constant) {
-      meanSd(ca, curve.meanA, curve.sdA);
-      meanSd(cb, curve.meanB, curve.sdB);
-      curve.note = "constant in every stride (the recording gives this joint no such movement)";
-      out.curves.push_back(std::move(curve));
-      continue;
-    }
-    std::vector<Eigen::MatrixXd> xa(ca.begin(), ca.end()), xb(cb.begin(), cb.end());
-    analysis::StrideComparison::Options o;
-    o.alpha = alpha;
-    o.angular = {false};
-    analysis::StrideComparison cmp(o);
-    if (cmp.compute(xa, xb, {curve.name}, a.trials()[static_cast<std::size_t>(c)], b.trials()[static_cast<std::size_t>(c)]).info() !=
-        analysis::StrideComparison::Status::Ok) {
-      curve.note = "comparison failed";
-      out.curves.push_back(std::move(curve));
-      continue;
-    }
-    const auto& d = cmp.dimensions().front();
-    curve.compared = true;
-    any = true;
-    curve.meanA = d.meanA;
-    curve.sdA = d.sdA;
-    curve.meanB = d.meanB;
-    curve.sdB = d.sdB;
-    curve.difference = d.difference;
-    curve.significant = d.significant;
-    curve.rmsDifference = d.rmsDifference;
-    curve.maxAbsDifference = d.maxAbsDifference;
-    Eigen::Index worst = 0;
-    d.difference.cwiseAbs().maxCoeff(&worst);
-    curve.maxDifferencePercent = out.percent(worst);  // sample i sits at i % of the cycle
-    curve.rangeA = d.rangeA;
-    curve.rangeB = d.rangeB;
-    // The interval of the difference: resampling trials (none when the comparison is descriptive).
-    curve.lower = d.differenceLow;
-    curve.upper = d.differenceHigh;
-    if (!cmp.inference().computed) curve.note = cmp.inference().reason;
-    out.curves.push_back(std::move(curve));
+    out.curves.push_back(clinicalChannel(a, b, c, alpha, out.percent));
+    any = any || out.curves.back().compared;
   }
   out.computed = any;
   if (!any) out.note = "no clinical angle is available for both performers (at least 2 strides each)";

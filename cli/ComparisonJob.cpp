@@ -49,6 +49,60 @@ struct Aligned {
   Eigen::MatrixXd projections;                    // valid postures of the used strides, first 3 coords
 };
 
+// Walkers as the units when the trials come from several walkers and one of them walked several:
+// strides of one walker are not independent either. Decided on the trials given; a trial of no
+// known walker is its own walker. Otherwise (one walker, or one trial each) the trials are the units.
+// Returns each source's walker key; sets out.unit.
+std::map<std::string, std::string> cjWalkerOfSource(const PerformerStrides& in, report::Performer& out) {
+  std::map<std::string, std::string> clusterOf;
+  std::map<std::string, std::set<std::string>> trialsOfWalker;
+  for (std::size_t i = 0; i < in.strides.size(); ++i) {
+    const std::string& w = i < in.walkers.size() ? in.walkers[i] : std::string();
+    const std::string key = w.empty() ? "\x01" + in.strides[i].source : w;
+    clusterOf.emplace(in.strides[i].source, key);
+    trialsOfWalker[key].insert(in.strides[i].source);
+  }
+  const bool several = std::any_of(trialsOfWalker.begin(), trialsOfWalker.end(), [](const auto& w) { return w.second.size() > 1; });
+  out.unit = trialsOfWalker.size() >= 2 && several ? "walker" : "trial";
+  return clusterOf;
+}
+
+// Who walked stride i (an unknown walker is listed per trial, with its file): counts its trial and stride.
+void cjCountWalker(const PerformerStrides& in, std::size_t i, report::Performer& out,
+                   std::vector<std::set<std::string>>& walkerTrials) {
+  const std::string& source = in.strides[i].source;
+  const std::string w = i < in.walkers.size() ? in.walkers[i] : std::string();
+  auto it = std::find_if(out.walkers.begin(), out.walkers.end(),
+                         [&](const report::Performer::Walker& x) { return w.empty() ? x.file == source : x.name == w; });
+  if (it == out.walkers.end()) {
+    out.walkers.push_back({w, w.empty() ? std::string() : (i < in.walkerSources.size() ? in.walkerSources[i] : std::string()),
+                           w.empty() ? source : std::string(), 0, 0});
+    walkerTrials.emplace_back();
+    it = out.walkers.end() - 1;
+  }
+  auto& seen = walkerTrials[static_cast<std::size_t>(it - out.walkers.begin())];
+  if (seen.insert(source).second) ++it->trials;
+  ++it->strides;
+}
+
+// Evenly thinned so the page stays light.
+Eigen::MatrixXd cjThinned(const std::vector<Eigen::RowVectorXd>& points, int most) {
+  const int keep = std::min<int>(static_cast<int>(points.size()), most);
+  Eigen::MatrixXd out(keep, points.empty() ? 0 : points.front().size());
+  for (int i = 0; i < keep; ++i) out.row(i) = points[static_cast<size_t>(i) * points.size() / keep];
+  return out;
+}
+
+// The stride's manifold, synchronisation and linear normalisation; why not, when one fails ("" when all do).
+std::string cjAlignStride(const Stride& s, const Eigen::MatrixXd& y, int n, StrideManifold& g, Synchroniser& sync,
+                          LinearTimeNormaliser& lin) {
+  if (s.postures.cols() != n) return "posture dimension " + std::to_string(s.postures.cols()) + ", expected " + std::to_string(n);
+  if (g.compute(y, s.valid).info() != StrideManifold::Status::Ok) return manifoldReason(g.info());
+  if (sync.compute(g.spline()).info() != Synchroniser::Status::Ok) return syncReason(sync.info());
+  if (lin.compute(y, s.valid).info() != LinearTimeNormaliser::Status::Ok) return "linear time normalisation failed";
+  return {};
+}
+
 Aligned alignPerformer(const ActionModel& model, const ASpace& space, const PerformerStrides& in,
                        report::Performer& out, const ComparisonOptions& options, ClinicalAccumulator& clinical) {
   const bool withClinical = !in.clinical.empty() && in.clinical.size() == in.strides.size();
@@ -61,61 +115,21 @@ Aligned alignPerformer(const ActionModel& model, const ASpace& space, const Perf
   const int n = model.dimension();
   std::vector<Eigen::RowVectorXd> points;
   std::map<std::string, int> trialOf;  // the stride's file is its trial
-  // Walkers as the units when the trials come from several walkers and one of them walked several:
-  // strides of one walker are not independent either. Decided on the trials given; a trial of no
-  // known walker is its own walker. Otherwise (one walker, or one trial each) the trials are the units.
-  std::map<std::string, std::string> clusterOf;  // source -> walker key
-  {
-    std::map<std::string, std::set<std::string>> trialsOfWalker;
-    for (std::size_t i = 0; i < in.strides.size(); ++i) {
-      const std::string& w = i < in.walkers.size() ? in.walkers[i] : std::string();
-      const std::string key = w.empty() ? "\x01" + in.strides[i].source : w;
-      clusterOf.emplace(in.strides[i].source, key);
-      trialsOfWalker[key].insert(in.strides[i].source);
-    }
-    const bool several = std::any_of(trialsOfWalker.begin(), trialsOfWalker.end(), [](const auto& w) { return w.second.size() > 1; });
-    out.unit = trialsOfWalker.size() >= 2 && several ? "walker" : "trial";
-  }
+  std::map<std::string, std::string> clusterOf = cjWalkerOfSource(in, out);
   std::map<std::string, int> unitOf;
   std::vector<std::set<std::string>> walkerTrials;  // per out.walkers entry
-  int index = 0;
-  for (const Stride& s : in.strides) {
-    const std::string where = s.source + " stride " + std::to_string(index++);
-    if (s.postures.cols() != n) {
-      out.skipped.push_back({where, "posture dimension " + std::to_string(s.postures.cols()) + ", expected " + std::to_string(n)});
-      continue;
-    }
-    const Eigen::MatrixXd y = space.projectRows(s.postures);
-    if (g.compute(y, s.valid).info() != StrideManifold::Status::Ok) {
-      out.skipped.push_back({where, manifoldReason(g.info())});
-      continue;
-    }
-    if (sync.compute(g.spline()).info() != Synchroniser::Status::Ok) {
-      out.skipped.push_back({where, syncReason(sync.info())});
-      continue;
-    }
-    if (lin.compute(y, s.valid).info() != LinearTimeNormaliser::Status::Ok) {
-      out.skipped.push_back({where, "linear time normalisation failed"});
+  for (std::size_t i = 0; i < in.strides.size(); ++i) {
+    const Stride& s = in.strides[i];
+    const Eigen::MatrixXd y = s.postures.cols() == n ? space.projectRows(s.postures) : Eigen::MatrixXd();
+    const std::string problem = cjAlignStride(s, y, n, g, sync, lin);
+    if (!problem.empty()) {
+      out.skipped.push_back({s.source + " stride " + std::to_string(i), problem});
       continue;
     }
     const int trial = trialOf.emplace(s.source, static_cast<int>(trialOf.size())).first->second;
     const int unit = out.unit == "walker" ? unitOf.emplace(clusterOf[s.source], static_cast<int>(unitOf.size())).first->second : trial;
-    if (withClinical) clinical.add(in.clinical[static_cast<std::size_t>(index - 1)], sync, unit);
-    {  // who walked it (an unknown walker is listed per trial, with its file)
-      const std::size_t i = static_cast<std::size_t>(index - 1);
-      const std::string w = i < in.walkers.size() ? in.walkers[i] : std::string();
-      auto it = std::find_if(out.walkers.begin(), out.walkers.end(),
-                             [&](const report::Performer::Walker& x) { return w.empty() ? x.file == s.source : x.name == w; });
-      if (it == out.walkers.end()) {
-        out.walkers.push_back({w, w.empty() ? std::string() : (i < in.walkerSources.size() ? in.walkerSources[i] : std::string()),
-                               w.empty() ? s.source : std::string(), 0, 0});
-        walkerTrials.emplace_back();
-        it = out.walkers.end() - 1;
-      }
-      auto& seen = walkerTrials[static_cast<std::size_t>(it - out.walkers.begin())];
-      if (seen.insert(s.source).second) ++it->trials;
-      ++it->strides;
-    }
+    if (withClinical) clinical.add(in.clinical[i], sync, unit);
+    cjCountWalker(in, i, out, walkerTrials);
     al.syncY.push_back(sync.samples());
     al.syncX.push_back(space.backProjectRows(sync.samples()));
     al.linearY.push_back(lin.samples());
@@ -126,10 +140,7 @@ Aligned alignPerformer(const ActionModel& model, const ASpace& space, const Perf
     for (int f = 0; f < y.rows(); ++f)
       if (s.isValid(f)) points.push_back(y.row(f).head(std::min<int>(3, static_cast<int>(y.cols()))));
   }
-  // Evenly thinned so the page stays light.
-  const int keep = std::min<int>(static_cast<int>(points.size()), options.maxPlottedPostures);
-  al.projections.resize(keep, points.empty() ? 0 : points.front().size());
-  for (int i = 0; i < keep; ++i) al.projections.row(i) = points[static_cast<size_t>(i) * points.size() / keep];
+  al.projections = cjThinned(points, options.maxPlottedPostures);
   return al;
 }
 
@@ -230,20 +241,18 @@ std::string skippedSummary(const report::Performer& p) {
   return " (" + std::to_string(p.skipped.size()) + " left out; first: " + p.skipped.front().file + ": " + p.skipped.front().reason + ")";
 }
 
-}  // namespace
-
-report::ComparisonResult compareStrides(const ActionModel& model, const PerformerStrides& a, const PerformerStrides& b,
-                                        const ComparisonOptions& options, const Progress& progress) {
-  if (model.keyFrameCount() < 2 || model.m <= 0) throw JobError("model has no usable key-frames / aSpace");
-  const ASpace space = model.aspace();
+// The model's dimension names, or u, x1, x2, ... when it carries none that fit.
+std::vector<std::string> cjDimensionNames(const ActionModel& model) {
   std::vector<std::string> names = model.dimensionNames;
   if (static_cast<int>(names.size()) != model.dimension()) {
     names.clear();
     for (int i = 0; i < model.dimension(); ++i) names.push_back(i == 0 ? "u" : "x" + std::to_string(i));
   }
+  return names;
+}
 
-  report::ComparisonResult r;
-  r.modelPath = options.modelPath;
+// What the result says of the model: aSpace, key-frames, mean manifold, its p-action at U arcs.
+void cjDescribeModel(const ActionModel& model, const ASpace& space, int U, report::ComparisonResult& r) {
   r.variant = model.variant;
   r.m = model.m;
   r.explainedVariance = space.explainedVariance();
@@ -258,7 +267,6 @@ report::ComparisonResult compareStrides(const ActionModel& model, const Performe
   r.meanManifold = model.meanManifold;
   r.referenceKeyFrames = model.pActionControlPoints();
   const PAction f = model.pAction();
-  const int U = 100;
   r.referencePAction.resize(U, model.m);
   if (f.info() == PAction::Status::Ok)
     for (int i = 0; i < U; ++i) {
@@ -266,40 +274,37 @@ report::ComparisonResult compareStrides(const ActionModel& model, const Performe
       f.evaluateAtArc(double(i) / U, y);
       r.referencePAction.row(i) = y.transpose();
     }
-  r.dimensionNames = names;
   r.phasePercent = phasePercent(model, U);
-  r.alpha = options.alpha;
+}
 
-  Aligned al[2];
-  ClinicalAccumulator clinical[2] = {ClinicalAccumulator(model), ClinicalAccumulator(model)};
-  const PerformerStrides* in[2] = {&a, &b};
-  report::Performer* out[2] = {&r.a, &r.b};
-  for (int side = 0; side < 2; ++side) {
-    report::Performer& p = *out[side];
-    p.label = in[side]->label;
-    p.files = in[side]->files;
-    p.stridesFound = static_cast<int>(in[side]->strides.size());
-    for (const auto& s : in[side]->skipped) p.skipped.push_back({s.file, s.reason});
-    if (progress) progress("synchronise", side, 2, p.label);
-    al[side] = alignPerformer(model, space, *in[side], p, options, clinical[side]);
-    p.stridesSynchronised = static_cast<int>(al[side].used.size());
-    p.trials = al[side].trials.empty() ? 0 : *std::max_element(al[side].trials.begin(), al[side].trials.end()) + 1;
-    p.units = al[side].units.empty() ? 0 : *std::max_element(al[side].units.begin(), al[side].units.end()) + 1;
-    p.postureProjections = al[side].projections;
-    // One stride compares (force-plate trials often hold one): no band and no test, said so.
-    if (p.stridesSynchronised < 1)
-      throw JobError("performer " + p.label + ": " + std::to_string(p.stridesSynchronised) + " of " +
-                     std::to_string(p.stridesFound) + " strides synchronise to the model, expected at least 1" +
-                     skippedSummary(p));
-    if (p.stridesSynchronised < 2)
-      p.ownPActionNote = "not built: one synchronised stride (the stride itself is the performer's curve)";
-    else
-      ownPAction(model, space, al[side].used, p, options.timingWeight);
-  }
-  if (progress) progress("compare", 0, 3, "");
+// One performer: its strides synchronised to the model (at least one, else JobError) and its own p-action.
+Aligned cjAlignSide(const ActionModel& model, const ASpace& space, const PerformerStrides& in, report::Performer& p,
+                    const ComparisonOptions& options, ClinicalAccumulator& clinical) {
+  p.label = in.label;
+  p.files = in.files;
+  p.stridesFound = static_cast<int>(in.strides.size());
+  for (const auto& s : in.skipped) p.skipped.push_back({s.file, s.reason});
+  Aligned al = alignPerformer(model, space, in, p, options, clinical);
+  p.stridesSynchronised = static_cast<int>(al.used.size());
+  p.trials = al.trials.empty() ? 0 : *std::max_element(al.trials.begin(), al.trials.end()) + 1;
+  p.units = al.units.empty() ? 0 : *std::max_element(al.units.begin(), al.units.end()) + 1;
+  p.postureProjections = al.projections;
+  // One stride compares (force-plate trials often hold one): no band and no test, said so.
+  if (p.stridesSynchronised < 1)
+    throw JobError("performer " + p.label + ": " + std::to_string(p.stridesSynchronised) + " of " +
+                   std::to_string(p.stridesFound) + " strides synchronise to the model, expected at least 1" +
+                   skippedSummary(p));
+  if (p.stridesSynchronised < 2)
+    p.ownPActionNote = "not built: one synchronised stride (the stride itself is the performer's curve)";
+  else
+    ownPAction(model, space, al.used, p, options.timingWeight);
+  return al;
+}
 
-  // Key-frame synchronisation: the main result.
-  StrideComparison::Options mainOptions = comparisonOptions(names, options.alpha);
+// Key-frame synchronisation: the main result (the inference's reason names the performers).
+void cjMainComparison(const Aligned (&al)[2], const std::vector<std::string>& names, double alpha,
+                      report::ComparisonResult& r) {
+  StrideComparison::Options mainOptions = comparisonOptions(names, alpha);
   mainOptions.unitA = r.a.unit;
   mainOptions.unitB = r.b.unit;
   StrideComparison main(mainOptions);
@@ -311,25 +316,90 @@ report::ComparisonResult compareStrides(const ActionModel& model, const Performe
   r.rankingByShape = main.limbRankingByShape();
   r.inference = main.inference();
   if (!r.inference.computed) {
-    // Name the performers in the reason.
     std::string& why = r.inference.reason;
     const auto at = why.find("A has ");
     if (at != std::string::npos) why.replace(at, 2, r.a.label + " ");
     const auto bt = why.find(", B ");
     if (bt != std::string::npos) why.replace(bt, 4, ", " + r.b.label + " ");
   }
-  // Curves on 0..100 % (101 samples), each stride resampled there first.
-  {
-    const GaitCycleMap map(model);
-    std::vector<Eigen::MatrixXd> pctCurves[2];
-    for (int side = 0; side < 2; ++side)
-      for (const auto& c : al[side].syncX) pctCurves[side].push_back(onPercentGrid(c, map));
-    StrideComparison::Options o = comparisonOptions(names, options.alpha);
-    o.minTrials = std::numeric_limits<int>::max();  // means and SDs only
-    StrideComparison pct(o);
-    if (pct.compute(pctCurves[0], pctCurves[1], names).info() == StrideComparison::Status::Ok)
-      for (const auto& d : pct.dimensions()) r.percentCurves.push_back({d.meanA, d.sdA, d.meanB, d.sdB});
+}
+
+// Means and SDs on 0..100 % of the cycle (101 samples), each stride resampled there first.
+std::vector<report::PercentCurves> cjPercentCurves(const ActionModel& model, const Aligned (&al)[2],
+                                                   const std::vector<std::string>& names, double alpha) {
+  const GaitCycleMap map(model);
+  std::vector<Eigen::MatrixXd> pctCurves[2];
+  for (int side = 0; side < 2; ++side)
+    for (const auto& c : al[side].syncX) pctCurves[side].push_back(onPercentGrid(c, map));
+  StrideComparison::Options o = comparisonOptions(names, alpha);
+  o.minTrials = std::numeric_limits<int>::max();  // means and SDs only
+  StrideComparison pct(o);
+  std::vector<report::PercentCurves> out;
+  if (pct.compute(pctCurves[0], pctCurves[1], names).info() == StrideComparison::Status::Ok)
+    for (const auto& d : pct.dimensions()) out.push_back({d.meanA, d.sdA, d.meanB, d.sdB});
+  return out;
+}
+
+// One alignment baseline: the spread left (aSpace) and the share significant (posture space).
+report::Alignment cjAlignment(const std::string& method, const std::vector<Eigen::MatrixXd>& yA,
+                              const std::vector<Eigen::MatrixXd>& yB, const std::vector<Eigen::MatrixXd>& xA,
+                              const std::vector<Eigen::MatrixXd>& xB, const std::vector<std::string>& names,
+                              double alpha, const Aligned (&al)[2]) {
+  report::Alignment out;
+  out.method = method;
+  // A single stride leaves no spread to measure.
+  CurveBand bandA, bandB;
+  out.residualVarianceA = bandA.compute(yA).info() == CurveBand::Status::Ok ? bandA.residualVariance() : std::nan("");
+  out.residualVarianceB = bandB.compute(yB).info() == CurveBand::Status::Ok ? bandB.residualVariance() : std::nan("");
+  StrideComparison c(comparisonOptions(names, alpha, false));
+  if (c.compute(xA, xB, names, al[0].units, al[1].units).info() == StrideComparison::Status::Ok) {
+    out.meanSignificantShare = meanShare(c);
+    out.ranking = c.limbRanking();
+    out.inference = c.inference().computed;
   }
+  return out;
+}
+
+// DTW of each linearly normalised stride (whitened aSpace cost) against the pooled mean stride.
+void cjDtwAligned(const Aligned (&al)[2], const ASpace& space, double band, std::vector<Eigen::MatrixXd> (&dtwY)[2],
+                  std::vector<Eigen::MatrixXd> (&dtwX)[2]) {
+  std::vector<Eigen::MatrixXd> pooled(al[0].linearY);
+  pooled.insert(pooled.end(), al[1].linearY.begin(), al[1].linearY.end());
+  CurveBand meanStride;
+  meanStride.compute(pooled);
+  DtwAligner dtw({band});
+  for (int side = 0; side < 2; ++side)
+    for (const auto& c : al[side].linearY) {
+      dtw.compute(meanStride.mean(), c, space.inverseEigenvalues());
+      dtwY[side].push_back(dtw.aligned());
+      dtwX[side].push_back(space.backProjectRows(dtw.aligned()));
+    }
+}
+
+}  // namespace
+
+report::ComparisonResult compareStrides(const ActionModel& model, const PerformerStrides& a, const PerformerStrides& b,
+                                        const ComparisonOptions& options, const Progress& progress) {
+  if (model.keyFrameCount() < 2 || model.m <= 0) throw JobError("model has no usable key-frames / aSpace");
+  const ASpace space = model.aspace();
+  const std::vector<std::string> names = cjDimensionNames(model);
+  report::ComparisonResult r;
+  r.modelPath = options.modelPath;
+  cjDescribeModel(model, space, 100, r);
+  r.dimensionNames = names;
+  r.alpha = options.alpha;
+
+  Aligned al[2];
+  ClinicalAccumulator clinical[2] = {ClinicalAccumulator(model), ClinicalAccumulator(model)};
+  const PerformerStrides* in[2] = {&a, &b};
+  report::Performer* out[2] = {&r.a, &r.b};
+  for (int side = 0; side < 2; ++side) {
+    if (progress) progress("synchronise", side, 2, in[side]->label);
+    al[side] = cjAlignSide(model, space, *in[side], *out[side], options, clinical[side]);
+  }
+  if (progress) progress("compare", 0, 3, "");
+  cjMainComparison(al, names, options.alpha, r);
+  r.percentCurves = cjPercentCurves(model, al, names, options.alpha);
   // Clinical angles over the same synchronised cycle (a separate block of the result).
   if (a.clinical.empty() || b.clinical.empty()) {
     r.clinical.note = "no clinical angles were computed for these strides";
@@ -337,42 +407,13 @@ report::ComparisonResult compareStrides(const ActionModel& model, const Performe
   } else {
     r.clinical = compareClinical(clinical[0], clinical[1], options.alpha);
   }
-
-  auto alignment = [&](const std::string& method, const std::vector<Eigen::MatrixXd>& yA,
-                       const std::vector<Eigen::MatrixXd>& yB, const std::vector<Eigen::MatrixXd>& xA,
-                       const std::vector<Eigen::MatrixXd>& xB) {
-    report::Alignment out;
-    out.method = method;
-    // A single stride leaves no spread to measure.
-    CurveBand bandA, bandB;
-    out.residualVarianceA = bandA.compute(yA).info() == CurveBand::Status::Ok ? bandA.residualVariance() : std::nan("");
-    out.residualVarianceB = bandB.compute(yB).info() == CurveBand::Status::Ok ? bandB.residualVariance() : std::nan("");
-    StrideComparison c(comparisonOptions(names, options.alpha, false));
-    if (c.compute(xA, xB, names, al[0].units, al[1].units).info() == StrideComparison::Status::Ok) {
-      out.meanSignificantShare = meanShare(c);
-      out.ranking = c.limbRanking();
-      out.inference = c.inference().computed;
-    }
-    return out;
-  };
-  r.alignments.push_back(alignment("keyframe", al[0].syncY, al[1].syncY, al[0].syncX, al[1].syncX));
+  r.alignments.push_back(cjAlignment("keyframe", al[0].syncY, al[1].syncY, al[0].syncX, al[1].syncX, names, options.alpha, al));
   if (progress) progress("compare", 1, 3, "linear");
-  r.alignments.push_back(alignment("linear", al[0].linearY, al[1].linearY, al[0].linearX, al[1].linearX));
+  r.alignments.push_back(cjAlignment("linear", al[0].linearY, al[1].linearY, al[0].linearX, al[1].linearX, names, options.alpha, al));
   if (progress) progress("compare", 2, 3, "dtw");
-  // DTW of each linearly normalised stride (whitened aSpace cost) against the pooled mean stride.
-  std::vector<Eigen::MatrixXd> pooled(al[0].linearY);
-  pooled.insert(pooled.end(), al[1].linearY.begin(), al[1].linearY.end());
-  CurveBand meanStride;
-  meanStride.compute(pooled);
-  DtwAligner dtw({options.dtwBand});
   std::vector<Eigen::MatrixXd> dtwY[2], dtwX[2];
-  for (int side = 0; side < 2; ++side)
-    for (const auto& c : al[side].linearY) {
-      dtw.compute(meanStride.mean(), c, space.inverseEigenvalues());
-      dtwY[side].push_back(dtw.aligned());
-      dtwX[side].push_back(space.backProjectRows(dtw.aligned()));
-    }
-  r.alignments.push_back(alignment("dtw", dtwY[0], dtwY[1], dtwX[0], dtwX[1]));
+  cjDtwAligned(al, space, options.dtwBand, dtwY, dtwX);
+  r.alignments.push_back(cjAlignment("dtw", dtwY[0], dtwY[1], dtwX[0], dtwX[1], names, options.alpha, al));
   if (progress) progress("compare", 3, 3, "");
   return r;
 }

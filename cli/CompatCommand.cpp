@@ -137,11 +137,43 @@ std::string cell(std::string s) {
   return s;
 }
 
-int runCompat(const CompatOptions& o) {
+// A file no reader accepts: its row says why (the reader's message without the file name).
+Row compatUnreadableRow(const std::string& rel, const std::string& path, const Source& src, bool walking,
+                        const std::exception& e) {
+  Row r;
+  r.file = rel, r.path = path, r.source = src, r.walking = walking;
+  r.format = fs::path(path).extension().string().substr(1);
+  r.error = e.what();
+  const auto colon = r.error.find(": ");
+  if (colon != std::string::npos && r.error.starts_with(path)) r.error = r.error.substr(colon + 2);
+  return r;
+}
+
+// One subject of a readable file: what `inspect` finds with no user file.
+Row compatSubjectRow(const std::string& rel, const std::string& path, const Source& src, bool walking,
+                     const acquisition::Recording& rec, bool split) {
+  Row r;
+  r.file = rel, r.path = path, r.source = src, r.walking = walking;
+  r.subject = rec.subject, r.split = split, r.format = rec.format;
+  analysis::TrialAnalyser::Options ao;
+  ao.declared_up_axis = rec.declared_up_axis;
+  ao.label_kind = rec.labelKind();
+  const auto a = analysis::TrialAnalyser(ao).analyse(rec.markers, rec.timeOfRow(0), acquisition::footStrikeTimes(rec, true));
+  if (a.marker_set.set) {
+    r.marker_set = a.marker_set.set->name();
+    r.joints = a.marker_set.resolved;
+  }
+  if (a.variant) r.variant = std::string(analysis::BodyModel::variantName(*a.variant));
+  r.postures_valid = a.postures.validCount();
+  if (a.variant && r.postures_valid == 0) r.variant += " (no valid frame)";
+  r.strides = static_cast<int>(a.strides.size());
+  if (!a.strides.empty()) r.stride_source = a.strides.front().source;
+  return r;
+}
+
+// Every recording under the folders, a row per subject; the walking ones' paths in `walking_files`.
+std::vector<Row> compatRows(const CompatOptions& o, std::vector<std::string>& walking_files) {
   std::vector<Row> rows;
-  std::vector<std::string> walking_files;
-  analysis::ActionModel model;
-  std::string model_note;
   for (const std::string& dir : o.dirs) {
     const std::string sources_path = o.sources.empty() ? (fs::path(dir) / "SOURCES.md").string() : o.sources;
     const auto sources = readSources(sources_path);
@@ -149,44 +181,23 @@ int runCompat(const CompatOptions& o) {
       const std::string rel = relative(path, dir);
       const auto it = sources.find(rel);
       const Source src = it == sources.end() ? Source{"-", "-"} : it->second;
+      const bool walking = isWalking(src.activity, sources);
       std::vector<acquisition::Recording> parts;
       try {
         parts = acquisition::readSubjects(path);
       } catch (const std::exception& e) {
-        Row r;
-        r.file = rel, r.path = path, r.source = src, r.walking = isWalking(src.activity, sources);
-        r.format = fs::path(path).extension().string().substr(1);
-        r.error = e.what();
-        const auto colon = r.error.find(": ");
-        if (colon != std::string::npos && r.error.starts_with(path)) r.error = r.error.substr(colon + 2);
-        rows.push_back(std::move(r));
+        rows.push_back(compatUnreadableRow(rel, path, src, walking, e));
         continue;
       }
-      if (isWalking(src.activity, sources)) walking_files.push_back(path);
-      for (const auto& rec : parts) {
-        Row r;
-        r.file = rel, r.path = path, r.source = src, r.walking = isWalking(src.activity, sources);
-        r.subject = rec.subject, r.split = parts.size() > 1, r.format = rec.format;
-        analysis::TrialAnalyser::Options ao;
-        ao.declared_up_axis = rec.declared_up_axis;
-        ao.label_kind = rec.labelKind();
-        const auto a = analysis::TrialAnalyser(ao).analyse(rec.markers, rec.timeOfRow(0), acquisition::footStrikeTimes(rec, true));
-        if (a.marker_set.set) {
-          r.marker_set = a.marker_set.set->name();
-          r.joints = a.marker_set.resolved;
-        }
-        if (a.variant) r.variant = std::string(analysis::BodyModel::variantName(*a.variant));
-        r.postures_valid = a.postures.validCount();
-        if (a.variant && r.postures_valid == 0) r.variant += " (no valid frame)";
-        r.strides = static_cast<int>(a.strides.size());
-        if (!a.strides.empty()) r.stride_source = a.strides.front().source;
-        rows.push_back(std::move(r));
-      }
+      if (walking) walking_files.push_back(path);
+      for (const auto& rec : parts) rows.push_back(compatSubjectRow(rel, path, src, walking, rec, parts.size() > 1));
     }
   }
+  return rows;
+}
 
-  // One pooled train of every walking recording: which of them contribute strides.
-  std::string pooled_note;
+// One pooled train of every walking recording: which of them contribute strides. Returns its summary.
+std::string compatPooledTrain(const std::vector<std::string>& walking_files, std::vector<Row>& rows) {
   try {
     TrainingOptions to;
     to.lowerBodyTwin = false;
@@ -194,51 +205,57 @@ int runCompat(const CompatOptions& o) {
     char b[160];
     std::snprintf(b, sizeof b, "%s model, %d strides from %zu files, m = %d, %d key-frames", pooled.model.variant.c_str(),
                   pooled.model.stridesUsed, pooled.model.files.size(), pooled.model.m, pooled.model.keyFrameCount());
-    pooled_note = b;
     for (const TrialReport& t : pooled.trials)
       for (Row& r : rows)
         if (r.path == t.file && (t.subject.empty() || t.subject == r.subject)) {
           r.trains = t.usable;
           r.train_note = t.usable ? "" : t.error;
         }
+    return b;
   } catch (const JobError& e) {
-    pooled_note = std::string("failed: ") + e.what();
+    return std::string("failed: ") + e.what();
   }
+}
 
-  // The CMU 07+35 model (full body with its lower-body twin).
+// The model to evaluate with: --model, or the CMU 07+35 model (full body with its lower-body twin).
+analysis::ActionModel compatEvaluationModel(const CompatOptions& o, std::string& note) {
   if (!o.model.empty()) {
-    model = model::ModelFile::load(o.model);
-    model_note = "the model " + o.model;
-  } else {
-    std::vector<std::string> cmu;
-    for (const std::string& dir : o.dirs)
-      for (const std::string& f : recordingsUnder(dir)) {
-        const std::string stem = fs::path(f).filename().string();
-        if (relative(f, dir).starts_with("amc/cmu/") && (stem.starts_with("07_") || stem.starts_with("35_")))
-          cmu.push_back(f);
-      }
-    TrainingOptions to;
-    to.variant = "full";
-    model = trainFromFiles(cmu, to).model;  // JobError -> main prints it
-    model_note = "the CMU 07+35 model (trained in-process on the " + std::to_string(cmu.size()) +
-                 " walks of amc/cmu/07_*.amc and 35_*.amc: full body, carrying its lower-body twin)";
+    note = "the model " + o.model;
+    return model::ModelFile::load(o.model);
   }
-  const auto online = analysis::OnlineModel::fromActionModel(model);
+  std::vector<std::string> cmu;
+  for (const std::string& dir : o.dirs)
+    for (const std::string& f : recordingsUnder(dir)) {
+      const std::string stem = fs::path(f).filename().string();
+      if (relative(f, dir).starts_with("amc/cmu/") && (stem.starts_with("07_") || stem.starts_with("35_")))
+        cmu.push_back(f);
+    }
+  TrainingOptions to;
+  to.variant = "full";
+  analysis::ActionModel model = trainFromFiles(cmu, to).model;  // JobError -> main prints it
+  note = "the CMU 07+35 model (trained in-process on the " + std::to_string(cmu.size()) +
+         " walks of amc/cmu/07_*.amc and 35_*.amc: full body, carrying its lower-body twin)";
+  return model;
+}
+
+// Tracked: the tracker acquired the gait phase at some frame (valid postures alone are not enough).
+void compatEvaluate(const std::shared_ptr<const analysis::OnlineModel>& online, std::vector<Row>& rows) {
   for (Row& r : rows) {
     if (!r.error.empty()) continue;
     try {
       acquisition::ReadOptions read;
       read.subject = r.split ? r.subject : std::string();
       const TrackerRun run = runTracker(online, acquisition::readSubjects(r.path, read).front());
-      // Tracked: the tracker acquired the gait phase at some frame (valid postures alone are not enough).
       r.evaluates = run.track.acquired_s >= 0;
       r.evaluate_note = r.evaluates ? run.variant : "tracking never acquired";
     } catch (const std::exception& e) {
       r.evaluate_note = e.what();
     }
   }
+}
 
-  std::ostringstream md;
+void compatPrintHeading(std::ostream& md, const CompatOptions& o, const std::string& pooled_note,
+                        const std::string& model_note) {
   md << "# Compatibility: every recording in " << (o.dirs.size() == 1 ? o.dirs[0] + "/" : std::string("the given folders"))
      << "\n\n"
      << "Generated by `aspace compat " << (o.dirs.size() == 1 ? o.dirs[0] : std::string("DIR...")) << " --markdown`"
@@ -251,19 +268,26 @@ int runCompat(const CompatOptions& o) {
      << ", in the variant shown (tracked: the phase tracker acquires the gait phase at some frame).\n\n";
   md << "| recording | lab | format | walking | marker set | joints | variant | strides | trains | evaluates |\n";
   md << "|---|---|---|---|---|---|---|---|---|---|\n";
+}
+
+void compatPrintRow(std::ostream& md, const Row& r) {
+  md << "| " << cell(r.file + (r.split ? " [" + r.subject + "]" : "")) << " | " << cell(shortLab(r.source.lab)) << " | "
+     << r.format << " | " << (r.walking ? "yes" : "no") << " | ";
+  if (!r.error.empty()) {
+    md << "unreadable: " << cell(r.error) << " | 0 | - | 0 | " << (r.walking ? "no" : "-") << " | no |\n";
+  } else {
+    md << r.marker_set << " | " << r.joints << " | " << r.variant << " | " << r.strides
+       << (r.stride_source.empty() ? "" : " (" + r.stride_source + ")") << " | "
+       << (!r.walking ? "-" : r.trains ? "yes" : "no") << " | "
+       << (r.evaluates ? "yes (" + r.evaluate_note + ")" : "no") << " |\n";
+  }
+}
+
+// The walking recordings' shares (body, trains, evaluates, all three) and those short of all three.
+void compatPrintSummary(std::ostream& md, const std::vector<Row>& rows) {
   int walking = 0, resolve = 0, trains = 0, evaluates = 0, all = 0;
   std::vector<std::string> failing;
   for (const Row& r : rows) {
-    md << "| " << cell(r.file + (r.split ? " [" + r.subject + "]" : "")) << " | " << cell(shortLab(r.source.lab)) << " | "
-       << r.format << " | " << (r.walking ? "yes" : "no") << " | ";
-    if (!r.error.empty()) {
-      md << "unreadable: " << cell(r.error) << " | 0 | - | 0 | " << (r.walking ? "no" : "-") << " | no |\n";
-    } else {
-      md << r.marker_set << " | " << r.joints << " | " << r.variant << " | " << r.strides
-         << (r.stride_source.empty() ? "" : " (" + r.stride_source + ")") << " | "
-         << (!r.walking ? "-" : r.trains ? "yes" : "no") << " | "
-         << (r.evaluates ? "yes (" + r.evaluate_note + ")" : "no") << " |\n";
-    }
     if (!r.walking) continue;
     ++walking;
     const bool body = r.error.empty() && r.variant != "-" && r.postures_valid > 0;
@@ -289,6 +313,20 @@ int runCompat(const CompatOptions& o) {
     md << "\nWalking recordings that do not (yet) do all three:\n\n";
     for (const auto& f : failing) md << "- " << cell(f) << "\n";
   }
+}
+
+int runCompat(const CompatOptions& o) {
+  std::vector<std::string> walking_files;
+  std::vector<Row> rows = compatRows(o, walking_files);
+  const std::string pooled_note = compatPooledTrain(walking_files, rows);
+  std::string model_note;
+  const analysis::ActionModel model = compatEvaluationModel(o, model_note);
+  compatEvaluate(analysis::OnlineModel::fromActionModel(model), rows);
+
+  std::ostringstream md;
+  compatPrintHeading(md, o, pooled_note, model_note);
+  for (const Row& r : rows) compatPrintRow(md, r);
+  compatPrintSummary(md, rows);
   const std::string text = md.str();
   if (!o.out.empty()) {
     std::ofstream out(o.out);

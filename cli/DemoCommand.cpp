@@ -22,12 +22,14 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <thread>
 
 #include "Command.h"
 #include "ComparisonJob.h"
 #include "DataDirectory.h"
 #include "WalkerTraining.h"
+#include "aspace/analysis/AngleUnits.h"
 #include "aspace/model/ModelFile.h"
 #include "aspace/monitor/MonitorServer.h"
 #include "aspace/stream/MonotonicClock.h"
@@ -160,18 +162,120 @@ struct SessionSummary {
   int summaries = 0;
 };
 
+constexpr double kDemoStepsPerStride = 2.0;                           // cadence: two steps a stride
+constexpr std::int64_t kDemoPrintEveryNs = 500'000'000;               // the live phase lines, twice a second
+
+// The offline comparison first (docs/method.md §7-8): CMU subject 07 against 35 in the model's aSpace.
+void demoOfflineReport(const DemoOptions& o, const std::string& model) {
+  const fs::path out = cacheDir() / "demo-report-07-vs-35";
+  ComparisonOptions co;
+  co.modelPath = model;
+  compareWalkers(model::ModelFile::load(model), cmuWalks(o, "07"), cmuWalks(o, "35"), ComparisonLabels{"07", "35"},
+                 out.string(), co);
+  std::cout << "demo: comparison report of CMU subjects 07 vs 35: " << (out / "report.html").string() << "\n";
+}
+
+// The live monitor on both publishers: phase and events from the stage, frames from the capture.
+std::unique_ptr<monitor::MonitorServer> demoStartMonitor(const DemoOptions& o, const std::string& model,
+                                                         const std::string& cap_ep, const std::string& onl_ep) {
+  monitor::MonitorOptions mo;
+  mo.bus.endpoints = {onl_ep, cap_ep};
+  mo.model = model;
+  mo.http = o.http;
+  std::unique_ptr<monitor::MonitorServer> live_monitor;
+  try {
+    live_monitor = std::make_unique<monitor::MonitorServer>(mo);
+  } catch (const std::runtime_error& e) {
+    std::cout << "demo: " << e.what() << "; the monitor takes any free port instead\n";
+    mo.http = "127.0.0.1:0";
+    live_monitor = std::make_unique<monitor::MonitorServer>(mo);
+  }
+  live_monitor->start();
+  std::cout << "demo: live monitor at " << live_monitor->url() << " (open it in a browser while the demo runs)\n" << std::flush;
+  return live_monitor;
+}
+
+// Tallies and prints what the stage publishes, per session.
+class DemoListener {
+ public:
+  explicit DemoListener(std::int64_t start) : next_print_(start) {}
+
+  void phase(const proto::PhaseState& p, std::int64_t now) {
+    SessionSummary& s = sessions[p.session()];
+    ++s.phases;
+    s.last_phase = p.phase();
+    s.last_confidence = p.confidence();
+    s.status = proto::TrackingStatus_Name(p.status());
+    if (p.latency().capture_ns() > 0) s.latency_us.push_back((now - p.latency().capture_ns()) / 1e3);
+    if (now < next_print_) return;
+    next_print_ = now + kDemoPrintEveryNs;
+    for (const auto& [name, x] : sessions)
+      std::cout << "  phase " << std::setw(6) << name << "  " << std::setw(5) << x.last_phase << "  "
+                << std::string(static_cast<int>(x.last_phase * 40), '=') << std::string(40 - static_cast<int>(x.last_phase * 40), ' ')
+                << " conf " << x.last_confidence << "  " << x.status << "\n";
+  }
+
+  void event(const proto::PhaseEvent& e) {
+    SessionSummary& s = sessions[e.session()];
+    std::cout << "event " << e.session() << " t=" << e.time_s() << " ";
+    if (e.has_keyframe()) {
+      ++s.keyframes;
+      std::cout << "key-frame " << e.keyframe().index() << "\n";
+    } else if (e.has_stride()) {
+      s.strides = e.stride().stride() + 1;
+      if (e.stride().duration_s() > 0) {
+        s.duration_sum += e.stride().duration_s();
+        ++s.durations;
+      }
+      std::cout << "stride " << e.stride().stride() << " completed, " << e.stride().duration_s() << " s, "
+                << e.stride().cadence_steps_per_min() << " steps/min\n";
+    } else if (e.has_tracking()) {
+      (e.tracking().to() == proto::TRACKING_LOCKED ? s.acquired : s.lost)++;
+      std::cout << "tracking " << proto::TrackingStatus_Name(e.tracking().to()) << " (" << e.tracking().reason() << ")\n";
+    } else if (e.has_summary()) {
+      ++s.summaries;
+      std::cout << "stride " << e.summary().stride() << " deviation from the reference (deg):";
+      for (const auto& l : e.summary().limbs()) {
+        s.limb_sum[l.limb()] += l.deviation() * analysis::kDegreesPerRadian;
+        std::cout << " " << l.limb() << "=" << std::setprecision(1) << l.deviation() * analysis::kDegreesPerRadian << std::setprecision(3);
+      }
+      std::cout << "\n";
+    }
+  }
+
+  std::map<std::string, SessionSummary> sessions;
+
+ private:
+  std::int64_t next_print_;
+};
+
+void demoPrintSummary(const DemoOptions& o, const std::string& model, std::map<std::string, SessionSummary>& sessions) {
+  std::cout << "\ndemo summary (" << o.seconds << " s, model " << model << "):\n";
+  for (auto& [name, s] : sessions) {
+    std::sort(s.latency_us.begin(), s.latency_us.end());
+    const auto& latency = s.latency_us;  // clang 14 cannot capture a structured binding
+    auto pct = [&latency](double q) {
+      return latency.empty() ? 0.0 : latency[std::min(latency.size() - 1, static_cast<std::size_t>(q * latency.size()))];
+    };
+    std::cout << "  " << name << ": " << s.phases << " phase states, " << s.strides << " strides";
+    if (s.durations)
+      std::cout << " (mean " << s.duration_sum / s.durations << " s, "
+                << 60.0 * kDemoStepsPerStride * s.durations / s.duration_sum << " steps/min)";
+    std::cout << ", " << s.keyframes << " key-frames, tracking acquired " << s.acquired << "x lost " << s.lost
+              << "x; capture->here latency p50 " << std::setprecision(0) << pct(0.5) << " us, p99 " << pct(0.99) << " us"
+              << std::setprecision(3) << "\n";
+    if (s.summaries) {
+      std::cout << "    mean limb deviation (deg):";
+      for (const auto& [limb, sum] : s.limb_sum) std::cout << " " << limb << "=" << std::setprecision(1) << sum / s.summaries;
+      std::cout << std::setprecision(3) << "\n";
+    }
+  }
+}
+
 int runDemo(const DemoOptions& o) {
   ShutdownSignal::install();
   const std::string model = modelPath(o);
-  if (!o.no_report) {
-    // The offline comparison first (docs/method.md §7-8): CMU subject 07 against 35 in the model's aSpace.
-    const fs::path out = cacheDir() / "demo-report-07-vs-35";
-    ComparisonOptions co;
-    co.modelPath = model;
-    compareWalkers(model::ModelFile::load(model), cmuWalks(o, "07"), cmuWalks(o, "35"), ComparisonLabels{"07", "35"},
-                   out.string(), co);
-    std::cout << "demo: comparison report of CMU subjects 07 vs 35: " << (out / "report.html").string() << "\n";
-  }
+  if (!o.no_report) demoOfflineReport(o, model);
   const std::string walk1 = (fs::path(o.data) / "amc" / "cmu" / "02_01.amc").string();
   const std::string walk2 = (fs::path(o.data) / "amc" / "cmu" / "02_02.amc").string();
   const int cap = freePortPair();
@@ -189,96 +293,24 @@ int runDemo(const DemoOptions& o) {
   const pid_t online = spawnSelf({"online", "--model", model, "--frames", cap_ep, "--publish", onl_ep, "--quiet"});
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const pid_t capture = spawnSelf({"capture", walk1, walk2, "--publish", cap_ep, "--loop", "--quiet"});
-  // The live monitor on both publishers: phase and events from the stage, frames from the capture.
   std::unique_ptr<monitor::MonitorServer> live_monitor;
-  if (!o.no_monitor) {
-    monitor::MonitorOptions mo;
-    mo.bus.endpoints = {onl_ep, cap_ep};
-    mo.model = model;
-    mo.http = o.http;
-    try {
-      live_monitor = std::make_unique<monitor::MonitorServer>(mo);
-    } catch (const std::runtime_error& e) {
-      std::cout << "demo: " << e.what() << "; the monitor takes any free port instead\n";
-      mo.http = "127.0.0.1:0";
-      live_monitor = std::make_unique<monitor::MonitorServer>(mo);
-    }
-    live_monitor->start();
-    std::cout << "demo: live monitor at " << live_monitor->url() << " (open it in a browser while the demo runs)\n" << std::flush;
-  }
+  if (!o.no_monitor) live_monitor = demoStartMonitor(o, model, cap_ep, onl_ep);
 
-  std::map<std::string, SessionSummary> sessions;
   Envelope env;
   const std::int64_t start = MonotonicClock::nowNs(), end = start + static_cast<std::int64_t>(o.seconds * 1e9);
-  std::int64_t next_print = start;
+  DemoListener listener(start);
   std::cout << std::fixed << std::setprecision(3);
   while (!ShutdownSignal::requested() && MonotonicClock::nowNs() < end) {
     if (sub.receive(env, 100) != ReceiveStatus::Message) continue;
     const std::int64_t now = MonotonicClock::nowNs();
-    if (auto* p = std::get_if<proto::PhaseState>(&env.message)) {
-      SessionSummary& s = sessions[p->session()];
-      ++s.phases;
-      s.last_phase = p->phase();
-      s.last_confidence = p->confidence();
-      s.status = proto::TrackingStatus_Name(p->status());
-      if (p->latency().capture_ns() > 0) s.latency_us.push_back((now - p->latency().capture_ns()) / 1e3);
-      if (now >= next_print) {
-        next_print = now + 500'000'000;
-        for (const auto& [name, x] : sessions)
-          std::cout << "  phase " << std::setw(6) << name << "  " << std::setw(5) << x.last_phase << "  "
-                    << std::string(static_cast<int>(x.last_phase * 40), '=') << std::string(40 - static_cast<int>(x.last_phase * 40), ' ')
-                    << " conf " << x.last_confidence << "  " << x.status << "\n";
-      }
-    } else if (auto* e = std::get_if<proto::PhaseEvent>(&env.message)) {
-      SessionSummary& s = sessions[e->session()];
-      std::cout << "event " << e->session() << " t=" << e->time_s() << " ";
-      if (e->has_keyframe()) {
-        ++s.keyframes;
-        std::cout << "key-frame " << e->keyframe().index() << "\n";
-      } else if (e->has_stride()) {
-        s.strides = e->stride().stride() + 1;
-        if (e->stride().duration_s() > 0) {
-          s.duration_sum += e->stride().duration_s();
-          ++s.durations;
-        }
-        std::cout << "stride " << e->stride().stride() << " completed, " << e->stride().duration_s() << " s, "
-                  << e->stride().cadence_steps_per_min() << " steps/min\n";
-      } else if (e->has_tracking()) {
-        (e->tracking().to() == proto::TRACKING_LOCKED ? s.acquired : s.lost)++;
-        std::cout << "tracking " << proto::TrackingStatus_Name(e->tracking().to()) << " (" << e->tracking().reason() << ")\n";
-      } else if (e->has_summary()) {
-        ++s.summaries;
-        std::cout << "stride " << e->summary().stride() << " deviation from the reference (deg):";
-        for (const auto& l : e->summary().limbs()) {
-          s.limb_sum[l.limb()] += l.deviation() * 57.29577951308232;
-          std::cout << " " << l.limb() << "=" << std::setprecision(1) << l.deviation() * 57.29577951308232 << std::setprecision(3);
-        }
-        std::cout << "\n";
-      }
-    }
+    if (auto* p = std::get_if<proto::PhaseState>(&env.message)) listener.phase(*p, now);
+    else if (auto* e = std::get_if<proto::PhaseEvent>(&env.message)) listener.event(*e);
   }
   if (live_monitor) live_monitor->stop();
   const int capture_rc = stopChild(capture);
   const int online_rc = stopChild(online);
-  std::cout << "\ndemo summary (" << o.seconds << " s, model " << model << "):\n";
-  for (auto& [name, s] : sessions) {
-    std::sort(s.latency_us.begin(), s.latency_us.end());
-    const auto& latency = s.latency_us;  // clang 14 cannot capture a structured binding
-    auto pct = [&latency](double q) {
-      return latency.empty() ? 0.0 : latency[std::min(latency.size() - 1, static_cast<std::size_t>(q * latency.size()))];
-    };
-    std::cout << "  " << name << ": " << s.phases << " phase states, " << s.strides << " strides";
-    if (s.durations) std::cout << " (mean " << s.duration_sum / s.durations << " s, " << 120.0 * s.durations / s.duration_sum << " steps/min)";
-    std::cout << ", " << s.keyframes << " key-frames, tracking acquired " << s.acquired << "x lost " << s.lost
-              << "x; capture->here latency p50 " << std::setprecision(0) << pct(0.5) << " us, p99 " << pct(0.99) << " us"
-              << std::setprecision(3) << "\n";
-    if (s.summaries) {
-      std::cout << "    mean limb deviation (deg):";
-      for (const auto& [limb, sum] : s.limb_sum) std::cout << " " << limb << "=" << std::setprecision(1) << sum / s.summaries;
-      std::cout << std::setprecision(3) << "\n";
-    }
-  }
-  if (sessions.empty()) {
+  demoPrintSummary(o, model, listener.sessions);
+  if (listener.sessions.empty()) {
     std::cout << "  nothing received: is loopback TCP available?\n";
     return 1;
   }

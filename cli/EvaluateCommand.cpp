@@ -50,6 +50,62 @@ std::string suiteCommand(const EvaluateOptions& o, const CLI::App& sub) {
   return c;
 }
 
+// The per-trial figures summed over every trial evaluated.
+struct EvaluateTotals {
+  double sq = 0, frames = 0;
+  std::vector<double> starts;
+  int missed = 0, extra = 0, strikes = 0, order_errors = 0, unscored = 0, evaluated = 0;
+
+  void add(const json& j) {
+    ++evaluated;
+    if (!j["scored"].get<bool>()) ++unscored;
+    if (j["phase_rmse_pct"].get<double>() >= 0) {
+      sq += std::pow(j["phase_rmse_pct"].get<double>(), 2) * j["frames_scored"].get<int>();
+      frames += j["frames_scored"].get<int>();
+    }
+    if (j["stride_start_error_ms"].get<double>() >= 0) starts.push_back(j["stride_start_error_ms"].get<double>());
+    missed += j["missed_strides"].get<int>();
+    extra += j["extra_strides"].get<int>();
+    strikes += j["annotated_strikes"].get<int>();
+    order_errors += j["keyframe_order_errors"].get<int>();
+  }
+  // Over all trials: frame-weighted RMSE and the median of the per-trial stride-start medians.
+  json summary() {
+    std::sort(starts.begin(), starts.end());
+    return {{"type", "evaluate-summary"},
+            {"trials", evaluated},
+            {"phase_rmse_pct", frames > 0 ? std::sqrt(sq / frames) : -1.0},
+            {"stride_start_error_ms", starts.empty() ? -1.0 : starts[starts.size() / 2]},
+            {"missed_strides", missed},
+            {"extra_strides", extra},
+            {"unscored_trials", unscored},
+            {"annotated_strikes", strikes},
+            {"keyframe_order_errors", order_errors}};
+  }
+};
+
+void evaluatePrintTrial(const std::string& trial, const json& j, bool json_lines) {
+  if (json_lines) {
+    std::cout << j.dump() << "\n";
+  } else if (!j["scored"].get<bool>()) {
+    std::cout << trial << ": unscored (" << j["truth"].get<std::string>() << " truth: "
+              << j["unscored_reason"].get<std::string>() << ")\n";
+  } else {
+    std::cout << trial << ": phase RMSE " << j["phase_rmse_pct"].get<double>() << " %, stride start error "
+              << j["stride_start_error_ms"].get<double>() << " ms (median), missed strides "
+              << j["missed_strides"].get<int>() << "/" << j["annotated_strikes"].get<int>() << ", extra "
+              << j["extra_strides"].get<int>() << ", acquire "
+              << j["acquire_s"].get<double>() << " s, key-frame order errors "
+              << j["keyframe_order_errors"].get<int>() << " (truth: " << j["truth"].get<std::string>() << ", "
+              << j["variant"].get<std::string>() << " body)\n";
+  }
+}
+
+void evaluatePrintError(const std::string& trial, const std::exception& e) {
+  const std::string what = e.what();
+  std::cerr << "error: " << (what.starts_with(trial) ? what : trial + ": " + what) << "\n";
+}
+
 int runEvaluate(const EvaluateOptions& o) {
   if (!o.suite.splits.empty()) {
     if (!o.trials.empty() || !o.model.empty() || !o.train.empty())
@@ -71,9 +127,7 @@ int runEvaluate(const EvaluateOptions& o) {
     trace_file << kTraceHeader << "\n";
   }
   int failures = 0;
-  double sq = 0, frames = 0;
-  std::vector<double> starts;
-  int missed = 0, extra = 0, strikes = 0, order_errors = 0, unscored = 0, evaluated = 0;
+  EvaluateTotals totals;
   const MarkerSetSelection selection = selectMarkerSet(o.marker_set);
   acquisition::ReadOptions read;
   read.rate_hz = o.rate;
@@ -83,61 +137,25 @@ int runEvaluate(const EvaluateOptions& o) {
     try {
       parts = acquisition::readSubjects(trial, read);
     } catch (const std::exception& e) {
-      const std::string what = e.what();
-      std::cerr << "error: " << (what.starts_with(trial) ? what : trial + ": " + what) << "\n";
+      evaluatePrintError(trial, e);
       ++failures;
       continue;
     }
     for (const acquisition::Recording& part : parts) {
-    json j;
-    try {
-      j = evaluateRecording(model, part, trialTruth(part), o.trace.empty() ? nullptr : &trace_file, selection.set);
-    } catch (const std::exception& e) {
-      const std::string what = e.what();
-      std::cerr << "error: " << (what.starts_with(trial) ? what : trial + ": " + what) << "\n";
-      ++failures;
-      continue;
-    }
-    ++evaluated;
-    if (!j["scored"].get<bool>()) ++unscored;
-    if (j["phase_rmse_pct"].get<double>() >= 0) {
-      sq += std::pow(j["phase_rmse_pct"].get<double>(), 2) * j["frames_scored"].get<int>();
-      frames += j["frames_scored"].get<int>();
-    }
-    if (j["stride_start_error_ms"].get<double>() >= 0) starts.push_back(j["stride_start_error_ms"].get<double>());
-    missed += j["missed_strides"].get<int>();
-    extra += j["extra_strides"].get<int>();
-    strikes += j["annotated_strikes"].get<int>();
-    order_errors += j["keyframe_order_errors"].get<int>();
-    if (o.json_lines) {
-      std::cout << j.dump() << "\n";
-    } else if (!j["scored"].get<bool>()) {
-      std::cout << trial << ": unscored (" << j["truth"].get<std::string>() << " truth: "
-                << j["unscored_reason"].get<std::string>() << ")\n";
-    } else {
-      std::cout << trial << ": phase RMSE " << j["phase_rmse_pct"].get<double>() << " %, stride start error "
-                << j["stride_start_error_ms"].get<double>() << " ms (median), missed strides "
-                << j["missed_strides"].get<int>() << "/" << j["annotated_strikes"].get<int>() << ", extra "
-                << j["extra_strides"].get<int>() << ", acquire "
-                << j["acquire_s"].get<double>() << " s, key-frame order errors "
-                << j["keyframe_order_errors"].get<int>() << " (truth: " << j["truth"].get<std::string>() << ", "
-                << j["variant"].get<std::string>() << " body)\n";
-    }
+      json j;
+      try {
+        j = evaluateRecording(model, part, trialTruth(part), o.trace.empty() ? nullptr : &trace_file, selection.set);
+      } catch (const std::exception& e) {
+        evaluatePrintError(trial, e);
+        ++failures;
+        continue;
+      }
+      totals.add(j);
+      evaluatePrintTrial(trial, j, o.json_lines);
     }
   }
-  // Over all trials (stderr, so stdout stays one object per trial): frame-weighted RMSE and the
-  // median of the per-trial stride-start medians.
-  std::sort(starts.begin(), starts.end());
-  const json summary = {{"type", "evaluate-summary"},
-                        {"trials", evaluated},
-                        {"phase_rmse_pct", frames > 0 ? std::sqrt(sq / frames) : -1.0},
-                        {"stride_start_error_ms", starts.empty() ? -1.0 : starts[starts.size() / 2]},
-                        {"missed_strides", missed},
-                        {"extra_strides", extra},
-                        {"unscored_trials", unscored},
-                        {"annotated_strikes", strikes},
-                        {"keyframe_order_errors", order_errors}};
-  std::cerr << summary.dump() << "\n";
+  // Stderr, so stdout stays one object per trial.
+  std::cerr << totals.summary().dump() << "\n";
   return failures == 0 ? 0 : 1;
 }
 

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "Command.h"
+#include "FileErrorLine.h"
 #include "MarkerSetOption.h"
 #include "MarkerSetReport.h"
 #include "aspace/acquisition/GaitEvents.h"
@@ -158,11 +159,8 @@ int run(const InspectOptions& o) {
         else
           printText(j, std::cout);
       }
-    } catch (const acquisition::ReadError& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      status = 1;
     } catch (const std::exception& e) {
-      std::cerr << "error: " << file << ": " << e.what() << "\n";
+      std::cerr << "error: " << fileErrorLine(file, e) << "\n";
       status = 1;
     }
   }

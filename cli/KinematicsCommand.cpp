@@ -19,6 +19,7 @@
 
 #include "ClinicalRecording.h"
 #include "Command.h"
+#include "FileErrorLine.h"
 #include "aspace/acquisition/ReadError.h"
 #include "aspace/acquisition/RecordingReader.h"
 
@@ -224,11 +225,8 @@ int run(const KinematicsOptions& o) {
         if (!r.clinical.unavailable[k].empty())
           std::cerr << file << ": " << analysis::clinicalJointName(k) << ": not available: " << r.clinical.unavailable[k] << "\n";
       results.push_back(std::move(r));
-    } catch (const acquisition::ReadError& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      status = 1;
     } catch (const std::exception& e) {
-      std::cerr << "error: " << file << ": " << e.what() << "\n";
+      std::cerr << "error: " << fileErrorLine(file, e) << "\n";
       status = 1;
     }
   }

@@ -123,41 +123,22 @@ std::string toText(const json& j) {
   return line;
 }
 
-int runListen(const ListenOptions& o) {
-  ShutdownSignal::install();
-  if (!o.session.empty() && !Topic::isValidSession(o.session))
-    throw UsageError("--session '" + o.session + "': expected 1-64 characters of A-Z a-z 0-9 . _ -");
-  zmq::context_t context(1);
-  const auto security = applyCurveOptions(&context, o.curve, &std::cerr);
-  Subscriber subscriber(context);
-  if (o.events_only) {
-    subscriber.subscribe(Topic::prefix(TopicKind::Events, o.session));
-  } else if (!o.session.empty()) {
-    for (auto kind : {TopicKind::Session, TopicKind::Frames, TopicKind::Phase, TopicKind::Events})
-      subscriber.subscribe(Topic::prefix(kind, o.session));
-  } else {
-    subscriber.subscribe("");
-  }
-  subscriber.connect(o.endpoint);
+bool listenSequenceOf(const WireMessage& m, std::uint64_t& epoch, std::uint64_t& seq) {
+  if (auto* f = std::get_if<proto::MarkerFrame>(&m)) { epoch = f->epoch(); seq = f->sequence(); return true; }
+  if (auto* p = std::get_if<proto::PhaseState>(&m)) { epoch = p->epoch(); seq = p->sequence(); return true; }
+  if (auto* e = std::get_if<proto::PhaseEvent>(&m)) { epoch = e->epoch(); seq = e->sequence(); return true; }
+  return false;
+}
 
-  SequenceTracker sequences;
-  std::uint64_t printed = 0;
-  std::uint64_t snapshot_entries = 0;
-  std::string snapshot_status = "off";
-  const std::int64_t start_ns = MonotonicClock::nowNs();
-  const std::int64_t deadline_ns = o.timeout_s > 0 ? start_ns + std::int64_t(o.timeout_s * 1e9) : INT64_MAX;
+// Prints what is newer than what was shown, per topic; counts the rest.
+class ListenPrinter {
+ public:
+  explicit ListenPrinter(const ListenOptions& o) : o_(o) {}
 
-  auto sequenceOf = [](const WireMessage& m, std::uint64_t& epoch, std::uint64_t& seq) {
-    if (auto* f = std::get_if<proto::MarkerFrame>(&m)) { epoch = f->epoch(); seq = f->sequence(); return true; }
-    if (auto* p = std::get_if<proto::PhaseState>(&m)) { epoch = p->epoch(); seq = p->sequence(); return true; }
-    if (auto* e = std::get_if<proto::PhaseEvent>(&m)) { epoch = e->epoch(); seq = e->sequence(); return true; }
-    return false;
-  };
-  // Returns false when the message is not newer than what was already shown (stale).
-  auto emit = [&](const Envelope& envelope, bool from_snapshot) {
+  void emit(const Envelope& envelope, bool from_snapshot) {
     std::uint64_t epoch = 0, seq = 0;
     std::uint64_t lost = 0;
-    if (sequenceOf(envelope.message, epoch, seq)) {
+    if (listenSequenceOf(envelope.message, epoch, seq)) {
       auto seen = sequences.observe(envelope.topic.str(), epoch, seq);
       if (seen.conflict)
         std::cerr << "listen: " << envelope.topic.str() << " has two publishers (runs " << epoch << " and "
@@ -171,58 +152,91 @@ int runListen(const ListenOptions& o) {
     json j = toJson(envelope.message, MonotonicClock::nowNs());
     if (from_snapshot) j["snapshot"] = true;
     if (lost > 0) j["lost_before"] = lost;
-    if (o.json_lines) std::cout << j.dump() << '\n';
+    if (o_.json_lines) std::cout << j.dump() << '\n';
     else std::cout << toText(j) << (from_snapshot ? " (snapshot)" : "") << (lost ? " lost_before=" + std::to_string(lost) : "") << '\n';
     std::cout.flush();
     ++printed;
-  };
-  auto wanted = [&](const Envelope& envelope) {
-    // ZeroMQ filters by prefix: "frames/a" also lets "frames/ab" through.
-    return o.session.empty() || envelope.topic.session == o.session;
-  };
+  }
+  bool done() const { return o_.count && printed >= o_.count; }
 
-  if (!o.no_state && !o.events_only) {
-    std::string state_endpoint = o.state;
-    if (state_endpoint.empty()) {
-      try {
-        state_endpoint = Endpoint::withPortOffset(o.endpoint, 1);
-      } catch (const std::invalid_argument&) {
-        state_endpoint.clear();  // no neighbouring port to guess: live messages only
-      }
-    }
-    if (!state_endpoint.empty()) {
-      StateClient client(context);
-      std::vector<Envelope> snapshot;
-      const auto status = client.fetch(state_endpoint, o.session, o.snapshot_timeout_ms, snapshot);
-      snapshot_status = status == SnapshotStatus::Ok ? "ok" : status == SnapshotStatus::Timeout ? "timeout" : "bad_reply";
-      if (status != SnapshotStatus::Ok) std::cerr << "listen: " << client.lastError() << "\n";
-      // SessionInfo first, so a reader knows the labels before the first frame.
-      std::stable_partition(snapshot.begin(), snapshot.end(),
-                            [](const Envelope& e) { return e.topic.kind == TopicKind::Session; });
-      for (const auto& envelope : snapshot) {
-        if (o.count && printed >= o.count) break;
-        ++snapshot_entries;
-        emit(envelope, true);
-      }
+  SequenceTracker sequences;
+  std::uint64_t printed = 0;
+
+ private:
+  const ListenOptions& o_;
+};
+
+void listenSubscribe(Subscriber& subscriber, const ListenOptions& o) {
+  if (o.events_only) {
+    subscriber.subscribe(Topic::prefix(TopicKind::Events, o.session));
+  } else if (!o.session.empty()) {
+    for (auto kind : {TopicKind::Session, TopicKind::Frames, TopicKind::Phase, TopicKind::Events})
+      subscriber.subscribe(Topic::prefix(kind, o.session));
+  } else {
+    subscriber.subscribe("");
+  }
+  subscriber.connect(o.endpoint);
+}
+
+// The start-up snapshot (Clone pattern) from the state endpoint (--state, or the port after the
+// publisher's). Returns its status name ("off" when none was asked for); counts its entries.
+std::string listenSnapshot(zmq::context_t& context, const ListenOptions& o, ListenPrinter& printer,
+                           std::uint64_t& entries) {
+  if (o.no_state || o.events_only) return "off";
+  std::string state_endpoint = o.state;
+  if (state_endpoint.empty()) {
+    try {
+      state_endpoint = Endpoint::withPortOffset(o.endpoint, 1);
+    } catch (const std::invalid_argument&) {
+      return "off";  // no neighbouring port to guess: live messages only
     }
   }
+  StateClient client(context);
+  std::vector<Envelope> snapshot;
+  const auto status = client.fetch(state_endpoint, o.session, o.snapshot_timeout_ms, snapshot);
+  if (status != SnapshotStatus::Ok) std::cerr << "listen: " << client.lastError() << "\n";
+  // SessionInfo first, so a reader knows the labels before the first frame.
+  std::stable_partition(snapshot.begin(), snapshot.end(), [](const Envelope& e) { return e.topic.kind == TopicKind::Session; });
+  for (const auto& envelope : snapshot) {
+    if (printer.done()) break;
+    ++entries;
+    printer.emit(envelope, true);
+  }
+  return status == SnapshotStatus::Ok ? "ok" : status == SnapshotStatus::Timeout ? "timeout" : "bad_reply";
+}
 
+// Live messages until --count, the deadline (--timeout from the start, snapshot included) or a signal;
+// true when the deadline ended it.
+bool listenLive(Subscriber& subscriber, const ListenOptions& o, std::int64_t deadline_ns, ListenPrinter& printer) {
   Envelope envelope;
-  bool timed_out = false;
-  while (!ShutdownSignal::requested() && !(o.count && printed >= o.count)) {
+  while (!ShutdownSignal::requested() && !printer.done()) {
     const std::int64_t now = MonotonicClock::nowNs();
-    if (now >= deadline_ns) {
-      timed_out = true;
-      break;
-    }
+    if (now >= deadline_ns) return true;
     const int wait_ms = static_cast<int>(std::min<std::int64_t>((deadline_ns - now) / 1'000'000 + 1, 100));
-    const auto status = subscriber.receive(envelope, wait_ms);
-    if (status != ReceiveStatus::Message) continue;
-    if (wanted(envelope)) emit(envelope, false);
+    if (subscriber.receive(envelope, wait_ms) != ReceiveStatus::Message) continue;
+    // ZeroMQ filters by prefix: "frames/a" also lets "frames/ab" through.
+    if (o.session.empty() || envelope.topic.session == o.session) printer.emit(envelope, false);
   }
+  return false;
+}
 
-  const auto total = sequences.total();
-  json stats = {{"type", "stats"}, {"printed", printed}, {"decoded", subscriber.counters().decoded},
+int runListen(const ListenOptions& o) {
+  ShutdownSignal::install();
+  if (!o.session.empty() && !Topic::isValidSession(o.session))
+    throw UsageError("--session '" + o.session + "': expected 1-64 characters of A-Z a-z 0-9 . _ -");
+  zmq::context_t context(1);
+  const auto security = applyCurveOptions(&context, o.curve, &std::cerr);
+  Subscriber subscriber(context);
+  listenSubscribe(subscriber, o);
+  ListenPrinter printer(o);
+  const std::int64_t start_ns = MonotonicClock::nowNs();
+  const std::int64_t deadline_ns = o.timeout_s > 0 ? start_ns + std::int64_t(o.timeout_s * 1e9) : INT64_MAX;
+  std::uint64_t snapshot_entries = 0;
+  const std::string snapshot_status = listenSnapshot(context, o, printer, snapshot_entries);
+  const bool timed_out = listenLive(subscriber, o, deadline_ns, printer);
+
+  const auto total = printer.sequences.total();
+  json stats = {{"type", "stats"}, {"printed", printer.printed}, {"decoded", subscriber.counters().decoded},
                 {"garbage", subscriber.counters().garbage}, {"wrong_schema", subscriber.counters().wrong_schema},
                 {"gaps", total.gaps}, {"lost", total.lost}, {"stale", total.stale}, {"restarts", total.restarts},
                 {"suspect", total.suspect}, {"rival", total.rival},
@@ -231,7 +245,7 @@ int runListen(const ListenOptions& o) {
   if (!subscriber.lastError().empty()) stats["last_error"] = subscriber.lastError();
   std::cerr << (o.json_lines ? stats.dump() : "listen: " + stats.dump()) << "\n";
   // --count not reached before --timeout: tell scripts (exit 3); a signal or no --count is success.
-  return (timed_out && o.count && printed < o.count) ? 3 : 0;
+  return (timed_out && o.count && printer.printed < o.count) ? 3 : 0;
 }
 
 std::function<int()> configureListen(CLI::App& sub) {

@@ -30,11 +30,14 @@ struct MonitorCommandOptions {
   std::string http_token_file;
 };
 
+constexpr std::size_t kMaxTokenFileBytes = 4096;  // a token is one short line; anything larger is not one
+constexpr std::size_t kMinTokenChars = 16;
+
 // The --http-token file: one line of at least 16 characters usable in a cookie and a URL.
 std::string readHttpToken(const std::string& path) {
-  std::string token = base::RegularFile::read(path, 4096, "HTTP token file");
+  std::string token = base::RegularFile::read(path, kMaxTokenFileBytes, "HTTP token file");
   while (!token.empty() && (token.back() == '\n' || token.back() == '\r' || token.back() == ' ')) token.pop_back();
-  if (token.size() < 16) throw base::FileError(path, "token shorter than 16 characters (e.g. openssl rand -hex 16 > FILE)");
+  if (token.size() < kMinTokenChars) throw base::FileError(path, "token shorter than 16 characters (e.g. openssl rand -hex 16 > FILE)");
   for (char c : token)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.' || c == '~'))
       throw base::FileError(path, "token characters must be A-Z a-z 0-9 - _ . ~ (it travels in URLs and cookies)");

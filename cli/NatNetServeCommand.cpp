@@ -3,6 +3,8 @@
 // camera system, and for the tests and benchmarks. This file wires options to it.
 #include <iostream>
 
+#include "aspace/base/NetworkPort.h"
+
 #include "Command.h"
 #include "aspace/acquisition/RecordingReader.h"
 #include "aspace/acquisition/natnet/NatNetServer.h"
@@ -56,7 +58,7 @@ std::function<int()> configureServe(CLI::App& sub) {
       ->default_val("127.0.0.1");
   sub.add_option("--command-port", o->server.command_port, "Command port (Motive: 1510)")->default_val(1510);
   sub.add_option("--data-port", o->server.data_port, "Data port frames are sent to (Motive: 1511)")->default_val(1511)
-      ->check(CLI::Range(1, 65535));
+      ->check(CLI::Range(1, base::kMaxPort));
   sub.add_option("--multicast", o->multicast, "Multicast group for frames (default 239.255.42.99)");
   sub.add_flag("--unicast", o->unicast, "Send frames to each connected client instead of a multicast group");
   sub.add_option("--natnet-version", o->version, "Packet layout to write: 2.0-4.1 (3.0 is checked on real Motive traffic)")

@@ -15,6 +15,7 @@
 #include "aspace/analysis/ActionModelTrainer.h"
 #include "aspace/analysis/KeyFramePresenceRule.h"
 #include "aspace/analysis/MarkerSetCatalog.h"
+#include "aspace/analysis/SplitMix64.h"
 #include "aspace/analysis/TrialAnalyser.h"
 
 namespace aspace::cli {
@@ -152,6 +153,68 @@ bool variantFromTag(const std::string& tag, PostureVariant& out) {
   return true;
 }
 
+namespace {
+
+// --variant (or the comparison's forced variant); none: decided from the trials.
+std::optional<PostureVariant> tjWantedVariant(const TrialOptions& options, const PostureVariant* forced) {
+  if (forced) return *forced;
+  if (options.variant.empty()) return std::nullopt;
+  PostureVariant v;
+  if (options.variant != "full" && options.variant != "lower")
+    throw JobError("--variant '" + options.variant + "': expected full or lower");
+  variantFromTag(options.variant, v);
+  return v;
+}
+
+// Default variant: full body when every usable trial fills it (so no trial is lost), else lower.
+PostureVariant tjDefaultVariant(const std::vector<Analysed>& analysed) {
+  bool allFull = true, any = false;
+  for (const auto& a : analysed)
+    if (a.report.usable) {
+      any = true;
+      allFull = allFull && *a.analysis.variant == PostureVariant::FullBody;
+    }
+  return (any && !allFull) ? PostureVariant::LowerBody : PostureVariant::FullBody;
+}
+
+// One usable trial's strides in the layout `names` (lower ⊂ full: columns found by entry name),
+// with their heel-height phases, walkers and clinical strides.
+void tjAppendStrides(Analysed& a, const std::vector<std::string>& names, bool clinical, TrialStrides& out) {
+  const TrialReport& r = a.report;
+  const std::vector<std::string> have = postureNames(*a.analysis.variant);
+  std::vector<int> columns;
+  for (const auto& n : names) columns.push_back(static_cast<int>(std::find(have.begin(), have.end(), n) - have.begin()));
+  const auto& p = a.analysis.postures;
+  const auto& strides = a.analysis.strides;
+  using analysis::StrikePhaseEstimator;
+  const std::vector<double> right_peaks = StrikePhaseEstimator::strideHeelPeaks(p, a.t0, strides, true);
+  const std::vector<double> left_peaks = StrikePhaseEstimator::strideHeelPeaks(p, a.t0, strides, false);
+  const std::vector<double> right_troughs = StrikePhaseEstimator::strideHeelPeaks(p, a.t0, strides, true, {}, true);
+  const std::vector<double> left_troughs = StrikePhaseEstimator::strideHeelPeaks(p, a.t0, strides, false, {}, true);
+  for (std::size_t k = 0; k < strides.size(); ++k) {
+    const auto& span = strides[k];
+    const int F = span.last_frame - span.first_frame + 1;
+    analysis::Stride s;
+    s.source = r.subject.empty() ? r.file : r.file + "#" + r.subject;
+    s.postures.resize(F, static_cast<Eigen::Index>(names.size()));
+    s.valid.resize(F);
+    for (int f = 0; f < F; ++f) {
+      for (size_t c = 0; c < columns.size(); ++c) s.postures(f, c) = p.values(span.first_frame + f, columns[c]);
+      s.valid(f) = p.valid[span.first_frame + f] != 0;
+    }
+    s.right_heel_peak = right_peaks[k];
+    s.left_heel_peak = left_peaks[k];
+    s.right_heel_trough = right_troughs[k];
+    s.left_heel_trough = left_troughs[k];
+    out.strides.push_back(std::move(s));
+    out.walkers.push_back(r.walker);
+    out.walkerSources.push_back(r.walkerSource);
+    if (clinical) out.clinical.push_back(k < a.clinical.size() ? std::move(a.clinical[k]) : ClinicalStride{});
+  }
+}
+
+}  // namespace
+
 TrialStrides collectStrides(const std::vector<std::string>& files, const TrialOptions& options,
                             const Progress& progress, const PostureVariant* forced) {
   MarkerSetSelection selection;
@@ -164,16 +227,7 @@ TrialStrides collectStrides(const std::vector<std::string>& files, const TrialOp
   acquisition::ReadOptions read;
   read.rate_hz = options.rateHz;
   read.subject = options.subject;
-  std::optional<PostureVariant> wanted;
-  if (forced) {
-    wanted = *forced;
-  } else if (!options.variant.empty()) {
-    PostureVariant v;
-    if (options.variant != "full" && options.variant != "lower")
-      throw JobError("--variant '" + options.variant + "': expected full or lower");
-    variantFromTag(options.variant, v);
-    wanted = v;
-  }
+  const std::optional<PostureVariant> wanted = tjWantedVariant(options, forced);
 
   std::vector<Analysed> analysed;
   analysed.reserve(files.size());
@@ -184,20 +238,8 @@ TrialStrides collectStrides(const std::vector<std::string>& files, const TrialOp
   if (progress) progress("read", static_cast<int>(files.size()), static_cast<int>(files.size()), "");
 
   TrialStrides out;
-  // Default variant: full body when every usable trial fills it (so no trial is lost), else lower.
-  if (wanted) {
-    out.variant = *wanted;
-  } else {
-    bool allFull = true, any = false;
-    for (const auto& a : analysed)
-      if (a.report.usable) {
-        any = true;
-        allFull = allFull && *a.analysis.variant == PostureVariant::FullBody;
-      }
-    out.variant = (any && !allFull) ? PostureVariant::LowerBody : PostureVariant::FullBody;
-  }
+  out.variant = wanted ? *wanted : tjDefaultVariant(analysed);
   const std::vector<std::string> names = postureNames(out.variant);
-
   for (auto& a : analysed) {
     TrialReport& r = a.report;
     if (r.usable && *a.analysis.variant == PostureVariant::LowerBody && out.variant == PostureVariant::FullBody) {
@@ -205,57 +247,17 @@ TrialStrides collectStrides(const std::vector<std::string>& files, const TrialOp
       r.error = "variant full not fillable: marker set " + r.markerSet +
                 " covers the lower body only (no thorax/shoulders/elbows/wrists/head)";
     }
-    if (!r.usable) {
-      out.skipped.push_back({r.file, r.error});
-      out.trials.push_back(r);
-      continue;
-    }
-    // Columns of the wanted layout inside the file's layout (lower ⊂ full), by entry name.
-    const std::vector<std::string> have = postureNames(*a.analysis.variant);
-    std::vector<int> columns;
-    for (const auto& n : names)
-      columns.push_back(static_cast<int>(std::find(have.begin(), have.end(), n) - have.begin()));
-    const auto& p = a.analysis.postures;
-    const std::vector<double> right_peaks =
-        analysis::StrikePhaseEstimator::strideHeelPeaks(p, a.t0, a.analysis.strides, true);
-    const std::vector<double> left_peaks =
-        analysis::StrikePhaseEstimator::strideHeelPeaks(p, a.t0, a.analysis.strides, false);
-    const std::vector<double> right_troughs =
-        analysis::StrikePhaseEstimator::strideHeelPeaks(p, a.t0, a.analysis.strides, true, {}, true);
-    const std::vector<double> left_troughs =
-        analysis::StrikePhaseEstimator::strideHeelPeaks(p, a.t0, a.analysis.strides, false, {}, true);
-    for (std::size_t k = 0; k < a.analysis.strides.size(); ++k) {
-      const auto& span = a.analysis.strides[k];
-      const int F = span.last_frame - span.first_frame + 1;
-      analysis::Stride s;
-      s.source = r.subject.empty() ? r.file : r.file + "#" + r.subject;
-      s.postures.resize(F, static_cast<Eigen::Index>(names.size()));
-      s.valid.resize(F);
-      for (int f = 0; f < F; ++f) {
-        for (size_t c = 0; c < columns.size(); ++c) s.postures(f, c) = p.values(span.first_frame + f, columns[c]);
-        s.valid(f) = p.valid[span.first_frame + f] != 0;
-      }
-      s.right_heel_peak = right_peaks[k];
-      s.left_heel_peak = left_peaks[k];
-      s.right_heel_trough = right_troughs[k];
-      s.left_heel_trough = left_troughs[k];
-      out.strides.push_back(std::move(s));
-      out.walkers.push_back(r.walker);
-      out.walkerSources.push_back(r.walkerSource);
-      if (options.clinical) out.clinical.push_back(k < a.clinical.size() ? std::move(a.clinical[k]) : ClinicalStride{});
-    }
+    if (!r.usable) out.skipped.push_back({r.file, r.error});
+    else tjAppendStrides(a, names, options.clinical, out);
     out.trials.push_back(r);
   }
   return out;
 }
 
-analysis::ActionModel::Stability modelStability(const analysis::ActionModel& model, const std::vector<analysis::Stride>& strides,
-                                                const analysis::ActionModelTrainer::Options& options, int resamples,
-                                                std::uint64_t seed) {
-  analysis::ActionModel::Stability out;
-  const int K = model.keyFrameCount();
-  if (resamples <= 0 || K == 0) return out;
-  // Trials = distinct sources, in order.
+namespace {
+
+// Trials = distinct sources, in order: each trial's stride indices.
+std::vector<std::vector<std::size_t>> tjStridesByTrial(const std::vector<analysis::Stride>& strides) {
   std::vector<std::string> trials;
   std::vector<std::vector<std::size_t>> members;
   for (std::size_t i = 0; i < strides.size(); ++i) {
@@ -267,26 +269,70 @@ analysis::ActionModel::Stability modelStability(const analysis::ActionModel& mod
     }
     members[static_cast<std::size_t>(it - trials.begin())].push_back(i);
   }
-  const auto gap = [](double a, double b) { const double d = std::fmod(std::abs(a - b), 100.0); return std::min(d, 100.0 - d); };
-  // Matching window of each model key-frame: half the gap to its nearest neighbour.
+  return members;
+}
+
+// Distance of two positions on the gait cycle (percent, circular).
+double tjCycleGap(double a, double b) {
+  const double d = std::fmod(std::abs(a - b), 100.0);
+  return std::min(d, 100.0 - d);
+}
+
+// Matching window of each model key-frame: half the gap to its nearest neighbour (at most 50 %).
+std::vector<double> tjMatchWindows(const analysis::ActionModel& model) {
+  const int K = model.keyFrameCount();
   std::vector<double> window(static_cast<std::size_t>(K), 50.0);
   for (int k = 0; k < K; ++k)
     for (int j = 0; j < K; ++j)
       if (j != k)
         window[static_cast<std::size_t>(k)] = std::min(window[static_cast<std::size_t>(k)],
-                                                       0.5 * gap(model.keyFrames[k].gaitCyclePercent, model.keyFrames[j].gaitCyclePercent));
+                                                       0.5 * tjCycleGap(model.keyFrames[k].gaitCyclePercent, model.keyFrames[j].gaitCyclePercent));
+  return window;
+}
+
+// One-to-one: each model key-frame takes the nearest resampled one inside its window; its position
+// (unrolled next to the model's, so an interval across 0 % stays one interval) is added to
+// `positions`. Returns how many resampled key-frames matched none.
+int tjMatchKeyFrames(const analysis::ActionModel& model, const analysis::ActionModel& mr, const std::vector<double>& window,
+                     std::vector<std::vector<double>>& positions) {
+  std::vector<char> used(static_cast<std::size_t>(mr.keyFrameCount()), 0);
+  for (int k = 0; k < model.keyFrameCount(); ++k) {
+    int best = -1;
+    double bestGap = window[static_cast<std::size_t>(k)];
+    for (int j = 0; j < mr.keyFrameCount(); ++j) {
+      const double g = tjCycleGap(mr.keyFrames[j].gaitCyclePercent, model.keyFrames[k].gaitCyclePercent);
+      if (!used[static_cast<std::size_t>(j)] && g < bestGap) {
+        best = j;
+        bestGap = g;
+      }
+    }
+    if (best < 0) continue;
+    used[static_cast<std::size_t>(best)] = 1;
+    double p = mr.keyFrames[best].gaitCyclePercent;
+    const double ref = model.keyFrames[k].gaitCyclePercent;
+    while (p - ref > 50.0) p -= 100.0;
+    while (ref - p > 50.0) p += 100.0;
+    positions[static_cast<std::size_t>(k)].push_back(p);
+  }
+  return static_cast<int>(std::count(used.begin(), used.end(), 0));
+}
+
+}  // namespace
+
+analysis::ActionModel::Stability modelStability(const analysis::ActionModel& model, const std::vector<analysis::Stride>& strides,
+                                                const analysis::ActionModelTrainer::Options& options, int resamples,
+                                                std::uint64_t seed) {
+  analysis::ActionModel::Stability out;
+  const int K = model.keyFrameCount();
+  if (resamples <= 0 || K == 0) return out;
+  const std::vector<std::vector<std::size_t>> members = tjStridesByTrial(strides);
+  const std::vector<double> window = tjMatchWindows(model);
   std::vector<std::vector<double>> positions(static_cast<std::size_t>(K));
-  std::uint64_t state = seed;
-  const auto next = [&state](std::size_t n) {  // splitmix64, library-independent draws
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return static_cast<std::size_t>((z ^ (z >> 31)) % n);
-  };
+  analysis::SplitMix64 draw{seed};  // library-independent draws
   for (int r = 0; r < resamples; ++r) {
     std::vector<analysis::Stride> drawn;
-    for (std::size_t t = 0; t < trials.size(); ++t)
-      for (std::size_t i : members[next(trials.size())]) drawn.push_back(strides[i]);
+    for (std::size_t t = 0; t < members.size(); ++t)
+      for (std::size_t i : members[static_cast<std::size_t>(draw.below(members.size()))]) drawn.push_back(strides[i]);
     analysis::ActionModelTrainer trainer(options);
     trainer.compute(drawn);
     ++out.resamples;
@@ -300,28 +346,7 @@ analysis::ActionModel::Stability modelStability(const analysis::ActionModel& mod
     out.m.push_back(mr.m);
     out.keyFrameCounts.push_back(mr.keyFrameCount());
     out.explainedVariance.push_back(mr.aspace().explainedVariance());
-    // One-to-one: each model key-frame takes the nearest resampled one inside its window.
-    std::vector<char> used(static_cast<std::size_t>(mr.keyFrameCount()), 0);
-    for (int k = 0; k < K; ++k) {
-      int best = -1;
-      double bestGap = window[static_cast<std::size_t>(k)];
-      for (int j = 0; j < mr.keyFrameCount(); ++j) {
-        const double g = gap(mr.keyFrames[j].gaitCyclePercent, model.keyFrames[k].gaitCyclePercent);
-        if (!used[static_cast<std::size_t>(j)] && g < bestGap) {
-          best = j;
-          bestGap = g;
-        }
-      }
-      if (best < 0) continue;
-      used[static_cast<std::size_t>(best)] = 1;
-      // Unrolled next to the model's position, so an interval across 0 % stays one interval.
-      double p = mr.keyFrames[best].gaitCyclePercent;
-      const double ref = model.keyFrames[k].gaitCyclePercent;
-      while (p - ref > 50.0) p -= 100.0;
-      while (ref - p > 50.0) p += 100.0;
-      positions[static_cast<std::size_t>(k)].push_back(p);
-    }
-    out.unmatchedKeyFrames += static_cast<int>(std::count(used.begin(), used.end(), 0));
+    out.unmatchedKeyFrames += tjMatchKeyFrames(model, mr, window, positions);
   }
   for (int k = 0; k < K; ++k) {
     auto& v = positions[static_cast<std::size_t>(k)];
