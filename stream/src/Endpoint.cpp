@@ -1,5 +1,7 @@
 #include "aspace/stream/Endpoint.h"
 
+#include "aspace/base/NetworkPort.h"
+
 #include <charconv>
 #include <stdexcept>
 
@@ -18,7 +20,7 @@ long portOf(std::string_view digits) {
   if (digits.size() > 5) return -1;
   long port = 0;
   for (char c : digits) port = port * 10 + (c - '0');
-  return port <= 65535 ? port : -1;
+  return port <= base::kMaxPort ? port : -1;
 }
 }  // namespace
 
@@ -53,7 +55,7 @@ std::string Endpoint::withPortOffset(std::string_view endpoint, int offset) {
   int port = 0;
   if (!full.starts_with("tcp://") || !allDigits(port_text) ||
       std::from_chars(port_text.data(), port_text.data() + port_text.size(), port).ec != std::errc{} ||
-      port == 0 || port + offset <= 0 || port + offset > 65535)
+      port == 0 || port + offset <= 0 || port + offset > base::kMaxPort)
     throw std::invalid_argument("endpoint '" + full + "': cannot derive a neighbouring port; give it explicitly");
   return full.substr(0, colon + 1) + std::to_string(port + offset);
 }

@@ -19,6 +19,11 @@ using analysis::PhaseTrackerEvent;
 using analysis::TrackingStatus;
 
 namespace {
+
+// Cadence from the stride rate: two steps a stride, sixty seconds a minute.
+constexpr double kStepsPerMinutePerStrideHz = 120.0;
+// Messages handled per drain at most: state requests are answered between drains, under load too.
+constexpr int kMaxMessagesPerDrain = 4096;
 proto::TrackingStatus wireStatus(TrackingStatus s) {
   switch (s) {
     case TrackingStatus::Acquiring: return proto::TRACKING_ACQUIRING;
@@ -50,6 +55,15 @@ struct OnlineStage::Session {
   std::uint32_t last_pass = 0;
   bool pass_reset = false;  // the last frame began a new loop pass: the tracker was reset
   std::int64_t stride_base = 0;  // strides completed before the tracker's last reset
+  // Stride numbering has one owner: the session's number of a tracker stride, continuing across
+  // resets; and the reset that carries the tracker's count into the base.
+  std::uint32_t sessionStride(std::int64_t tracker_stride) const {
+    return static_cast<std::uint32_t>(stride_base + tracker_stride);
+  }
+  void restartTracker() {
+    stride_base += tracker->estimate().stride_index;
+    tracker->reset();
+  }
   std::int64_t last_input_ns = 0;  // last frame or SessionInfo (idle expiry)
   std::string conflict;            // a two-publisher report waiting for the next events
   bool first_stride_pending = false;  // an unmeasured crossing went by: the next stride is the first measured
@@ -176,12 +190,11 @@ void OnlineStage::onSessionInfo(const proto::SessionInfo& info) {
   s.last_status = proto::TRACKING_ACQUIRING;
 }
 
-void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received_ns) {
-  ++counters_.frames_received;
+OnlineStage::Session* OnlineStage::trackedSessionOf(const proto::MarkerFrame& frame) {
   Session* found = session_index_.find(frame.session());
   if (!found && !options_.shard.owns(frame.session())) {
     ++counters_.frames_other_shard;  // another shard's session whose name starts with one of ours
-    return;
+    return nullptr;
   }
   if (!found || !found->has_info) {
     ++counters_.frames_without_info;
@@ -189,13 +202,16 @@ void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received
     if (sessions_.size() < options_.max_sessions &&
         MonotonicClock::nowNs() - last_snapshot_ns_ > static_cast<std::int64_t>(options_.snapshot_retry_s * 1e9))
       requestSnapshots();
-    return;
+    return nullptr;
   }
-  Session& s = *found;
-  if (!s.tracker) {
+  if (!found->tracker) {
     ++counters_.frames_unusable;
-    return;
+    return nullptr;
   }
+  return found;
+}
+
+bool OnlineStage::acceptSequence(Session& s, const proto::MarkerFrame& frame) {
   const SequenceTracker::Observation seen = SequenceTracker::observe(*s.sequence, frame.epoch(), frame.sequence());
   if (seen.conflict) {
     ++counters_.publisher_conflicts;
@@ -205,13 +221,12 @@ void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received
     note(s.conflict);
   }
   switch (seen.verdict) {
-    case SequenceVerdict::Stale: ++counters_.frames_stale; return;
-    case SequenceVerdict::Suspect: ++counters_.frames_suspect; return;
-    case SequenceVerdict::Rival: ++counters_.frames_rival; return;
+    case SequenceVerdict::Stale: ++counters_.frames_stale; return false;
+    case SequenceVerdict::Suspect: ++counters_.frames_suspect; return false;
+    case SequenceVerdict::Rival: ++counters_.frames_rival; return false;
     case SequenceVerdict::Restart:
       ++counters_.capture_restarts;
-      s.stride_base += s.tracker->estimate().stride_index;
-      s.tracker->reset();
+      s.restartTracker();
       s.frames = 0;
       s.last_pass = frame.pass();
       break;
@@ -221,11 +236,14 @@ void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received
       break;
     default: break;
   }
-  s.last_input_ns = received_ns;
+  return true;
+}
+
+bool OnlineStage::loadMarkers(Session& s, const proto::MarkerFrame& frame) {
   const int values = static_cast<int>(s.xyz.size());
   if (frame.xyz_size() != values || !std::isfinite(frame.time_s())) {
     ++counters_.frames_unusable;  // disagrees with its SessionInfo (wrong marker count), or no usable time
-    return;
+    return false;
   }
   const int markers = values / 3;
   for (int i = 0; i < values; ++i) {
@@ -235,23 +253,22 @@ void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received
   if (frame.missing_size() == markers)
     for (int k = 0; k < markers; ++k)
       if (frame.missing(k)) s.xyz[3 * k] = s.xyz[3 * k + 1] = s.xyz[3 * k + 2] = NAN;
-  // A looping file jumps back to its first frame: a discontinuity of the recording, not of the
-  // walker, so the tracker starts afresh (the stride that straddled the seam is not reported).
+  return true;
+}
+
+// A looping file jumps back to its first frame: a discontinuity of the recording, not of the
+// walker, so the tracker starts afresh (the stride that straddled the seam is not reported).
+void OnlineStage::restartOnNewPass(Session& s, const proto::MarkerFrame& frame) {
   s.pass_reset = frame.pass() != s.last_pass && s.frames > 0;
   if (s.pass_reset) {
-    s.stride_base += s.tracker->estimate().stride_index;
-    s.tracker->reset();
+    s.restartTracker();
     ++counters_.pass_resets;
   }
   s.last_pass = frame.pass();
-  // The tracker's clock must increase: a looping file restarts its own clock every pass.
-  const double offset = s.pass_duration_s * frame.pass();
-  const analysis::PhaseEstimate& e = s.tracker->process(s.xyz.data(), frame.time_s() + offset);
-  const std::int64_t computed_ns = MonotonicClock::nowNs();
-  ++counters_.frames_processed;
-  ++s.frames;
+}
 
-  if (s.phase_queued) flushOutputs();  // its PhaseState is reused below
+void OnlineStage::fillPhaseState(Session& s, const proto::MarkerFrame& frame, const analysis::PhaseEstimate& e,
+                                 std::int64_t received_ns, std::int64_t computed_ns) {
   proto::PhaseState& st = s.state;
   st.set_sequence(s.phase_sequence++);
   st.set_epoch(epoch_);
@@ -261,9 +278,9 @@ void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received
   st.set_time_s(frame.time_s());
   st.set_phase(e.phase);
   st.set_arc_length(e.arc);
-  st.set_stride(static_cast<std::uint32_t>(s.stride_base + e.stride_index));
+  st.set_stride(s.sessionStride(e.stride_index));
   st.set_phase_rate_hz(e.stride_hz);
-  st.set_cadence_steps_per_min(e.stride_hz * 120.0);
+  st.set_cadence_steps_per_min(e.stride_hz * kStepsPerMinutePerStrideHz);
   st.set_distance(e.distance);
   st.set_confidence(e.confidence);
   st.set_status(wireStatus(e.status));
@@ -277,6 +294,25 @@ void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received
   lat->set_arrived_ns(frame.latency().arrived_ns());
   lat->set_received_ns(received_ns);
   lat->set_computed_ns(computed_ns);
+}
+
+void OnlineStage::onFrame(const proto::MarkerFrame& frame, std::int64_t received_ns) {
+  ++counters_.frames_received;
+  Session* found = trackedSessionOf(frame);
+  if (!found) return;
+  Session& s = *found;
+  if (!acceptSequence(s, frame)) return;
+  s.last_input_ns = received_ns;
+  if (!loadMarkers(s, frame)) return;
+  restartOnNewPass(s, frame);
+  // The tracker's clock must increase: a looping file restarts its own clock every pass.
+  const double offset = s.pass_duration_s * frame.pass();
+  const analysis::PhaseEstimate& e = s.tracker->process(s.xyz.data(), frame.time_s() + offset);
+  const std::int64_t computed_ns = MonotonicClock::nowNs();
+  ++counters_.frames_processed;
+  ++s.frames;
+  if (s.phase_queued) flushOutputs();  // its PhaseState is reused below
+  fillPhaseState(s, frame, e, received_ns, computed_ns);
   queuePhase(s);
   publishEvents(s, frame, received_ns);
 }
@@ -314,42 +350,47 @@ void OnlineStage::flushOutputs() {
   holding_ = false;
 }
 
-void OnlineStage::publishEvents(Session& s, const proto::MarkerFrame& frame, std::int64_t received_ns) {
-  const double offset = s.pass_duration_s * frame.pass();
+void OnlineStage::sendEvent(Session& s, const proto::MarkerFrame& frame, std::int64_t received_ns, double time_s) {
   proto::PhaseEvent& ev = s.event;
-  auto send = [&](double time_s) {
-    ev.set_sequence(s.event_sequence++);
-    ev.set_epoch(epoch_);
-    ev.set_frame(frame.frame());
-    ev.set_frame_sequence(frame.sequence());
-    ev.set_pass(frame.pass());
-    ev.set_time_s(time_s);
-    auto* lat = ev.mutable_latency();
-    lat->set_capture_ns(frame.capture_ns());
-    lat->set_arrived_ns(frame.latency().arrived_ns());
-    lat->set_received_ns(received_ns);
-    lat->set_computed_ns(s.state.latency().computed_ns());
-    queueEvent(ev);
-  };
+  ev.set_sequence(s.event_sequence++);
+  ev.set_epoch(epoch_);
+  ev.set_frame(frame.frame());
+  ev.set_frame_sequence(frame.sequence());
+  ev.set_pass(frame.pass());
+  ev.set_time_s(time_s);
+  auto* lat = ev.mutable_latency();
+  lat->set_capture_ns(frame.capture_ns());
+  lat->set_arrived_ns(frame.latency().arrived_ns());
+  lat->set_received_ns(received_ns);
+  lat->set_computed_ns(s.state.latency().computed_ns());
+  queueEvent(ev);
+}
+
+void OnlineStage::publishStageNotes(Session& s, const proto::MarkerFrame& frame, std::int64_t received_ns) {
   if (!s.conflict.empty()) {
     // Said live, on the session's own events: the status is unchanged (the first publisher is
     // still tracked), the reason names both runs.
-    auto* k = ev.mutable_tracking();
+    auto* k = s.event.mutable_tracking();
     k->set_from(s.last_status);
     k->set_to(s.last_status);
     k->set_reason(s.conflict);
     s.conflict.clear();
-    send(frame.time_s());
+    sendEvent(s, frame, received_ns, frame.time_s());
   }
   if (s.pass_reset && s.last_status != proto::TRACKING_ACQUIRING) {
-    auto* k = ev.mutable_tracking();
+    auto* k = s.event.mutable_tracking();
     k->set_from(s.last_status);
     k->set_to(proto::TRACKING_ACQUIRING);
     k->set_reason("recording looped: tracking starts again");
     s.last_status = proto::TRACKING_ACQUIRING;
-    send(frame.time_s());
+    sendEvent(s, frame, received_ns, frame.time_s());
   }
-  std::int64_t unmeasured_stride = -1;  // tracker stride index ended by an unmeasured crossing
+}
+
+std::int64_t OnlineStage::publishTrackerEvents(Session& s, const proto::MarkerFrame& frame, std::int64_t received_ns) {
+  const double offset = s.pass_duration_s * frame.pass();
+  proto::PhaseEvent& ev = s.event;
+  std::int64_t unmeasured_stride = -1;
   for (const PhaseTrackerEvent& e : s.tracker->events()) {
     const double t = e.time_s - offset;
     switch (e.kind) {
@@ -357,7 +398,7 @@ void OnlineStage::publishEvents(Session& s, const proto::MarkerFrame& frame, std
         auto* k = ev.mutable_keyframe();
         k->set_index(static_cast<std::uint32_t>(e.keyframe));
         k->set_time_s(t);
-        send(t);
+        sendEvent(s, frame, received_ns, t);
         break;
       }
       case PhaseTrackerEvent::Kind::StrideCompleted: {
@@ -369,13 +410,13 @@ void OnlineStage::publishEvents(Session& s, const proto::MarkerFrame& frame, std
           break;
         }
         auto* k = ev.mutable_stride();
-        k->set_stride(static_cast<std::uint32_t>(s.stride_base + e.stride_index));
+        k->set_stride(s.sessionStride(e.stride_index));
         k->set_duration_s(e.stride_duration_s);
-        k->set_cadence_steps_per_min(120.0 / e.stride_duration_s);
+        k->set_cadence_steps_per_min(kStepsPerMinutePerStrideHz / e.stride_duration_s);
         k->set_start_time_s(t - e.stride_duration_s);
         k->set_first_after_acquisition(s.first_stride_pending);
         s.first_stride_pending = false;
-        send(t);
+        sendEvent(s, frame, received_ns, t);
         break;
       }
       case PhaseTrackerEvent::Kind::TrackingAcquired:
@@ -387,30 +428,45 @@ void OnlineStage::publishEvents(Session& s, const proto::MarkerFrame& frame, std
         k->set_to(to);
         k->set_reason(to == proto::TRACKING_LOCKED ? "confident" : "confidence fell or gap too long");
         s.last_status = to;
-        send(t);
+        sendEvent(s, frame, received_ns, t);
         break;
       }
     }
   }
+  return unmeasured_stride;
+}
+
+void OnlineStage::publishFootEvents(Session& s, const proto::MarkerFrame& frame, std::int64_t received_ns) {
+  const double offset = s.pass_duration_s * frame.pass();
   for (const analysis::FootEvent& f : s.tracker->footEvents()) {
-    auto* k = ev.mutable_foot();
+    auto* k = s.event.mutable_foot();
     k->set_foot(f.right ? proto::FOOT_RIGHT : proto::FOOT_LEFT);
     k->set_kind(f.kind == analysis::FootEvent::Kind::Strike ? proto::FOOT_STRIKE : proto::FOOT_OFF);
     k->set_time_s(f.time_s - offset);
-    send(f.time_s - offset);
+    sendEvent(s, frame, received_ns, f.time_s - offset);
   }
-  if (s.tracker->strideSummaryReady() && s.tracker->summaryStride() != unmeasured_stride) {
-    auto* k = ev.mutable_summary();
-    k->set_stride(static_cast<std::uint32_t>(s.stride_base + s.tracker->summaryStride()));
-    const Eigen::VectorXd& d = s.tracker->limbDeviation();
-    k->mutable_limbs()->Reserve(static_cast<int>(d.size()));
-    while (k->limbs_size() < d.size()) {
-      const std::size_t l = static_cast<std::size_t>(k->limbs_size());
-      k->add_limbs()->set_limb(model_->limb_names[l]);
-    }
-    for (int l = 0; l < d.size(); ++l) k->mutable_limbs(l)->set_deviation(d[l]);
-    send(frame.time_s());
+}
+
+void OnlineStage::publishStrideSummary(Session& s, const proto::MarkerFrame& frame, std::int64_t received_ns,
+                                       std::int64_t unmeasured_stride) {
+  if (!s.tracker->strideSummaryReady() || s.tracker->summaryStride() == unmeasured_stride) return;
+  auto* k = s.event.mutable_summary();
+  k->set_stride(s.sessionStride(s.tracker->summaryStride()));
+  const Eigen::VectorXd& d = s.tracker->limbDeviation();
+  k->mutable_limbs()->Reserve(static_cast<int>(d.size()));
+  while (k->limbs_size() < d.size()) {
+    const std::size_t l = static_cast<std::size_t>(k->limbs_size());
+    k->add_limbs()->set_limb(model_->limb_names[l]);
   }
+  for (int l = 0; l < d.size(); ++l) k->mutable_limbs(l)->set_deviation(d[l]);
+  sendEvent(s, frame, received_ns, frame.time_s());
+}
+
+void OnlineStage::publishEvents(Session& s, const proto::MarkerFrame& frame, std::int64_t received_ns) {
+  publishStageNotes(s, frame, received_ns);
+  const std::int64_t unmeasured_stride = publishTrackerEvents(s, frame, received_ns);
+  publishFootEvents(s, frame, received_ns);
+  publishStrideSummary(s, frame, received_ns, unmeasured_stride);
 }
 
 void OnlineStage::handle(Envelope& envelope) {
@@ -483,7 +539,7 @@ int OnlineStage::poll(int timeout_ms) {
   // in bursts: when the input runs dry (under heavy load with hold_us: by the hold's deadline) or
   // publish_batch of them are waiting.
   const std::size_t batch = static_cast<std::size_t>(options_.publish_batch);
-  for (int i = 0; i < 4096; ++i) {
+  for (int i = 0; i < kMaxMessagesPerDrain; ++i) {
     if (subscriber_.receive(envelope_, 0) != ReceiveStatus::Message) break;
     handle(envelope_);
     ++handled;

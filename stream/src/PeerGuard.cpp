@@ -66,6 +66,110 @@ std::string describe(const Peer& peer) {
   return std::string(text) + ":" + std::to_string(port);
 }
 
+// The guard thread's view of the socket's peers: who is connected (from the monitor's events), what
+// each has sent beyond its refill, and the cut and refusal reports (rate-limited, once per address).
+class PeerWatch {
+ public:
+  PeerWatch(int port, std::atomic<std::uint64_t>& cut, std::atomic<std::uint64_t>& handshakes_failed)
+      : port_(port), cut_(cut), handshakes_failed_(handshakes_failed) {}
+
+  // One monitor event: its kind and value (a descriptor, or an error code for a failed handshake).
+  void onEvent(std::uint16_t event, int descriptor) {
+    if (event == ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL || event == ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL ||
+        event == ZMQ_EVENT_HANDSHAKE_FAILED_AUTH) {
+      // The value is an error code, not a descriptor; the connection closes next (DISCONNECTED).
+      handshakes_failed_.fetch_add(1, std::memory_order_relaxed);
+      if (event != ZMQ_EVENT_HANDSHAKE_FAILED_AUTH) ++unexplained_failures_;  // the ZAP handler logs its own
+      return;
+    }
+    if (event == ZMQ_EVENT_DISCONNECTED && unexplained_failures_ > 0) {
+      --unexplained_failures_;
+      reportRefused(descriptor);
+    }
+    peers_.erase(std::remove_if(peers_.begin(), peers_.end(), [&](const Peer& p) { return p.fd == descriptor; }), peers_.end());
+    if (event == ZMQ_EVENT_ACCEPTED) {
+      Peer peer;
+      peer.fd = descriptor;
+      peer.address_size = sizeof peer.address;
+      peer.since = Clock::now();
+      if (::getpeername(descriptor, reinterpret_cast<sockaddr*>(&peer.address), &peer.address_size) == 0)
+        peers_.push_back(peer);
+    }
+  }
+
+  // Reads each peer's count; cuts those beyond their own budget, then the largest senders until the
+  // rest fit the budget of all peers together (many peers, each within its own, must not add up to
+  // an unbounded whole).
+  void enforce(const PeerBudget& budget, Clock::time_point now) {
+    std::uint64_t total = 0;
+    for (std::size_t i = 0; i < peers_.size();) {
+      bool ok = false;
+      const std::uint64_t sent = bytesReceived(peers_[i].fd, &ok);
+      if (!ok) {  // closed (by ZeroMQ, without a disconnection event: an unbind, the socket's close)
+        peers_.erase(peers_.begin() + static_cast<std::ptrdiff_t>(i));
+        continue;
+      }
+      const auto age_ms = std::chrono::duration_cast<std::chrono::milliseconds>(now - peers_[i].since).count();
+      const std::uint64_t earned = budget.refill_bytes_per_s * static_cast<std::uint64_t>(age_ms) / 1000;
+      peers_[i].excess = sent > earned ? sent - earned : 0;
+      if (peers_[i].excess > budget.per_peer_bytes) {
+        cut(i, sent);
+        continue;
+      }
+      total += peers_[i].excess;
+      ++i;
+    }
+    while (total > budget.all_peers_bytes && !peers_.empty()) {
+      const auto largest = std::max_element(peers_.begin(), peers_.end(), [](const Peer& a, const Peer& b) { return a.excess < b.excess; });
+      total -= largest->excess;
+      cut(static_cast<std::size_t>(largest - peers_.begin()), largest->excess);
+    }
+  }
+
+ private:
+  void reportRefused(int descriptor) {
+    const auto it = std::find_if(peers_.begin(), peers_.end(), [&](const Peer& p) { return p.fd == descriptor; });
+    if (it == peers_.end()) return;
+    std::string host = describe(*it);
+    host.resize(host.rfind(':'));  // once per address, whatever port it reconnects from
+    if (reported_.size() < 1024 && reported_.insert(host).second)
+      std::cerr << "publisher: refused peer " << host << " on port " << port_
+                << ": its handshake failed (no CURVE, or not this server's public key); further attempts are "
+                   "counted, not logged\n";
+  }
+
+  void cut(std::size_t i, std::uint64_t sent) {
+    // Shut down, never close: the descriptor is ZeroMQ's, which sees the end of the stream, drops
+    // the connection's pipe and with it every subscription the peer holds.
+    if (stillThePeer(peers_[i], port_)) {
+      // Linger 0: when ZeroMQ closes it, the peer gets a reset at once (its sends fail), not a
+      // half-closed stream it could go on writing into until its buffers fill.
+      const linger abort{1, 0};
+      ::setsockopt(peers_[i].fd, SOL_SOCKET, SO_LINGER, &abort, sizeof abort);
+      ::shutdown(peers_[i].fd, SHUT_RDWR);
+      cut_.fetch_add(1, std::memory_order_relaxed);
+      ++cut_since_log_;
+      const auto now = Clock::now();
+      if (now - last_log_ >= std::chrono::seconds(10)) {
+        std::cerr << "publisher: cut peer " << describe(peers_[i]) << " for sending " << sent
+                  << " bytes of subscriptions, beyond its budget (" << cut_since_log_ << " peer(s) cut since the last report)\n";
+        last_log_ = now;
+        cut_since_log_ = 0;
+      }
+    }
+    peers_.erase(peers_.begin() + static_cast<std::ptrdiff_t>(i));
+  }
+
+  int port_;
+  std::atomic<std::uint64_t>& cut_;
+  std::atomic<std::uint64_t>& handshakes_failed_;
+  std::vector<Peer> peers_;
+  Clock::time_point last_log_{};
+  std::uint64_t cut_since_log_ = 0;
+  int unexplained_failures_ = 0;     // handshake failures whose connection has not closed yet
+  std::set<std::string> reported_;   // peer addresses whose failed handshake was logged
+};
+
 }  // namespace
 
 PeerGuard::PeerGuard(zmq::context_t& context, zmq::socket_t& socket, int port, PeerBudget budget)
@@ -96,34 +200,7 @@ PeerGuard::~PeerGuard() {
 
 void PeerGuard::run(zmq::socket_t events) {
   // Read every interval: a full PAIR (10000 messages, two an event) would block ZeroMQ's I/O thread.
-  std::vector<Peer> peers;
-  Clock::time_point last_log{};
-  std::uint64_t cut_since_log = 0;
-  int unexplained_failures = 0;      // handshake failures whose connection has not closed yet
-  std::set<std::string> reported;    // peer addresses whose failed handshake was logged
-
-  auto cut = [&](std::size_t i, std::uint64_t sent) {
-    // Shut down, never close: the descriptor is ZeroMQ's, which sees the end of the stream, drops
-    // the connection's pipe and with it every subscription the peer holds.
-    if (stillThePeer(peers[i], port_)) {
-      // Linger 0: when ZeroMQ closes it, the peer gets a reset at once (its sends fail), not a
-      // half-closed stream it could go on writing into until its buffers fill.
-      const linger abort{1, 0};
-      ::setsockopt(peers[i].fd, SOL_SOCKET, SO_LINGER, &abort, sizeof abort);
-      ::shutdown(peers[i].fd, SHUT_RDWR);
-      cut_.fetch_add(1, std::memory_order_relaxed);
-      ++cut_since_log;
-      const auto now = Clock::now();
-      if (now - last_log >= std::chrono::seconds(10)) {
-        std::cerr << "publisher: cut peer " << describe(peers[i]) << " for sending " << sent
-                  << " bytes of subscriptions, beyond its budget (" << cut_since_log << " peer(s) cut since the last report)\n";
-        last_log = now;
-        cut_since_log = 0;
-      }
-    }
-    peers.erase(peers.begin() + static_cast<std::ptrdiff_t>(i));
-  };
-
+  PeerWatch watch(port_, cut_, handshakes_failed_);
   zmq::pollitem_t item{events.handle(), 0, ZMQ_POLLIN, 0};
   auto next_check = Clock::now();
   while (!stop_.load()) {
@@ -136,35 +213,7 @@ void PeerGuard::run(zmq::socket_t events) {
         std::uint32_t fd = 0;
         std::memcpy(&event, head.data(), 2);
         std::memcpy(&fd, static_cast<const char*>(head.data()) + 2, 4);
-        const int descriptor = static_cast<int>(fd);
-        if (event == ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL || event == ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL ||
-            event == ZMQ_EVENT_HANDSHAKE_FAILED_AUTH) {
-          // The value is an error code, not a descriptor; the connection closes next (DISCONNECTED).
-          handshakes_failed_.fetch_add(1, std::memory_order_relaxed);
-          if (event != ZMQ_EVENT_HANDSHAKE_FAILED_AUTH) ++unexplained_failures;  // the ZAP handler logs its own
-          continue;
-        }
-        if (event == ZMQ_EVENT_DISCONNECTED && unexplained_failures > 0) {
-          --unexplained_failures;
-          const auto it = std::find_if(peers.begin(), peers.end(), [&](const Peer& p) { return p.fd == descriptor; });
-          if (it != peers.end()) {
-            std::string host = describe(*it);
-            host.resize(host.rfind(':'));  // once per address, whatever port it reconnects from
-            if (reported.size() < 1024 && reported.insert(host).second)
-              std::cerr << "publisher: refused peer " << host << " on port " << port_
-                        << ": its handshake failed (no CURVE, or not this server's public key); further attempts are "
-                           "counted, not logged\n";
-          }
-        }
-        peers.erase(std::remove_if(peers.begin(), peers.end(), [&](const Peer& p) { return p.fd == descriptor; }), peers.end());
-        if (event == ZMQ_EVENT_ACCEPTED) {
-          Peer peer;
-          peer.fd = descriptor;
-          peer.address_size = sizeof peer.address;
-          peer.since = Clock::now();
-          if (::getpeername(descriptor, reinterpret_cast<sockaddr*>(&peer.address), &peer.address_size) == 0)
-            peers.push_back(peer);
-        }
+        watch.onEvent(event, static_cast<int>(fd));
       }
     } catch (const zmq::error_t&) {
       // EINTR: go round; ETERM cannot come while the guarded socket (on this context) is open.
@@ -172,31 +221,7 @@ void PeerGuard::run(zmq::socket_t events) {
     const auto now = Clock::now();
     if (now < next_check) continue;
     next_check = now + budget_.check_interval;
-    std::uint64_t total = 0;
-    for (std::size_t i = 0; i < peers.size();) {
-      bool ok = false;
-      const std::uint64_t sent = bytesReceived(peers[i].fd, &ok);
-      if (!ok) {  // closed (by ZeroMQ, without a disconnection event: an unbind, the socket's close)
-        peers.erase(peers.begin() + static_cast<std::ptrdiff_t>(i));
-        continue;
-      }
-      const auto age_ms = std::chrono::duration_cast<std::chrono::milliseconds>(now - peers[i].since).count();
-      const std::uint64_t earned = budget_.refill_bytes_per_s * static_cast<std::uint64_t>(age_ms) / 1000;
-      peers[i].excess = sent > earned ? sent - earned : 0;
-      if (peers[i].excess > budget_.per_peer_bytes) {
-        cut(i, sent);
-        continue;
-      }
-      total += peers[i].excess;
-      ++i;
-    }
-    // Many peers, each within its own budget, must not add up to an unbounded whole: cut the
-    // largest senders until the rest fit.
-    while (total > budget_.all_peers_bytes && !peers.empty()) {
-      const auto largest = std::max_element(peers.begin(), peers.end(), [](const Peer& a, const Peer& b) { return a.excess < b.excess; });
-      total -= largest->excess;
-      cut(static_cast<std::size_t>(largest - peers.begin()), largest->excess);
-    }
+    watch.enforce(budget_, now);
   }
 }
 

@@ -134,11 +134,29 @@ class OnlineStage {
   void handle(Envelope& envelope);
   void onSessionInfo(const proto::SessionInfo& info);
   void onFrame(const proto::MarkerFrame& frame, std::int64_t received_ns);
+  // onFrame's steps: the session the frame is for (null, counted, when it cannot be tracked); its
+  // sequence number judged (false: dropped); its markers copied (false: unusable); the tracker
+  // restarted where a looping file starts a new pass; the PhaseState filled in.
+  Session* trackedSessionOf(const proto::MarkerFrame& frame);
+  bool acceptSequence(Session& s, const proto::MarkerFrame& frame);
+  bool loadMarkers(Session& s, const proto::MarkerFrame& frame);
+  void restartOnNewPass(Session& s, const proto::MarkerFrame& frame);
+  void fillPhaseState(Session& s, const proto::MarkerFrame& frame, const analysis::PhaseEstimate& e,
+                      std::int64_t received_ns, std::int64_t computed_ns);
   void requestSnapshots();
   /// Drops sessions without input for session_idle_s (flushes held outputs first).
   void expireIdle(std::int64_t now_ns);
   void note(const std::string& line);  // a line to options_.log
   void publishEvents(Session& s, const proto::MarkerFrame& frame, std::int64_t received_ns);
+  // publishEvents' parts: the stage's own tracking notes (publisher conflict, recording looped), the
+  // tracker's key-frame / stride / tracking events (returns the stride index an unmeasured crossing
+  // ended, -1 when none), its foot events and the stride summary. sendEvent stamps s.event and queues it.
+  void publishStageNotes(Session& s, const proto::MarkerFrame& frame, std::int64_t received_ns);
+  std::int64_t publishTrackerEvents(Session& s, const proto::MarkerFrame& frame, std::int64_t received_ns);
+  void publishFootEvents(Session& s, const proto::MarkerFrame& frame, std::int64_t received_ns);
+  void publishStrideSummary(Session& s, const proto::MarkerFrame& frame, std::int64_t received_ns,
+                            std::int64_t unmeasured_stride);
+  void sendEvent(Session& s, const proto::MarkerFrame& frame, std::int64_t received_ns, double time_s);
   /// Queues the session's PhaseState, or the event just filled in, for the next flushOutputs().
   void queuePhase(Session& s);
   void queueEvent(const proto::PhaseEvent& event);
