@@ -13,6 +13,8 @@ namespace aspace::acquisition {
 
 namespace {
 
+constexpr int kMaxWord = 65535;  // the largest unsigned 16-bit word: counts, frames and block numbers
+
 constexpr std::size_t kBlock = 512;
 constexpr float kScale = -0.001f;  // negative: float storage; |scale| = metres per residual unit
 
@@ -79,7 +81,7 @@ class ParameterSection {
   }
   void patchOffset(std::size_t offset_at) {
     const std::size_t offset = bytes_.size() - offset_at;  // from the offset field to the next record
-    if (offset > 65535) throw std::invalid_argument("C3D parameter record larger than 65535 bytes");
+    if (offset > kMaxWord) throw std::invalid_argument("C3D parameter record larger than 65535 bytes");
     bytes_[offset_at] = static_cast<std::uint8_t>(offset & 0xFF);
     bytes_[offset_at + 1] = static_cast<std::uint8_t>(offset >> 8);
   }
@@ -152,8 +154,8 @@ void checkWritable(const Recording& rec) {
   if (!(m.rate_hz > 0) || !std::isfinite(m.rate_hz)) throw std::invalid_argument(rec.file + ": C3D needs a positive rate");
   if (m.positions.cols() != 3 * points || m.missing.cols() != points || m.missing.rows() != frames)
     throw std::invalid_argument(rec.file + ": marker arrays do not match " + std::to_string(points) + " labels");
-  if (points > 65535) throw std::invalid_argument(rec.file + ": more than 65535 points");
-  if (rec.first_frame < 1 || rec.first_frame > 65535)
+  if (points > kMaxWord) throw std::invalid_argument(rec.file + ": more than 65535 points");
+  if (rec.first_frame < 1 || rec.first_frame > kMaxWord)
     throw std::invalid_argument(rec.file + ": first frame " + std::to_string(rec.first_frame) + " outside 1..65535");
   if (rec.events.size() > C3dWriter::kMaxEvents)
     throw std::invalid_argument(rec.file + ": " + std::to_string(rec.events.size()) + " events, C3D's EVENT group holds " +
@@ -169,7 +171,7 @@ void pointParameters(ParameterSection& ps, const Recording& rec) {
   const int frames = m.frameCount();
   ps.group(kPoint, "POINT", "3-D point parameters");
   ps.int16(kPoint, "USED", count16(static_cast<std::size_t>(m.markerCount())));
-  if (frames <= 65535) ps.int16(kPoint, "FRAMES", count16(static_cast<std::size_t>(frames)));
+  if (frames <= kMaxWord) ps.int16(kPoint, "FRAMES", count16(static_cast<std::size_t>(frames)));
   else ps.real(kPoint, "LONG_FRAMES", static_cast<float>(frames));  // beyond 16 bits (Vicon's convention)
   ps.int16(kPoint, "DATA_START", 0);  // patched once the section size is known (patchDataStart)
   ps.real(kPoint, "SCALE", kScale);
@@ -281,7 +283,7 @@ void writeHeader(std::vector<std::uint8_t>& out, const Recording& rec, std::size
   putU16(out, 2, static_cast<std::uint16_t>(rec.markers.markerCount()));  // word 2: POINT:USED
   putU16(out, 4, 0);                            // word 3: analog samples per frame, all channels
   putU16(out, 6, static_cast<std::uint16_t>(rec.first_frame));  // word 4
-  putU16(out, 8, static_cast<std::uint16_t>(std::min<std::int64_t>(lastFrame(rec), 65535)));  // word 5
+  putU16(out, 8, static_cast<std::uint16_t>(std::min<std::int64_t>(lastFrame(rec), kMaxWord)));  // word 5
   putU16(out, 10, 0);                           // word 6: maximum interpolation gap (none made)
   putF32(out, 12, kScale);                      // words 7-8: POINT:SCALE
   putU16(out, 16, static_cast<std::uint16_t>(data_block));  // word 9: POINT:DATA_START
@@ -334,7 +336,7 @@ std::vector<std::uint8_t> C3dWriter::encode(const Recording& rec) {
   const std::size_t param_blocks = (param_bytes + kBlock - 1) / kBlock;
   if (param_blocks > 255) throw std::invalid_argument(rec.file + ": parameter section exceeds 255 blocks");
   const std::size_t data_block = 2 + param_blocks;  // 1-based
-  if (data_block > 65535) throw std::invalid_argument(rec.file + ": data start beyond block 65535");
+  if (data_block > kMaxWord) throw std::invalid_argument(rec.file + ": data start beyond block 65535");
   patchDataStart(params, data_block);
 
   const analysis::MarkerSequence& m = rec.markers;

@@ -1,5 +1,7 @@
 #include "aspace/monitor/HttpAddress.h"
 
+#include "aspace/base/NetworkPort.h"
+
 #include <charconv>
 #include <stdexcept>
 
@@ -20,7 +22,7 @@ HttpAddress HttpAddress::parse(std::string_view text) {
   if (out.host.find_first_of(" /") != std::string::npos) throw fail("not a host name or address");
   const auto r = std::from_chars(port.data(), port.data() + port.size(), out.port);
   if (port.empty() || r.ec != std::errc{} || r.ptr != port.data() + port.size()) throw fail("the port is not a number");
-  if (out.port < 0 || out.port > 65535) throw fail("the port is out of range");
+  if (out.port < 0 || out.port > base::kMaxPort) throw fail("the port is out of range");
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 
+#include "aspace/analysis/AngleUnits.h"
 #include "aspace/analysis/MarkerSetCatalog.h"
 #include "aspace/monitor/JsonWriter.h"
 #include "aspace/monitor/SideView.h"
@@ -14,7 +15,7 @@ using stream::SequenceVerdict;
 
 namespace {
 
-constexpr double kRadToDeg = 57.29577951308232;
+constexpr double kRadToDeg = analysis::kDegreesPerRadian;
 
 const char* statusName(int status) {
   return status == 0 ? "no-phase" : stream::trackingStatusName(status);

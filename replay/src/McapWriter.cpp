@@ -8,6 +8,8 @@
 namespace aspace::replay {
 
 namespace {
+
+constexpr std::size_t kMaxMcapId = 65535;  // schema and channel ids are 16-bit (0 is reserved)
 using F = McapFormat;
 using acquisition::Crc32;
 
@@ -52,7 +54,7 @@ void McapWriter::write(std::string_view bytes) {
 }
 
 std::uint16_t McapWriter::addSchema(std::string_view name, std::string_view encoding, std::string_view data) {
-  if (schemas_.size() >= 65535) throw std::runtime_error(path_ + ": more than 65535 MCAP schemas");
+  if (schemas_.size() >= kMaxMcapId) throw std::runtime_error(path_ + ": more than 65535 MCAP schemas");
   const auto id = static_cast<std::uint16_t>(schemas_.size() + 1);  // 0 means "no schema"
   std::string content;
   F::put<std::uint16_t>(content, id);
@@ -66,7 +68,7 @@ std::uint16_t McapWriter::addSchema(std::string_view name, std::string_view enco
 
 std::uint16_t McapWriter::addChannel(std::uint16_t schema, std::string_view topic, std::string_view message_encoding,
                                      const std::map<std::string, std::string>& metadata) {
-  if (channels_.size() >= 65535) throw std::runtime_error(path_ + ": more than 65535 MCAP channels");
+  if (channels_.size() >= kMaxMcapId) throw std::runtime_error(path_ + ": more than 65535 MCAP channels");
   if (schema == 0 || schema > schemas_.size()) throw std::invalid_argument(path_ + ": channel on unknown schema");
   const auto id = static_cast<std::uint16_t>(channels_.size());
   std::string content;

@@ -13,6 +13,8 @@
 
 namespace aspace::replay {
 
+constexpr std::size_t kMaxAttachmentName = 65535;  // its length is a 16-bit field
+
 SessionWriter::SessionWriter(std::string path, WriterOptions options) : path_(std::move(path)), options_(options) {
   struct stat st {};
   if (::stat(path_.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) throw SessionError(path_, "is a directory, expected a file path");
@@ -66,7 +68,7 @@ void SessionWriter::appendMessage(std::int64_t receive_ns, std::string_view topi
 
 void SessionWriter::appendAttachment(std::int64_t receive_ns, std::uint8_t kind, std::string_view name,
                                      std::string_view bytes) {
-  if (name.size() > 65535) throw SessionError(path_, "attachment name longer than 65535 bytes");
+  if (name.size() > kMaxAttachmentName) throw SessionError(path_, "attachment name longer than 65535 bytes");
   const std::size_t record_offset = file_offset_ + buffer_.size();
   beginRecord(receive_ns, 3 + name.size() + bytes.size());
   std::string head;

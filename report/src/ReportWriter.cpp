@@ -2,6 +2,7 @@
 
 #include "ClinicalReport.h"
 #include "ReportAssets.h"
+#include "aspace/analysis/AngleUnits.h"
 
 #include <algorithm>
 #include <cmath>
@@ -241,7 +242,7 @@ json dimensionPageJson(const ComparisonResult& r, size_t i, const std::vector<in
     if (pp->ownPActionPosture.rows() == static_cast<Eigen::Index>(order.size()) &&
         static_cast<size_t>(pp->ownPActionPosture.cols()) > i) {
       Eigen::VectorXd c = pp->ownPActionPosture.col(i);
-      if (d.angular) c *= 180.0 / M_PI;
+      if (d.angular) c *= analysis::kDegreesPerRadian;
       own.push_back(vec(reorder(c, order)));
     } else {
       own.push_back(nullptr);

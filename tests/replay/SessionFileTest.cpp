@@ -224,6 +224,22 @@ TEST(SessionWriter, RefusesToOverwriteAndLeavesTheFileUntouched) {
   EXPECT_EQ(f.statistics().records(), 0u);
 }
 
+// One base for the file errors: a session file's error is a base::FileError with the file and the
+// reason apart, what() their join; a missing file's reason is the system's.
+TEST(SessionFile, ErrorsAreFileErrorsWithFileAndReason) {
+  ScratchDir dir("file-error");
+  const std::string missing = dir.file("missing.asr");
+  try {
+    SessionFile f(missing);
+    ADD_FAILURE() << "opened a missing file";
+  } catch (const aspace::base::FileError& e) {
+    EXPECT_NE(dynamic_cast<const SessionError*>(&e), nullptr);
+    EXPECT_EQ(e.file(), missing);
+    EXPECT_FALSE(e.reason().empty());
+    EXPECT_EQ(std::string(e.what()), missing + ": " + e.reason());
+  }
+}
+
 TEST(SessionWriter, UnwritablePathsAndDiskFullAreClearErrors) {
   ScratchDir dir("unwritable");
   try {

@@ -1,5 +1,7 @@
 #include "aspace/acquisition/natnet/UdpSocket.h"
 
+#include "aspace/base/NetworkPort.h"
+
 #include <arpa/inet.h>
 #include <cerrno>
 #include <cstring>
@@ -43,7 +45,7 @@ Ipv4Endpoint Ipv4Endpoint::parse(const std::string& text, std::uint16_t default_
     const std::string p = text.substr(colon + 1);
     unsigned value = 0;
     const auto [end, ec] = std::from_chars(p.data(), p.data() + p.size(), value);
-    if (p.empty() || ec != std::errc() || end != p.data() + p.size() || value == 0 || value > 65535)
+    if (p.empty() || ec != std::errc() || end != p.data() + p.size() || value == 0 || value > static_cast<unsigned>(base::kMaxPort))
       throw std::invalid_argument("'" + text + "': port '" + p + "' is not a number 1-65535");
     port = static_cast<std::uint16_t>(value);
   }

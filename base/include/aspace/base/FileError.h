@@ -4,8 +4,9 @@
 // descriptors and maps released on every path (UniqueFd, FileMapping), CRC-32C (Crc32c) and UTF-8
 // checking (Utf8). May use: the standard library and POSIX only.
 //
-// FileError: a file that cannot be opened or read. what() is "FILE: reason"; the rooms above
-// rethrow it as their own typed error (ReadError, ModelFileError, SessionError).
+// FileError: a file that cannot be opened, read or written. what() is "FILE: reason". The one base
+// of the file errors: the rooms above derive their own typed error from it (acquisition::ReadError,
+// model::ModelFileError, replay::SessionError), so `catch (const base::FileError&)` takes any of them.
 #include <stdexcept>
 #include <string>
 

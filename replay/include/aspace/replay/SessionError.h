@@ -1,18 +1,15 @@
 #pragma once
-// SessionError: a session file that cannot be created, written or read. what() is "FILE: reason".
-#include <stdexcept>
+// SessionError: a session file that cannot be created, written or read. what() is "FILE: reason";
+// file() and reason() from base::FileError, the one base of the file errors (ReadError, ModelFileError).
 #include <string>
+
+#include "aspace/base/FileError.h"
 
 namespace aspace::replay {
 
-class SessionError : public std::runtime_error {
+class SessionError : public base::FileError {
  public:
-  SessionError(const std::string& file, const std::string& reason)
-      : std::runtime_error(file + ": " + reason), file_(file) {}
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
+  using base::FileError::FileError;
 };
 
 }  // namespace aspace::replay
