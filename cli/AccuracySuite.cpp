@@ -59,15 +59,19 @@ struct Splits {
   std::vector<Run> runs;
 };
 
-Splits readSplits(const std::string& path) {
+// A JSON file, or `FILE: cannot open` / `FILE: not JSON (...)`.
+json suiteReadJson(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open");
-  json j;
   try {
-    j = json::parse(in);
+    return json::parse(in);
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": not JSON (" + std::string(e.what()) + ")");
   }
+}
+
+Splits readSplits(const std::string& path) {
+  json j = suiteReadJson(path);
   Splits s;
   s.path = path;
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
@@ -568,14 +572,7 @@ void suitePrintDetectors(std::ostream& out, const json& report) {
 }
 
 json suiteReadCommitted(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open");
-  json committed;
-  try {
-    committed = json::parse(in);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": not JSON (" + std::string(e.what()) + ")");
-  }
+  json committed = suiteReadJson(path);
   if (!committed.is_object() || !committed.contains("runs") || !committed["runs"].is_array())
     throw std::runtime_error(path + ": expected the JSON of --suite-json (an object with \"runs\")");
   return committed;
