@@ -432,9 +432,9 @@ report::ComparisonResult compareWalkers(const ActionModel& model, const std::vec
   PerformerStrides side[2];
   const std::vector<std::string>* files[2] = {&filesA, &filesB};
   auto collect = [&](const ActionModel& m) {
-    PostureVariant variant;
-    if (!variantFromTag(m.variant, variant))
-      throw JobError("model variant '" + m.variant + "' unknown; expected full-body-37 or lower-body-16");
+    const auto known = analysis::BodyModel::variantFromName(m.variant);
+    if (!known) throw JobError("model variant '" + m.variant + "' unknown; expected full-body-37 or lower-body-16");
+    PostureVariant variant = *known;
     bool enough = true;
     for (int s = 0; s < 2; ++s) {
       TrialStrides t = collectStrides(*files[s], to, progress, &variant);

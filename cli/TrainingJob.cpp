@@ -142,16 +142,7 @@ std::vector<std::string> postureNames(PostureVariant variant) {
   return names;
 }
 
-std::string variantTag(PostureVariant variant) {
-  return variant == PostureVariant::FullBody ? "full-body-37" : "lower-body-16";
-}
-
-bool variantFromTag(const std::string& tag, PostureVariant& out) {
-  if (tag == "full-body-37" || tag == "full") out = PostureVariant::FullBody;
-  else if (tag == "lower-body-16" || tag == "lower") out = PostureVariant::LowerBody;
-  else return false;
-  return true;
-}
+std::string variantTag(PostureVariant variant) { return std::string(analysis::BodyModel::variantTag(variant)); }
 
 namespace {
 
@@ -159,11 +150,10 @@ namespace {
 std::optional<PostureVariant> tjWantedVariant(const TrialOptions& options, const PostureVariant* forced) {
   if (forced) return *forced;
   if (options.variant.empty()) return std::nullopt;
-  PostureVariant v;
-  if (options.variant != "full" && options.variant != "lower")
+  const auto v = analysis::BodyModel::variantFromName(options.variant);
+  if (!v || options.variant != analysis::BodyModel::variantName(*v))
     throw JobError("--variant '" + options.variant + "': expected full or lower");
-  variantFromTag(options.variant, v);
-  return v;
+  return *v;
 }
 
 // Default variant: full body when every usable trial fills it (so no trial is lost), else lower.

@@ -102,9 +102,8 @@ TrialStrides collectStrides(const std::vector<std::string>& files, const TrialOp
 
 /// Posture entry names of a variant ("u", "hip.elevation", ...).
 std::vector<std::string> postureNames(analysis::PostureVariant variant);
-/// Variant tag stored in a model: "full-body-37" / "lower-body-16"; and back (false if unknown).
+/// Variant tag stored in a model (BodyModel::variantTag, as a string).
 std::string variantTag(analysis::PostureVariant variant);
-bool variantFromTag(const std::string& tag, analysis::PostureVariant& out);
 
 struct TrainingResult {
   analysis::ActionModel model;

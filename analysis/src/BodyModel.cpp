@@ -39,6 +39,16 @@ std::string_view BodyModel::variantName(PostureVariant v) {
   return v == PostureVariant::LowerBody ? "lower" : "full";
 }
 
+std::string_view BodyModel::variantTag(PostureVariant v) {
+  return v == PostureVariant::LowerBody ? "lower-body-16" : "full-body-37";
+}
+
+std::optional<PostureVariant> BodyModel::variantFromName(std::string_view name) {
+  for (PostureVariant v : {PostureVariant::FullBody, PostureVariant::LowerBody})
+    if (name == variantTag(v) || name == variantName(v)) return v;
+  return std::nullopt;
+}
+
 std::string BodyModel::entryName(PostureVariant v, int i) {
   if (i == 0) return "u";
   if (i < 0 || i >= postureSize(v)) return {};

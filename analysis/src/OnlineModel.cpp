@@ -7,9 +7,8 @@ namespace aspace::analysis {
 
 
 PostureVariant postureVariantOf(const std::string& v) {
-  if (v.find("lower") != std::string::npos) return PostureVariant::LowerBody;
-  if (v.find("full") != std::string::npos) return PostureVariant::FullBody;
-  throw std::invalid_argument("model variant '" + v + "': expected one naming 'full' or 'lower'");
+  if (const auto variant = BodyModel::variantFromName(v)) return *variant;
+  throw std::invalid_argument("model variant '" + v + "': expected full-body-37 or lower-body-16");
 }
 
 std::shared_ptr<const OnlineModel> OnlineModel::fromActionModel(const ActionModel& model,

@@ -251,7 +251,7 @@ const PhaseEstimate& PhaseTracker::update(const double* y, double time_s,
   event_count_ = 0;
   if (!std::isfinite(time_s)) return estimate_;
   const bool was_tracking =
-      estimate_.status == TrackingStatus::Tracking || estimate_.status == TrackingStatus::Coasting;
+      estimate_.status == TrackingStatus::Locked || estimate_.status == TrackingStatus::Coasting;
   double previous_time = last_time_;
   int steps = 0;
   if (started_) {
@@ -301,9 +301,9 @@ const PhaseEstimate& PhaseTracker::update(const double* y, double time_s,
     push(e);
   } else if (tracking_now) {
     emitCrossings(previous_time, time_s);
-    estimate_.status = y != nullptr ? TrackingStatus::Tracking : TrackingStatus::Coasting;
+    estimate_.status = y != nullptr ? TrackingStatus::Locked : TrackingStatus::Coasting;
   } else if (estimate_.confidence >= tables_->config().acquire_confidence && y != nullptr) {
-    estimate_.status = TrackingStatus::Tracking;
+    estimate_.status = TrackingStatus::Locked;
     monotone_progress_ = estimate_.phase;
     // A stride is measured between two crossings seen while locked: one ending before a loss does
     // not begin the next (that would measure the gap as part of a stride).

@@ -159,7 +159,7 @@ const PhaseEstimate& SessionTracker::process(const double* xyz, double time_s) {
   for (const PhaseTrackerEvent& ev : tracker_.events()) {
     if (ev.kind != PhaseTrackerEvent::Kind::StrideCompleted) continue;
     const int frames = deviation_.finish(rms_);
-    if (frames > 0 && e.status == TrackingStatus::Tracking) {
+    if (frames > 0 && e.status == TrackingStatus::Locked) {
       for (std::size_t l = 0; l < model_->limb_entries.size(); ++l) {
         double sum = 0;
         int count = 0;
@@ -174,7 +174,7 @@ const PhaseEstimate& SessionTracker::process(const double* xyz, double time_s) {
       summary_stride_ = ev.stride_index;
     }
   }
-  if (posture_valid_ && e.status == TrackingStatus::Tracking) deviation_.add(posture_.data(), e.phase);
+  if (posture_valid_ && e.status == TrackingStatus::Locked) deviation_.add(posture_.data(), e.phase);
   return e;
 }
 

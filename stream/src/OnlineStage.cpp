@@ -27,7 +27,7 @@ constexpr int kMaxMessagesPerDrain = 4096;
 proto::TrackingStatus wireStatus(TrackingStatus s) {
   switch (s) {
     case TrackingStatus::Acquiring: return proto::TRACKING_ACQUIRING;
-    case TrackingStatus::Tracking: return proto::TRACKING_LOCKED;
+    case TrackingStatus::Locked: return proto::TRACKING_LOCKED;
     case TrackingStatus::Coasting: return proto::TRACKING_COASTING;
     case TrackingStatus::Lost: return proto::TRACKING_LOST;
   }

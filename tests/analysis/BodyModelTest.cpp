@@ -20,6 +20,17 @@ TEST(BodyModel, PostureLayoutNames) {
   EXPECT_EQ(BodyModel::entryName(PostureVariant::LowerBody, 16), "");
 }
 
+TEST(BodyModel, OneRuleReadsAVariantFromItsTagOrShortName) {
+  EXPECT_EQ(BodyModel::variantFromName("full-body-37"), PostureVariant::FullBody);
+  EXPECT_EQ(BodyModel::variantFromName("full"), PostureVariant::FullBody);
+  EXPECT_EQ(BodyModel::variantFromName("lower-body-16"), PostureVariant::LowerBody);
+  EXPECT_EQ(BodyModel::variantFromName("lower"), PostureVariant::LowerBody);
+  EXPECT_EQ(BodyModel::variantTag(PostureVariant::LowerBody), "lower-body-16");
+  // Names that merely contain a variant's name were accepted by one of the two old rules only.
+  for (const char* other : {"", "Full", "lower-body", "full-body-37 ", "not-lower"})
+    EXPECT_FALSE(BodyModel::variantFromName(other).has_value()) << other;
+}
+
 TEST(BodyModel, Eq2AnglesOfAxisSegments) {
   const double h = std::numbers::pi / 2;
   const Eigen::Vector3d o(1, 2, 3);

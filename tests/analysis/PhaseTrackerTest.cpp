@@ -57,7 +57,7 @@ TrackRun track(PhaseTracker& tracker, double stride_hz, double start_phase, doub
     Eigen::Vector3d y = cycle(truth) + Eigen::Vector3d(n(rng), n(rng), n(rng));
     const PhaseEstimate& e = tracker.update(y.data(), t);
     for (const auto& ev : tracker.events()) run.events.push_back(ev);
-    if (e.status == TrackingStatus::Tracking) {
+    if (e.status == TrackingStatus::Locked) {
       if (run.acquired_at < 0) run.acquired_at = t;
       run.errors.push_back(circularError(e.phase, truth - std::floor(truth)));
     }

@@ -87,7 +87,7 @@ TEST(SessionTracker, TracksAWalkerLeftOutOfTrainingAndMatchesEvaluate) {
   ASSERT_EQ(completions.size(), 3u);
   for (std::size_t i = 1; i < keyframes.size(); ++i) EXPECT_EQ(keyframes[i], (keyframes[i - 1] + 1) % 5);
   EXPECT_GE(summaries, 2);
-  EXPECT_EQ(tracker.estimate().status, TrackingStatus::Tracking);
+  EXPECT_EQ(tracker.estimate().status, TrackingStatus::Locked);
   EXPECT_GT(tracker.estimate().stride_hz, 0.7);
   EXPECT_LT(tracker.estimate().stride_hz, 1.1);
 }
@@ -112,7 +112,7 @@ TEST(SessionTracker, AllocatesNothingPerFrameAndCoastsWhenFramesAreMissing) {
     tracker.process(frames[k].data(), k / 30.0);
   }
   EXPECT_EQ(counter.count(), 0);
-  EXPECT_EQ(tracker.estimate().status, TrackingStatus::Tracking);
+  EXPECT_EQ(tracker.estimate().status, TrackingStatus::Locked);
 }
 
 TEST(SessionTracker, LabelsThatCannotGiveTheFullBodyAreAClearError) {

@@ -9,6 +9,7 @@
 // Lower body (16 values): u, then hip, left_thigh, right_thigh, left_leg, right_leg.
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -36,8 +37,12 @@ class BodyModel {
   static int postureSize(PostureVariant variant);
   /// "u", or "<limb>.<elevation|latitude|longitude>" for entry `i` of the posture vector.
   static std::string entryName(PostureVariant variant, int i);
-  /// "full" / "lower".
+  /// "full" / "lower": the short name (`--variant`, `--json` output).
   static std::string_view variantName(PostureVariant variant);
+  /// "full-body-37" / "lower-body-16": the tag a model file stores (ActionModel::variant).
+  static std::string_view variantTag(PostureVariant variant);
+  /// The one rule for reading a variant: its tag or its short name; nullopt for anything else.
+  static std::optional<PostureVariant> variantFromName(std::string_view name);
   /// Joints that must be valid for a posture of this variant (bit mask over Joint).
   static std::uint32_t requiredJoints(PostureVariant variant);
 

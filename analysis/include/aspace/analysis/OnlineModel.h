@@ -51,7 +51,7 @@ struct OnlineModel {
                                                             double frame_rate_hz = 30.0);
 };
 
-/// "full-body-37" / "lower-body-16" (ActionModel::variant) -> variant; also accepts "full"/"lower".
+/// A model's variant (BodyModel::variantFromName); throws std::invalid_argument naming any other.
 PostureVariant postureVariantOf(const std::string& model_variant);
 
 }  // namespace aspace::analysis

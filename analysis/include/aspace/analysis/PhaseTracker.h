@@ -38,7 +38,8 @@ struct PhaseObservation {
   double sd = 0.02;   ///< standard deviation in cycles
 };
 
-enum class TrackingStatus : std::uint8_t { Acquiring = 0, Tracking = 1, Coasting = 2, Lost = 3 };
+/// Named as on the wire and in every tool's output (proto::TrackingStatus: acquiring, locked, coasting, lost).
+enum class TrackingStatus : std::uint8_t { Acquiring = 0, Locked = 1, Coasting = 2, Lost = 3 };
 
 struct PhaseEstimate {
   double time_s = 0;
