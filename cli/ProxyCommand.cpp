@@ -57,6 +57,8 @@ int runProxy(ProxyCommandOptions& o) {
                                 {"snapshot_fetches", c.snapshot_fetches},
                                 {"snapshot_failures", c.snapshot_failures},
                                 {"snapshot_entries", c.snapshot_entries},
+                                {"sessions", proxy.sessions()},
+                                {"sessions_expired", c.sessions_expired},
                                 {"snapshots_served", proxy.downstream().stateServer()
                                                          ? proxy.downstream().stateServer()->counters().snapshots
                                                          : 0},
@@ -86,6 +88,10 @@ std::function<int()> configureProxy(CLI::App& sub) {
   sub.add_option("--hwm", o->proxy.hwm, "High-water mark, messages per peer (both sides)")
       ->default_val(o->proxy.hwm)
       ->check(CLI::Range(1, 10000000));
+  sub.add_option("--session-idle", o->proxy.session_idle_s,
+                 "Forget a session (its cached state and sequence accounting) after S seconds without a message; 0: never")
+      ->default_val(o->proxy.session_idle_s)
+      ->check(CLI::NonNegativeNumber);
   sub.add_option("--seconds", o->seconds, "Stop after S seconds (default: until SIGINT/SIGTERM)");
   sub.add_flag("--quiet", o->quiet, "No status lines on stderr");
   addCurveOptions(sub, o->curve, true, true);

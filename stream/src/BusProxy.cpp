@@ -1,6 +1,7 @@
 #include "aspace/stream/BusProxy.h"
 
 #include "aspace/stream/Endpoint.h"
+#include "aspace/stream/MonotonicClock.h"
 #include "aspace/stream/StateClient.h"
 
 namespace aspace::stream {
@@ -49,6 +50,7 @@ void BusProxy::fetchUpstreamState() {
     for (const auto& entry : entries) {
       std::visit([&](const auto& m) { m.SerializeToString(&payload); }, entry.message);
       downstream_.keep(entry.topic.str(), payload);  // live messages newer than it replace it
+      touch(entry.topic.session, MonotonicClock::nowNs());
       ++counters_.snapshot_entries;
     }
   }
@@ -67,10 +69,12 @@ int BusProxy::poll(int timeout_ms) {
   } catch (const zmq::error_t&) {
     return 0;  // EINTR: the caller looks at ShutdownSignal
   }
+  const std::int64_t now = MonotonicClock::nowNs();  // one reading a round is close enough for expiry
   // Up to 4096 messages a round, then snapshot requests and subscription notices get their turn.
   for (int n = 0; n < 4096; ++n) {
     if (upstream_.receive(envelope_, 0) != ReceiveStatus::Message) break;
     const std::string_view topic = upstream_.lastTopic(), payload = upstream_.lastPayload();
+    touch(envelope_.topic.session, now);
     bool sent = false;
     if (std::holds_alternative<proto::PhaseEvent>(envelope_.message)) {
       keepSequence(sequences_, counters_, topic, std::get<proto::PhaseEvent>(envelope_.message));
@@ -88,7 +92,31 @@ int BusProxy::poll(int timeout_ms) {
     seen_disconnects_ = upstream_.disconnects();
     fetchUpstreamState();
   }
+  if (now >= next_sweep_ns_) expireIdle(now);
   return forwarded;
+}
+
+void BusProxy::touch(std::string_view session, std::int64_t now_ns) {
+  const auto it = last_input_ns_.find(session);
+  if (it != last_input_ns_.end()) it->second = now_ns;
+  else last_input_ns_.emplace(std::string(session), now_ns);  // a new session: the one allocation
+}
+
+void BusProxy::expireIdle(std::int64_t now_ns) {
+  next_sweep_ns_ = now_ns + 1'000'000'000;
+  if (!(options_.session_idle_s > 0)) return;
+  const auto idle_ns = static_cast<std::int64_t>(options_.session_idle_s * 1e9);
+  for (auto it = last_input_ns_.begin(); it != last_input_ns_.end();) {
+    if (now_ns - it->second <= idle_ns) {
+      ++it;
+      continue;
+    }
+    downstream_.cache().eraseSession(it->first);
+    for (const auto kind : {TopicKind::Frames, TopicKind::Phase, TopicKind::Events, TopicKind::Session})
+      sequences_.erase(Topic::build(kind, it->first));
+    ++counters_.sessions_expired;
+    it = last_input_ns_.erase(it);
+  }
 }
 
 BusProxyCounters BusProxy::counters() const { return counters_; }

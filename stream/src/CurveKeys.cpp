@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -16,7 +17,26 @@ namespace aspace::stream {
 
 namespace {
 
-constexpr std::uint64_t kMaxKeyFileBytes = 1 << 20;  // an allow-list of ~15 000 keys
+constexpr std::uint64_t kMaxAllowListBytes = 1 << 20;  // an allow-list of ~15 000 keys
+constexpr std::uint64_t kMaxKeyFileBytes = 16 << 10;    // a key pair with room for comments
+constexpr std::size_t kMaxLineBytes = 1024;             // a key line is ~53 characters
+constexpr std::string_view kSecretWhat = "CURVE key file", kPublicWhat = "CURVE public key file",
+                           kAllowWhat = "CURVE allow-list";
+
+// FileError unless `text` is a key file's text: not empty, and text (a key file is lines of Z85 and
+// comments; a NUL or another control byte means a binary file was named by mistake).
+void checkText(const std::string& path, std::string_view text, std::string_view what) {
+  if (text.empty()) throw base::FileError(path, "empty file, expected a " + std::string(what));
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if ((c < 0x20 && c != '\n' && c != '\r' && c != '\t') || c == 0x7f) {
+      char byte[8];
+      std::snprintf(byte, sizeof byte, "0x%02x", c);
+      throw base::FileError(path, "not a text file: byte " + std::string(byte) + " at offset " + std::to_string(i) +
+                                      " (expected a " + std::string(what) + ")");
+    }
+  }
+}
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
@@ -30,15 +50,18 @@ struct KeyLine {
 };
 
 // Every non-comment line as name = value (or a bare value); line numbers for errors.
-std::vector<std::pair<int, KeyLine>> keyLines(const std::string& path, const std::string& text) {
+std::vector<std::pair<int, KeyLine>> keyLines(const std::string& path, std::string_view text) {
   std::vector<std::pair<int, KeyLine>> out;
   int number = 0;
   for (std::size_t start = 0; start <= text.size();) {
     const std::size_t end = std::min(text.find('\n', start), text.size());
-    const std::string_view line = trim(std::string_view(text).substr(start, end - start));
+    const std::string_view line = trim(text.substr(start, end - start));
     start = end + 1;
     ++number;
     if (line.empty()) continue;
+    if (line.size() > kMaxLineBytes)
+      throw base::FileError(path, "line " + std::to_string(number) + ": " + std::to_string(line.size()) +
+                                      " characters, longer than a key line can be (" + std::to_string(kMaxLineBytes) + ")");
     KeyLine k;
     // Z85 uses '#' and '=' too: a line that is a key by itself is a bare key, whatever it starts with.
     if (CurveKeys::isKey(line)) {
@@ -114,8 +137,13 @@ CurveKeyPair CurveKeys::readSecret(const std::string& path) {
     throw base::FileError(path, "secret key file may be read by others (mode " + std::to_string((st.st_mode >> 6) & 7) +
                                     std::to_string((st.st_mode >> 3) & 7) + std::to_string(st.st_mode & 7) +
                                     "): chmod 600 it");
+  return parseSecret(file.readAll(kMaxKeyFileBytes, kSecretWhat), path);
+}
+
+CurveKeyPair CurveKeys::parseSecret(std::string_view text, const std::string& path) {
+  checkText(path, text, kSecretWhat);
   CurveKeyPair pair;
-  for (const auto& [line, k] : keyLines(path, file.readAll(kMaxKeyFileBytes, "CURVE key file"))) {
+  for (const auto& [line, k] : keyLines(path, text)) {
     if (k.name == "secret-key") pair.secret_key = k.value;
     else if (k.name == "public-key") pair.public_key = k.value;
     else throw base::FileError(path, "line " + std::to_string(line) + ": a bare key; expected 'secret-key = KEY'");
@@ -130,15 +158,24 @@ CurveKeyPair CurveKeys::readSecret(const std::string& path) {
 
 std::string CurveKeys::readPublic(const std::string& key_or_path) {
   if (isKey(key_or_path)) return key_or_path;
-  const auto lines = keyLines(key_or_path, base::RegularFile::read(key_or_path, kMaxKeyFileBytes, "CURVE public key file"));
-  for (const auto& [line, k] : lines)
+  return parsePublic(base::RegularFile::read(key_or_path, kMaxKeyFileBytes, kPublicWhat), key_or_path);
+}
+
+std::string CurveKeys::parsePublic(std::string_view text, const std::string& path) {
+  checkText(path, text, kPublicWhat);
+  for (const auto& [line, k] : keyLines(path, text))
     if (k.name != "secret-key") return k.value;
-  throw base::FileError(key_or_path, "no public key (expected a 'public-key = KEY' line, or the 40-character key itself)");
+  throw base::FileError(path, "no public key (expected a 'public-key = KEY' line, or the 40-character key itself)");
 }
 
 std::vector<std::string> CurveKeys::readAllowList(const std::string& path) {
+  return parseAllowList(base::RegularFile::read(path, kMaxAllowListBytes, kAllowWhat), path);
+}
+
+std::vector<std::string> CurveKeys::parseAllowList(std::string_view text, const std::string& path) {
+  checkText(path, text, kAllowWhat);
   std::vector<std::string> keys;
-  for (const auto& [line, k] : keyLines(path, base::RegularFile::read(path, kMaxKeyFileBytes, "CURVE allow-list"))) {
+  for (const auto& [line, k] : keyLines(path, text)) {
     if (k.name == "secret-key")
       throw base::FileError(path, "line " + std::to_string(line) + ": a secret key in an allow-list (give the .pub files)");
     keys.push_back(k.value);

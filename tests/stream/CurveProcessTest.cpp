@@ -4,8 +4,10 @@
 // wrong server key, and counts and logs each refusal; off-loopback binds are refused without CURVE.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <sys/types.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
 
@@ -150,6 +152,148 @@ TEST(Curve, BindingOffLoopbackNeedsCurveWithAnAllowListOrInsecure) {
   EXPECT_EQ(guarded.wait(5000), 0);
   ChildProcess insecure("insecure", {kBinary, "capture", kWalk1, "--publish", ep, "--max", "--insecure", "--quiet"});
   EXPECT_EQ(insecure.wait(10000), 0) << insecure.err();
+}
+
+namespace {
+/// The FileError message a call throws ("" when it throws none or another kind).
+template <class F>
+std::string refusal(F&& call) {
+  try {
+    call();
+  } catch (const aspace::base::FileError& e) {
+    return e.what();
+  } catch (...) {
+    return "another exception";
+  }
+  return "";
+}
+
+void writeFile(const std::string& path, const std::string& bytes, mode_t mode = 0600) {
+  { std::ofstream(path, std::ios::binary) << bytes; }
+  ::chmod(path.c_str(), mode);
+}
+}  // namespace
+
+TEST(Curve, KeyFilesThatAreEmptyNotRegularTooLongOrBinaryAreRefusedNamingTheFile) {
+  const std::string dir = keyDirectory("bad-input");
+  const std::string empty = dir + "/empty", fifo = dir + "/fifo", big = dir + "/big", huge = dir + "/huge",
+                    long_line = dir + "/long-line", binary = dir + "/binary", comments = dir + "/comments";
+  writeFile(empty, "");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);  // no writer: an open for reading would block without O_NONBLOCK
+  std::string comment_lines;  // over the 16 KiB of a key file, under an allow-list's 1 MiB
+  for (int k = 0; k < 400; ++k) comment_lines += std::string(49, '#') + "\n";
+  writeFile(big, comment_lines + "\n");
+  writeFile(huge, std::string((1 << 20) + 1, '\n'));
+  writeFile(long_line, "public-key = " + std::string(2000, 'x') + "\n");
+  writeFile(binary, std::string("\x7f" "ELF\x02\x01\x01\x00", 8) + std::string(64, '\0'));
+  writeFile(comments, "# nothing but a comment\n");
+  // Each reader, each input: "FILE: reason".
+  struct Case {
+    std::string path, reason;
+  };
+  const std::vector<Case> every_reader = {
+      {empty, "empty file, expected a CURVE"},
+      {fifo, "is a FIFO (named pipe), expected a regular file"},
+      {"/dev/zero", "is a character device, expected a regular file"},
+      {dir, "is a directory, expected a regular file"},
+      {huge, "1048577 bytes, more than the"},
+      {long_line, "line 1: 2013 characters, longer than a key line can be (1024)"},
+      {binary, "not a text file: byte 0x7f at offset 0"},
+  };
+  for (const auto& c : every_reader) {
+    const std::string prefix = c.path + ": ";
+    for (const std::string& got : {refusal([&] { CurveKeys::readSecret(c.path); }),
+                                   refusal([&] { CurveKeys::readPublic(c.path); }),
+                                   refusal([&] { CurveKeys::readAllowList(c.path); })}) {
+      EXPECT_EQ(got.rfind(prefix, 0), 0u) << c.path << ": " << got;
+      EXPECT_NE(got.find(c.reason), std::string::npos) << c.path << ": " << got;
+    }
+  }
+  // A key file is bounded at 16 KiB, an allow-list at 1 MiB (20 000 bytes of comments is none).
+  EXPECT_NE(refusal([&] { CurveKeys::readSecret(big); }).find(big + ": 20001 bytes, more than the 16384-byte limit for a CURVE key file"),
+            std::string::npos);
+  EXPECT_NE(refusal([&] { CurveKeys::readPublic(big); }).find("16384-byte limit for a CURVE public key file"), std::string::npos);
+  EXPECT_EQ(refusal([&] { CurveKeys::readAllowList(big); }), big + ": no public keys (one a line, bare or as 'public-key = KEY')");
+  EXPECT_EQ(refusal([&] { CurveKeys::readSecret(comments); }), comments + ": no 'secret-key = KEY' line (is it a .pub file?)");
+  // A control byte past the start is named where it is.
+  writeFile(binary, "public-key = abc\x01\n");
+  EXPECT_EQ(refusal([&] { CurveKeys::readAllowList(binary); }),
+            binary + ": not a text file: byte 0x01 at offset 16 (expected a CURVE allow-list)");
+
+  // Through the commands: `error: FILE: reason`, exit status 1, at once (the FIFO does not hang).
+  const std::string port = std::to_string(freePortPair());
+  const std::vector<std::pair<std::vector<std::string>, std::string>> commands = {
+      {{"capture", kWalk1, "--publish", port, "--max", "--curve-secret", dir + "/server.key", "--curve-allow", fifo},
+       "error: " + fifo + ": is a FIFO (named pipe), expected a regular file"},
+      {{"listen", port, "--count", "1", "--timeout", "1", "--curve-server", "/dev/zero"},
+       "error: /dev/zero: is a character device, expected a regular file"},
+      {{"listen", port, "--count", "1", "--timeout", "1", "--curve-server", dir + "/server.pub", "--curve-secret", empty},
+       "error: " + empty + ": empty file, expected a CURVE key file"},
+      {{"proxy", "--from", port, "--publish", std::to_string(freePortPair()), "--curve-secret", binary},
+       "error: " + binary + ": not a text file: byte 0x01 at offset 16"},
+  };
+  for (const auto& [args, message] : commands) {
+    std::vector<std::string> argv{kBinary};
+    argv.insert(argv.end(), args.begin(), args.end());
+    ChildProcess command(args[0], argv);
+    EXPECT_EQ(command.wait(10000), 1) << command.err();
+    EXPECT_NE(command.err().find(message), std::string::npos) << command.err();
+  }
+}
+
+TEST(Curve, ThroughAProxyOnlyTheAllowedKeyReceivesEndToEnd) {
+  // capture (CURVE server, admits the proxy) -> proxy (CURVE client upstream, CURVE server
+  // downstream admitting the client) -> listeners with the client's key and with another key.
+  const std::string dir = keyDirectory("proxy");
+  for (const char* who : {"capture", "proxy"}) {
+    ChildProcess keygen("keygen", {kBinary, "keygen", dir + "/" + who});
+    ASSERT_EQ(keygen.wait(10000), 0) << keygen.err();
+  }
+  const std::string capture_ep = "tcp://127.0.0.1:" + std::to_string(freePortPair());
+  const std::string proxy_ep = "tcp://127.0.0.1:" + std::to_string(freePortPair());
+  ChildProcess capture("capture", {kBinary, "capture", kWalk1, "--publish", capture_ep, "--loop", "--curve-secret",
+                                   dir + "/capture.key", "--curve-allow", dir + "/proxy.pub"});
+  ASSERT_TRUE(capture.waitForErr("capture: publishing", 10000)) << capture.err();
+  ChildProcess proxy("proxy", {kBinary, "proxy", "--from", capture_ep, "--publish", proxy_ep, "--curve-secret",
+                               dir + "/proxy.key", "--curve-server", dir + "/capture.pub", "--curve-allow", dir + "/allow"});
+  ASSERT_TRUE(proxy.waitForErr("proxy: from", 10000)) << proxy.err();
+  auto listen = [&](const std::string& name, const std::string& key) {
+    return std::make_unique<ChildProcess>(
+        name, std::vector<std::string>{kBinary, "listen", proxy_ep, "--json", "--count", "10", "--timeout", "3",
+                                       "--curve-server", dir + "/proxy.pub", "--curve-secret", key});
+  };
+  auto right = listen("right", dir + "/client.key");
+  auto other = listen("other", dir + "/other.key");
+  ASSERT_EQ(right->wait(15000), 0) << right->err();
+  const auto got = lines(right->out());
+  ASSERT_EQ(got.size(), 10u);
+  EXPECT_EQ(json::parse(got[0])["session"], "subject01_walk1");
+  EXPECT_EQ(listenStats(*right)["snapshot"], "ok");  // the proxy's state endpoint, from the capture's (over CURVE)
+  EXPECT_GE(listenStats(*right)["snapshot_entries"], 1);
+  EXPECT_EQ(other->wait(15000), 3) << other->err();  // --count not reached
+  EXPECT_EQ(other->out(), "");
+  EXPECT_EQ(listenStats(*other)["decoded"], 0);
+  EXPECT_EQ(listenStats(*other)["snapshot"], "timeout");
+
+  ASSERT_TRUE(proxy.waitForHandler(SIGTERM, 5000));
+  proxy.signal(SIGTERM);
+  ASSERT_EQ(proxy.wait(5000), 0) << proxy.err();
+  const auto proxy_line = lines(proxy.err()).back();
+  const json stats = json::parse(proxy_line.substr(proxy_line.find('{')));
+  EXPECT_EQ(stats["snapshot_failures"], 0);  // its own fetch from the capture passed the capture's ZAP
+  EXPECT_GE(stats["snapshot_entries"], 1);
+  EXPECT_GT(stats["received"], 0);
+  EXPECT_GE(stats["curve_admitted"], 2);  // the client's subscriber and its snapshot request
+  EXPECT_GE(stats["curve_refused"], 2);   // the other key's, on both endpoints, retried
+  EXPECT_NE(proxy.err().find("curve: refused client key " + CurveKeys::readPublic(dir + "/other.pub")), std::string::npos)
+      << proxy.err();
+  capture.signal(SIGTERM);
+  ASSERT_EQ(capture.wait(5000), 0);
+  std::smatch m;
+  const std::string err = capture.err();
+  ASSERT_TRUE(std::regex_search(err, m, std::regex(R"(\(curve: (\d+) admitted, (\d+) refused by the allow-list\))"))) << err;
+  EXPECT_GE(std::stoi(m[1]), 2);  // the proxy's subscriber and its snapshot request
+  EXPECT_EQ(std::stoi(m[2]), 0);
 }
 
 }  // namespace ASPACE_TEST_FILE

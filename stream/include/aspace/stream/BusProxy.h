@@ -16,13 +16,20 @@
 // StateServer. Losses are counted: garbage and wrong-schema messages are not forwarded; sequence
 // gaps between an upstream and the proxy are counted per topic (upstream_lost); drops at the
 // downstream HWM are invisible to an XPUB and show as gaps at that subscriber.
+//
+// Idle expiry, as the online stage's: a session from which nothing has come for session_idle_s
+// (any topic of it: frames, SessionInfo, phase, events) is forgotten, its cached state and
+// sequence accounting dropped, so a proxy that outlives many sessions does not grow with them.
+// Checked at most once a second.
 #include <cstdint>
+#include <unordered_map>
 #include <string>
 #include <vector>
 #include <zmq.hpp>
 
 #include "aspace/stream/SequenceTracker.h"
 #include "aspace/stream/StatefulPublisher.h"
+#include "aspace/stream/StringKeyHash.h"
 #include "aspace/stream/Subscriber.h"
 
 namespace aspace::stream {
@@ -34,6 +41,7 @@ struct BusProxyOptions {
   std::string state;                         ///< state endpoint to bind; empty: publish port + 1; "-": none
   int hwm = 10000;                           ///< SNDHWM downstream and RCVHWM upstream, messages
   int snapshot_timeout_ms = 500;             ///< per upstream state endpoint
+  double session_idle_s = 60;                ///< forget a session silent this long (0: never)
 };
 
 struct BusProxyCounters {
@@ -44,6 +52,7 @@ struct BusProxyCounters {
   std::uint64_t snapshot_fetches = 0;   ///< upstream state requests
   std::uint64_t snapshot_failures = 0;  ///< of which timed out or were refused
   std::uint64_t snapshot_entries = 0;   ///< state topics taken from upstream snapshots
+  std::uint64_t sessions_expired = 0;   ///< forgotten after session_idle_s without a message
 };
 
 class BusProxy {
@@ -58,6 +67,8 @@ class BusProxy {
   void fetchUpstreamState();
 
   BusProxyCounters counters() const;
+  /// Sessions the proxy holds now (seen within session_idle_s).
+  std::size_t sessions() const { return last_input_ns_.size(); }
   const WireCounters& wireCounters() const { return upstream_.counters(); }
   std::uint64_t upstreamDisconnects() const { return upstream_.disconnects(); }
   StatefulPublisher& downstream() { return downstream_; }
@@ -72,6 +83,11 @@ class BusProxy {
   BusProxyCounters counters_;
   std::uint64_t seen_disconnects_ = 0;
   Envelope envelope_;
+  std::unordered_map<std::string, std::int64_t, StringKeyHash, std::equal_to<>> last_input_ns_;  // per session
+  std::int64_t next_sweep_ns_ = 0;
+
+  void touch(std::string_view session, std::int64_t now_ns);
+  void expireIdle(std::int64_t now_ns);
 };
 
 }  // namespace aspace::stream

@@ -35,6 +35,14 @@ class CurveKeys {
   static std::string readPublic(const std::string& key_or_path);
   /// Every public key of an allow-list file (at least one).
   static std::vector<std::string> readAllowList(const std::string& path);
+
+  // The parsers behind the read functions, on a file's text (`path` names it in errors). Refused
+  // with base::FileError: an empty or binary text (a control byte), a line over 1024 characters,
+  // and what the read functions refuse. Files are bounded before reading: 16 KiB for a key or
+  // public key file, 1 MiB for an allow-list; FIFOs, devices and directories are refused unread.
+  static CurveKeyPair parseSecret(std::string_view text, const std::string& path);
+  static std::string parsePublic(std::string_view text, const std::string& path);
+  static std::vector<std::string> parseAllowList(std::string_view text, const std::string& path);
 };
 
 }  // namespace aspace::stream
