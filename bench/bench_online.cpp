@@ -21,6 +21,14 @@
 //                           every session; stage_p99_us is the same over published_ns -
 //                           capture_ns (the stage's own share); drops = frames sent - PhaseStates
 //                           received.
+//  BM_ShardedCapacity/N/K  as BM_Capacity (defaults, not pinned), but the sender publishes to an
+//                           `aspace proxy` (stream::BusProxy in its own process) and K online
+//                           stages (own processes, `--shard k/K`) take their shares from it: N x K
+//                           sessions in all, ~N per stage (split by the name hash; names of equal
+//                           length, so no prefix brings in another shard's frames). K = 1 is the
+//                           baseline of the same run (one stage, all sessions, behind the proxy);
+//                           the target: K stages hold K x the sessions of one, within 10 %
+//                           (docs/deploy.md, "Sharded stages: capacity").
 //  BM_SessionTrackerRoundRobin/N  the tracker alone over N sessions taken in turn (what the stage
 //                           does with N concurrent sessions: each tracker's state is cold in cache).
 // The model is trained once with `aspace evaluate --train` (the same binary the tests use).
@@ -51,11 +59,13 @@
 #include "aspace/acquisition/FileFrameSource.h"
 #include "aspace/acquisition/RecordingReader.h"
 #include "aspace/model/ModelFile.h"
+#include "aspace/stream/BusProxy.h"
 #include "aspace/stream/MonotonicClock.h"
 #include "aspace/stream/OnlineStage.h"
 #include "aspace/stream/Pacer.h"
 #include "aspace/stream/Publisher.h"
 #include "aspace/stream/SequenceTracker.h"
+#include "aspace/stream/Shard.h"
 #include "aspace/analysis/SessionTracker.h"
 #include "aspace/stream/RealtimePriority.h"
 #include "aspace/stream/ShutdownSignal.h"
@@ -151,7 +161,7 @@ struct StageSettings {
 /// Forks a process running the online stage (frames from in_port, phase out on out_port). With
 /// pin_cpu >= 0 the process (so its ZeroMQ I/O thread too, created after) runs on that CPU only.
 /// Called before this process creates its ZeroMQ context.
-OnlineProcess startOnline(int in_port, int out_port, const StageSettings& settings, int pin_cpu) {
+OnlineProcess startOnline(int in_port, int out_port, const StageSettings& settings, int pin_cpu, stream::Shard shard = {}) {
   auto m = model();  // load before fork
   int fds[2];
   if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
@@ -184,6 +194,7 @@ OnlineProcess startOnline(int in_port, int out_port, const StageSettings& settin
     o.publish_batch = settings.publish_batch;
     o.coalesce_us = settings.coalesce_us;
     o.hold_us = settings.hold_us;
+    o.shard = shard;
     stream::OnlineStage stage(context, m, o);
     stage.run();
     report = {stage.counters(), stage.wireCounters(), stage.publisherCounters()};
@@ -202,6 +213,46 @@ StageReport stopOnline(OnlineProcess& p) {
   int status = 0;
   ::waitpid(p.pid, &status, 0);
   return report;
+}
+
+/// Forks a process running `aspace proxy`'s BusProxy (everything from in_port, forwarded on
+/// out_port, no state endpoints); one BusProxyCounters on the pipe after SIGTERM.
+OnlineProcess startProxy(int in_port, int out_port) {
+  int fds[2];
+  if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
+  const pid_t pid = ::fork();
+  if (pid != 0) {
+    ::close(fds[1]);
+    return {pid, fds[0]};
+  }
+  ::close(fds[0]);
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  stream::ShutdownSignal::install();
+  {
+    zmq::context_t context(1);
+    stream::BusProxyOptions o;
+    o.upstreams = {endpoint(in_port)};
+    o.upstream_states = {"-"};
+    o.publish = endpoint(out_port);
+    o.state = "-";
+    o.hwm = 1000000;
+    stream::BusProxy proxy(context, o);
+    while (!stream::ShutdownSignal::requested()) proxy.poll(100);
+    const stream::BusProxyCounters c = proxy.counters();
+    (void)!::write(fds[1], &c, sizeof c);
+  }
+  ::_exit(0);
+}
+
+stream::BusProxyCounters stopProxy(OnlineProcess& p) {
+  stream::BusProxyCounters c{};
+  ::kill(p.pid, SIGTERM);
+  if (::read(p.report_fd, &c, sizeof c) != static_cast<ssize_t>(sizeof c)) c = stream::BusProxyCounters{};
+  ::close(p.report_fd);
+  ::kill(p.pid, SIGKILL);
+  int status = 0;
+  ::waitpid(p.pid, &status, 0);
+  return c;
 }
 
 /// utime + stime of every thread of process `pid`, µs (/proc/<pid>/stat, clock-tick resolution).
@@ -302,10 +353,30 @@ void BM_Relay30Hz(benchmark::State& state) {
 
 /// `sessions` concurrent 30 Hz sessions, one tick per benchmark iteration. Latency (µs) = arrival
 /// of a PhaseState at the receiver thread - the capture_ns the sender stamped when it sent the frame.
-void runPipeline(benchmark::State& state, int sessions, bool staggered, const StageSettings& settings = {}) {
+/// Where the frames go: straight to one stage, or through a proxy process to `stages` sharded ones.
+struct Topology {
+  int stages = 1;
+  bool proxy = false;
+};
+
+void runPipeline(benchmark::State& state, int sessions, bool staggered, const StageSettings& settings = {},
+                 const Topology topology = {}) {
   const bool pinned = settings.pinned;
-  const int a = freePort(), b = freePort();
-  OnlineProcess online = startOnline(a, b, settings, pinned ? lastCpu() : -1);
+  const int a = freePort(), in = topology.proxy ? freePort() : a;
+  OnlineProcess proxy;
+  if (topology.proxy) proxy = startProxy(a, in);
+  std::vector<int> outs;
+  std::vector<OnlineProcess> onlines;
+  for (int k = 0; k < topology.stages; ++k) {
+    outs.push_back(freePort());
+    const stream::Shard shard{static_cast<unsigned>(k + 1), static_cast<unsigned>(topology.stages)};
+    onlines.push_back(startOnline(in, outs.back(), settings, pinned ? lastCpu() : -1, shard));
+  }
+  auto stagesCpuUs = [&] {
+    double us = 0;
+    for (const auto& o : onlines) us += processCpuUs(o.pid);
+    return us;
+  };
   if (pinned) pinToAllBut(lastCpu());  // this process (sender, receiver, their I/O thread) elsewhere
   StageReport report{};
   std::uint64_t sent = 0;
@@ -314,29 +385,48 @@ void runPipeline(benchmark::State& state, int sessions, bool staggered, const St
   std::uint64_t receiver_lost = 0, receiver_gaps = 0;
   double stage_cpu_us = 0, wall_us = 0;
   std::uint64_t processed_in_window = 0;
+  std::vector<std::uint64_t> stage_sessions;
+  stream::BusProxyCounters proxy_counters{};
+  double proxy_cpu_us = 0;
   {
     zmq::context_t context(1);
     stream::Publisher pub(context, endpoint(a), stream::PublisherOptions{1000000, 0});
     stream::Subscriber sub(context, stream::SubscriberOptions{1000000});
     sub.subscribe("phase/");
-    sub.connect(endpoint(b));
+    for (const int out : outs) sub.connect(endpoint(out));
     std::vector<std::string> names;
     std::vector<proto::MarkerFrame> frames;
     for (int s = 0; s < sessions; ++s) {
-      names.push_back("s" + std::to_string(s));
+      char name[16];
+      std::snprintf(name, sizeof name, "s%05d", s);  // equal lengths: no name is a prefix of another
+      names.push_back(topology.proxy ? std::string(name) : "s" + std::to_string(s));
       frames.push_back(frameFor(names.back(), 0, 0));
     }
     stream::Envelope env;
-    // Session infos until the stage answers for session 0 (both connections up). Each try is a
-    // new sequence number (a repeated one would be stale and get no answer).
+    // Session infos until every stage answers for a session of its own (all connections up). Each
+    // try is a new sequence number (a repeated one would be stale and get no answer).
+    std::vector<std::string> probes;
+    for (int k = 1; k <= topology.stages; ++k)
+      for (const auto& n : names)
+        if (stream::Shard::of(n, static_cast<unsigned>(topology.stages)) == static_cast<unsigned>(k)) {
+          probes.push_back(n);
+          break;
+        }
+    std::vector<std::string> answered;
     std::uint64_t warmup = 0;
-    while (warmup < 500) {
-      auto info = walk().sessionInfo(names[0], true);
-      info.set_epoch(1);
-      pub.publish(info);
-      auto f = frameFor(names[0], 0, warmup++);
-      pub.publish(f);
-      if (sub.receive(env, 20) == stream::ReceiveStatus::Message) break;
+    while (warmup < 500 && answered.size() < probes.size()) {
+      for (const auto& probe : probes) {  // answered ones too: their sequence numbers stay unbroken
+        auto info = walk().sessionInfo(probe, true);
+        info.set_epoch(1);
+        pub.publish(info);
+        auto f = frameFor(probe, 0, warmup);
+        pub.publish(f);
+      }
+      ++warmup;
+      if (sub.receive(env, 20) == stream::ReceiveStatus::Message) {
+        const std::string got = std::get<proto::PhaseState>(env.message).session();
+        if (std::find(answered.begin(), answered.end(), got) == answered.end()) answered.push_back(got);
+      }
     }
     for (int s = 0; s < sessions; ++s) {
       auto info = walk().sessionInfo(names[s], true);
@@ -370,7 +460,7 @@ void runPipeline(benchmark::State& state, int sessions, bool staggered, const St
     const std::int64_t min_sleep_ns = 250'000;  // sender wake-ups at most every 250 µs: frames due meanwhile go together
     const std::int64_t start = MonotonicClock::nowNs() + 20'000'000;
     std::uint64_t tick = 0;
-    const double cpu0 = processCpuUs(online.pid);
+    const double cpu0 = stagesCpuUs(), proxy_cpu0 = topology.proxy ? processCpuUs(proxy.pid) : 0;
     const std::int64_t wall0 = MonotonicClock::nowNs();
     for (auto _ : state) {
       for (int s = 0; s < sessions; ++s) {
@@ -396,11 +486,20 @@ void runPipeline(benchmark::State& state, int sessions, bool staggered, const St
     const std::int64_t until = MonotonicClock::nowNs() + 2'000'000'000;
     while (received.load() < sent && MonotonicClock::nowNs() < until)
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    stage_cpu_us = processCpuUs(online.pid) - cpu0;
+    stage_cpu_us = stagesCpuUs() - cpu0;
+    if (topology.proxy) proxy_cpu_us = processCpuUs(proxy.pid) - proxy_cpu0;
     wall_us = (MonotonicClock::nowNs() - wall0) / 1e3;
     stop = true;
     receiver.join();
-    report = stopOnline(online);
+    for (auto& online : onlines) {  // the stages' counters, summed
+      const StageReport one = stopOnline(online);
+      report.counters.frames_lost += one.counters.frames_lost;
+      report.counters.frames_received += one.counters.frames_received;
+      report.counters.frames_processed += one.counters.frames_processed;
+      report.counters.frames_other_shard += one.counters.frames_other_shard;
+      stage_sessions.push_back(one.counters.sessions);
+    }
+    if (topology.proxy) proxy_counters = stopProxy(proxy);
     processed_in_window = report.counters.frames_processed;
   }
   if (pinned) unpin();
@@ -430,6 +529,16 @@ void runPipeline(benchmark::State& state, int sessions, bool staggered, const St
   state.counters["ok"] = drops == 0 && receiver_lost == 0 && report.counters.frames_lost == 0 &&
                          percentile(lat, 0.99) < 5000.0;
   state.counters["sub_gaps"] = static_cast<double>(receiver_gaps);
+  if (topology.proxy) {
+    state.counters["stages"] = topology.stages;
+    state.counters["stage_sessions_min"] = static_cast<double>(*std::min_element(stage_sessions.begin(), stage_sessions.end()));
+    state.counters["stage_sessions_max"] = static_cast<double>(*std::max_element(stage_sessions.begin(), stage_sessions.end()));
+    state.counters["frames_other_shard"] = static_cast<double>(report.counters.frames_other_shard);
+    state.counters["proxy_upstream_lost"] = static_cast<double>(proxy_counters.upstream_lost);
+    state.counters["proxy_send_failures"] = static_cast<double>(proxy_counters.send_failures);
+    state.counters["proxy_cores"] = wall_us > 0 ? proxy_cpu_us / wall_us : NAN;
+    state.counters["ok"] = state.counters["ok"] && proxy_counters.upstream_lost == 0 && proxy_counters.send_failures == 0;
+  }
   if (sessions == 1 && std::isfinite(g_relay_p50)) state.counters["ratio_p50"] = percentile(lat, 0.5) / g_relay_p50;
 }
 
@@ -508,6 +617,12 @@ void BM_Capacity(benchmark::State& state) {
   runPipeline(state, static_cast<int>(state.range(0)), true, settings);
 }
 
+/// {sessions per stage, stages}: N x K sessions through one proxy to K sharded stages (defaults).
+void BM_ShardedCapacity(benchmark::State& state) {
+  const int stages = static_cast<int>(state.range(1));
+  runPipeline(state, static_cast<int>(state.range(0)) * stages, true, StageSettings{}, Topology{stages, true});
+}
+
 void BM_SessionTrackerRoundRobin(benchmark::State& state) {
   const int sessions = static_cast<int>(state.range(0));
   std::vector<std::unique_ptr<analysis::SessionTracker>> trackers;
@@ -554,6 +669,13 @@ BENCHMARK(BM_Capacity)
     ->Args({1000, 1, 1, 0, 0, 0})    // outputs sent one by one, as before output bursts
     ->Args({1000, 32, 1, 500, 0, 0})  // coalescing input: less CPU, more latency
     ->Args({2000, 64, 0, 0, 1000, 0})  // not pinned: the I/O thread may run on the other core
+    ->Iterations(150)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+// {sessions per stage, stages}: 1 stage of N, then 2 stages of ~N each, same proxy, same run
+// (bench/tools/sharded_capacity.sh runs them interleaved and prints the ratios).
+BENCHMARK(BM_ShardedCapacity)
+    ->ArgsProduct({{250, 500, 1000}, {1, 2}})
     ->Iterations(150)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

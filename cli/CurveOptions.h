@@ -7,6 +7,7 @@
 #include <iosfwd>
 #include <memory>
 #include <string>
+#include <vector>
 #include <zmq.hpp>
 
 #include "aspace/stream/TransportSecurity.h"
@@ -15,7 +16,9 @@ namespace aspace::cli {
 
 struct CurveOptions {
   std::string secret_file;  ///< this process's key pair (aspace keygen's NAME.key)
-  std::string server_key;   ///< the public key (or .pub file) of the publishers this one connects to
+  /// The public key (or .pub file) of the publishers this one connects to; or, per publisher,
+  /// ENDPOINT=KEY|FILE (repeatable: a process reading publishers with different keys).
+  std::vector<std::string> server_keys;
   std::string allow_file;   ///< client public keys admitted by this process's bound sockets
   bool insecure = false;    ///< bind off loopback without CURVE
 };

@@ -16,8 +16,8 @@ SnapshotStatus StateClient::fetch(std::string_view endpoint, std::string_view se
   socket.set(zmq::sockopt::linger, 0);
   socket.set(zmq::sockopt::maxmsgsize, WireLimits::kMaxMessageBytes);  // each frame is one topic or payload
   const std::string address = Endpoint::normalise(endpoint);
-  TransportSecurity::prepareConnect(socket);
   try {
+    TransportSecurity::prepareConnect(socket, address);
     socket.connect(address);
     socket.send(zmq::str_buffer("SNAPSHOT"), session.empty() ? zmq::send_flags::none : zmq::send_flags::sndmore);
     if (!session.empty()) socket.send(zmq::buffer(session.data(), session.size()), zmq::send_flags::none);

@@ -32,6 +32,7 @@ Subscriber::~Subscriber() { zmq_socket_monitor(socket_.handle(), nullptr, 0); }
 void Subscriber::connect(std::string_view endpoint) {
   const std::string address = Endpoint::normalise(endpoint);
   try {
+    TransportSecurity::prepareConnect(socket_, address);  // this publisher's CURVE key, if it has its own
     socket_.connect(address);
   } catch (const zmq::error_t& e) {
     throw std::runtime_error("cannot connect subscriber to " + address + ": " + e.what());
@@ -51,6 +52,7 @@ int Subscriber::maintainConnections() {
       if (std::find(endpoints_.begin(), endpoints_.end(), where) == endpoints_.end()) continue;
       ++disconnects_;
       zmq_disconnect(socket_.handle(), where.c_str());  // the dead session, if it is still there
+      TransportSecurity::prepareConnect(socket_, where);  // options are read at connect: its own key again
       if (zmq_connect(socket_.handle(), where.c_str()) == 0) ++renewed;
     }
   } catch (const zmq::error_t& e) {

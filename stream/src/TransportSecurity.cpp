@@ -6,6 +6,8 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "aspace/stream/Endpoint.h"
+
 namespace aspace::stream {
 
 namespace {
@@ -21,7 +23,7 @@ TransportSecurity::TransportSecurity(zmq::context_t* context, CurveSettings sett
   TransportSecurity* expected = nullptr;
   if (!g_active.compare_exchange_strong(expected, this))
     throw std::runtime_error("TransportSecurity: one instance per process");
-  if ((settings_.own || !settings_.server_key.empty()) && !zmq_has("curve")) {
+  if ((settings_.own || !settings_.server_key.empty() || !settings_.endpoint_server_keys.empty()) && !zmq_has("curve")) {
     g_active = nullptr;
     throw std::runtime_error("this libzmq has no CURVE (zmq_has(\"curve\") is 0): it needs libsodium");
   }
@@ -86,13 +88,27 @@ void TransportSecurity::prepareBind(zmq::socket_t& socket, const std::string& ad
   socket.set(zmq::sockopt::zap_domain, "aspace");
 }
 
-void TransportSecurity::prepareConnect(zmq::socket_t& socket) {
+void TransportSecurity::prepareConnect(zmq::socket_t& socket, std::string_view address) {
   const CurveSettings* s = g_settings;
-  if (!s || s->server_key.empty()) return;
+  if (!s) return;
+  const std::string* server_key = s->server_key.empty() ? nullptr : &s->server_key;
+  if (!address.empty() && !s->endpoint_server_keys.empty()) {
+    bool named = false;
+    for (const auto& [endpoint, key] : s->endpoint_server_keys)
+      if (endpoint == address || (endpoint.starts_with("tcp://") && Endpoint::withPortOffset(endpoint, 1) == address)) {
+        server_key = &key;
+        named = true;
+        break;
+      }
+    if (!named && !server_key)
+      throw std::runtime_error("no CURVE server key for " + std::string(address) +
+                               " (give --curve-server " + std::string(address) + "=KEY, or a key for every publisher)");
+  }
+  if (!server_key) return;
   // Without a key pair of its own a client is still encrypted, with a key made for this socket;
   // an allow-list refuses it.
   const CurveKeyPair pair = s->own ? *s->own : CurveKeys::generate();
-  socket.set(zmq::sockopt::curve_serverkey, s->server_key);
+  socket.set(zmq::sockopt::curve_serverkey, *server_key);  // read by libzmq at each connect
   socket.set(zmq::sockopt::curve_publickey, pair.public_key);
   socket.set(zmq::sockopt::curve_secretkey, pair.secret_key);
 }

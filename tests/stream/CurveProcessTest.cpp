@@ -10,6 +10,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <set>
 
 #include "ChildProcess.h"
 #include "StatsLine.h"
@@ -294,6 +295,55 @@ TEST(Curve, ThroughAProxyOnlyTheAllowedKeyReceivesEndToEnd) {
   ASSERT_TRUE(std::regex_search(err, m, std::regex(R"(\(curve: (\d+) admitted, (\d+) refused by the allow-list\))"))) << err;
   EXPECT_GE(std::stoi(m[1]), 2);  // the proxy's subscriber and its snapshot request
   EXPECT_EQ(std::stoi(m[2]), 0);
+}
+
+TEST(Curve, AProxyReadsPublishersWithKeysOfTheirOwn) {
+  // Two captures with different key pairs, each admitting the proxy; the proxy names each one's
+  // key with --curve-server ENDPOINT=KEY (the state endpoint beside it, port + 1, takes it too).
+  const std::string dir = keyDirectory("per-endpoint");
+  for (const char* who : {"capture1", "capture2", "proxy"}) {
+    ChildProcess keygen("keygen", {kBinary, "keygen", dir + "/" + who});
+    ASSERT_EQ(keygen.wait(10000), 0) << keygen.err();
+  }
+  const std::string a = "tcp://127.0.0.1:" + std::to_string(freePortPair());
+  const std::string b = "tcp://127.0.0.1:" + std::to_string(freePortPair());
+  const std::string proxy_ep = "tcp://127.0.0.1:" + std::to_string(freePortPair());
+  ChildProcess capture1("capture1", {kBinary, "capture", kWalk1, "--session", "one", "--publish", a, "--loop", "--curve-secret",
+                                     dir + "/capture1.key", "--curve-allow", dir + "/proxy.pub"});
+  ChildProcess capture2("capture2", {kBinary, "capture", kWalk1, "--session", "two", "--publish", b, "--loop", "--curve-secret",
+                                     dir + "/capture2.key", "--curve-allow", dir + "/proxy.pub"});
+  ASSERT_TRUE(capture1.waitForErr("capture: publishing", 10000)) << capture1.err();
+  ASSERT_TRUE(capture2.waitForErr("capture: publishing", 10000)) << capture2.err();
+  // A key for one of them only: refused at start, naming the other (never a plain connection beside).
+  ChildProcess missing("missing", {kBinary, "proxy", "--from", a, b, "--publish", proxy_ep, "--curve-secret",
+                                   dir + "/proxy.key", "--curve-server", a + "=" + dir + "/capture1.pub"});
+  EXPECT_EQ(missing.wait(10000), 1);
+  EXPECT_NE(missing.err().find("error: no CURVE server key for " + b), std::string::npos) << missing.err();
+  ChildProcess proxy("proxy", {kBinary, "proxy", "--from", a, b, "--publish", proxy_ep, "--curve-secret",
+                               dir + "/proxy.key", "--curve-server", a + "=" + dir + "/capture1.pub", "--curve-server",
+                               b + "=" + dir + "/capture2.pub", "--curve-allow", dir + "/allow"});
+  ASSERT_TRUE(proxy.waitForErr("proxy: from", 10000)) << proxy.err();
+  ChildProcess listener("listen", {kBinary, "listen", proxy_ep, "--json", "--count", "60", "--timeout", "5",
+                                   "--curve-server", dir + "/proxy.pub", "--curve-secret", dir + "/client.key"});
+  ASSERT_EQ(listener.wait(15000), 0) << listener.err();
+  std::set<std::string> sessions;
+  for (const auto& line : lines(listener.out())) sessions.insert(json::parse(line)["session"].get<std::string>());
+  EXPECT_EQ(sessions, (std::set<std::string>{"one", "two"}));
+  ASSERT_TRUE(proxy.waitForHandler(SIGTERM, 5000));
+  proxy.signal(SIGTERM);
+  ASSERT_EQ(proxy.wait(5000), 0) << proxy.err();
+  const auto proxy_line = lines(proxy.err()).back();
+  const json stats = json::parse(proxy_line.substr(proxy_line.find('{')));
+  EXPECT_GE(stats["snapshot_fetches"], 2);
+  EXPECT_EQ(stats["snapshot_failures"], 0);  // each state endpoint took its publisher's key
+  for (auto* capture : {&capture1, &capture2}) {
+    capture->signal(SIGTERM);
+    ASSERT_EQ(capture->wait(5000), 0);
+    std::smatch m;
+    const std::string err = capture->err();
+    ASSERT_TRUE(std::regex_search(err, m, std::regex(R"(\(curve: (\d+) admitted, (\d+) refused)"))) << err;
+    EXPECT_GE(std::stoi(m[1]), 2);  // the proxy's subscriber and its snapshot request
+  }
 }
 
 }  // namespace ASPACE_TEST_FILE

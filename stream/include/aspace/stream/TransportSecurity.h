@@ -30,6 +30,11 @@ namespace aspace::stream {
 struct CurveSettings {
   std::optional<CurveKeyPair> own;   ///< this process's key pair: bound sockets become CURVE servers
   std::string server_key;            ///< connecting sockets become CURVE clients of this public key
+  /// Per publisher: (normalised endpoint, its public key), for a process that reads publishers with
+  /// different keys. A key applies to connections to that endpoint and to the state endpoint beside
+  /// it (port + 1); server_key (if any) to the others. With such keys and no server_key, connecting
+  /// to an endpoint none names is refused (no silent plain connection beside CURVE ones).
+  std::vector<std::pair<std::string, std::string>> endpoint_server_keys;
   std::vector<std::string> allowed;  ///< client public keys a CURVE server admits (empty: any key)
   bool insecure = false;             ///< allow TCP binds off loopback without CURVE and an allow-list
   std::ostream* log = nullptr;       ///< where refusals are reported (once per peer); null: quiet
@@ -49,8 +54,10 @@ class TransportSecurity {
   /// Sets CURVE server options on a socket about to bind `address` (normalised); throws
   /// std::runtime_error naming the address when the bind would be off loopback unguarded.
   static void prepareBind(zmq::socket_t& socket, const std::string& address);
-  /// Sets CURVE client options on a socket about to connect (with no server key: nothing).
-  static void prepareConnect(zmq::socket_t& socket);
+  /// Sets CURVE client options on a socket about to connect to `address` (normalised; empty: not
+  /// known yet, the default key only). With no server key for it: nothing. Throws
+  /// std::runtime_error naming the address when per-endpoint keys are set and none is its.
+  static void prepareConnect(zmq::socket_t& socket, std::string_view address = {});
   /// Whether a normalised address stays on this host (tcp:// to 127.x, ::1, localhost; ipc, inproc).
   static bool isLocal(const std::string& address);
   /// CURVE handshakes the ZAP handler refused (client key not allowed), since start (any thread).
