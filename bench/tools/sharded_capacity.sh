@@ -26,15 +26,17 @@ for line in open(sys.argv[1]):
     b = json.loads(line)
     n, k = b['name'].split('/')[1:3]
     runs[(int(n), int(k))].append(b)
-print("per stage | stages | sessions | p99 ms (each round) | p50 ms | drops | lost (stage, proxy) | sender late p99 ms | stage cores | proxy cores | ok")
+print("per stage | stages | sessions | p99 ms (each round) | p50 ms | drops | lost (stage, proxy) | sender late p99 ms | stage CPU us/frame | stage cores | proxy cores | ok")
 for (n, k), bs in sorted(runs.items()):
     f = lambda key: " / ".join(f"{b[key]/1000:.1f}" for b in bs)
     g = lambda key: " / ".join(f"{b[key]:.0f}" for b in bs)
     h = lambda key: " / ".join(f"{b[key]:.2f}" for b in bs)
     print(f"{n} | {k} | {bs[0]['sessions']:.0f} | {f('p99_us')} | {f('p50_us')} | {g('drops')} | "
-          f"{g('stage_in_lost')}, {g('proxy_upstream_lost')} | {f('send_late_p99_us')} | {h('stage_cores')} | {h('proxy_cores')} | {g('ok')}")
+          f"{g('stage_in_lost')}, {g('proxy_upstream_lost')} | {f('send_late_p99_us')} | {h('stage_cpu_us_per_frame')} | {h('stage_cores')} | {h('proxy_cores')} | {g('ok')}")
 for n in sorted({n for n, _ in runs}):
     if (n, 1) in runs and (n, 2) in runs:
         r = [b2['p99_us'] / b1['p99_us'] for b1, b2 in zip(runs[(n, 1)], runs[(n, 2)])]
         print(f"ratio p99 (2 stages x {n}) / (1 stage x {n}), per round: " + " / ".join(f"{x:.2f}" for x in r))
+        c = [b2['stage_cpu_us_per_frame'] / b1['stage_cpu_us_per_frame'] for b1, b2 in zip(runs[(n, 1)], runs[(n, 2)])]
+        print(f"ratio stage CPU per frame (2 stages x {n}) / (1 stage x {n}), per round: " + " / ".join(f"{x:.2f}" for x in c))
 PY
