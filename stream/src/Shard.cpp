@@ -27,4 +27,14 @@ std::uint64_t Shard::hash(std::string_view session) {
   return h;
 }
 
+std::uint64_t Shard::bucketHash(std::string_view session) {
+  std::uint64_t h = hash(session);
+  h ^= h >> 33;
+  h *= 0xff51afd7ed558ccdull;
+  h ^= h >> 33;
+  h *= 0xc4ceb9fe1a85ec53ull;
+  h ^= h >> 33;
+  return h;
+}
+
 }  // namespace aspace::stream

@@ -188,10 +188,19 @@ TEST(ShardProxy, TwoStagesBehindOneProxyTrackEachOf200SessionsExactlyOnceThrough
 }
 
 TEST(ShardProxy, ShardOfANameIsStableAndTheOptionIsChecked) {
-  // FNV-1a 64 of the bytes, mod N: fixed numbers, whatever process or host computes them.
+  // FNV-1a 64 of the bytes through fmix64, mod N: fixed numbers, whatever process or host computes them.
   EXPECT_EQ(Shard::hash(""), 14695981039346656037ull);
   EXPECT_EQ(Shard::hash("a"), 0xaf63dc4c8601ec8cull);
-  EXPECT_EQ(Shard::of("a", 2), static_cast<unsigned>(0xaf63dc4c8601ec8cull % 2) + 1);
+  EXPECT_EQ(Shard::bucketHash("a"), 0x82a2a958a9bece5bull);
+  EXPECT_EQ(Shard::of("a", 2), 2u);
+  EXPECT_EQ(Shard::of("c", 2), 1u);  // unmixed FNV-1a put every pair of names an even step apart in one shard
+  // Balance: 1000 numbered names over 2 shards, and an even step in one letter not tied to one shard.
+  int first = 0, same_shard = 0;
+  for (int k = 0; k < 1000; ++k) first += Shard::of("walker-" + std::to_string(1000 + k).substr(1), 2) == 1;
+  for (char c = 'a'; c + 2 <= 'z'; ++c)
+    same_shard += Shard::of(std::string("s") + c, 2) == Shard::of(std::string("s") + static_cast<char>(c + 2), 2);
+  EXPECT_EQ(first, 495);
+  EXPECT_EQ(same_shard, 8);  // of 24 pairs
   EXPECT_EQ(Shard::parse("2/3").index, 2u);
   EXPECT_TRUE(Shard::parse("1/4").owns("x") == (Shard::of("x", 4) == 1));
   for (const char* bad : {"0/2", "3/2", "1", "1/0", "a/b", "1/2x", "1/2000"}) EXPECT_THROW(Shard::parse(bad), std::invalid_argument) << bad;
