@@ -276,7 +276,9 @@ TEST(Record, SigkillAtRandomMomentsLosesAtMostTheFlushInterval) {
   capture.signal(SIGINT);
   EXPECT_EQ(capture.wait(10), 0);
   EXPECT_EQ(trials, 24);
-  EXPECT_GE(with_frames, 20);  // kills >= 350 ms after start land after the first flush
+  // Every trial without frames was checked above against the start-up bound; this only keeps the
+  // test from passing with (almost) nothing recovered. How many land after the bound follows the load.
+  EXPECT_GE(with_frames, trials / 2);
   std::cerr << "sigkill: " << trials << " kills, " << with_frames << " with frames, " << recovered_total
             << " frames recovered\n";
 }
