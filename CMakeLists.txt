@@ -32,6 +32,27 @@ if(ASPACE_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Line tables, not full debug info, in RelWithDebInfo with gcc: backtraces, perf and gdb's line
+# stepping still work, the code is the same (-g never changes gcc's output), and full -g was a third
+# of the compile time (ASpace.cpp: 23.6 s of CPU with -g, 15.4 s with -g1). Configure with
+# -DASPACE_FULL_DEBUG_INFO=ON to inspect variables in gdb.
+option(ASPACE_FULL_DEBUG_INFO "Full debug info (-g) in RelWithDebInfo instead of line tables (-g1)" OFF)
+if(NOT ASPACE_FULL_DEBUG_INFO)
+  add_compile_options($<$<AND:$<CONFIG:RelWithDebInfo>,$<CXX_COMPILER_ID:GNU>>:-g1>)
+endif()
+# lld links the big test executables in a fraction of GNU ld's time (scripts/install-deps installs it).
+include(CheckLinkerFlag)
+check_linker_flag(CXX -fuse-ld=lld ASPACE_HAVE_LLD)
+if(ASPACE_HAVE_LLD)
+  add_link_options(-fuse-ld=lld)
+endif()
+# Unity batches for the libraries too (each file's Eigen, protobuf and JSON headers parsed once per
+# batch). A file whose file-local helpers clash with another's in a batch is listed in its module's
+# CMakeLists.txt with SKIP_UNITY_BUILD_INCLUSION. -DCMAKE_UNITY_BUILD=OFF builds file by file.
+if(NOT DEFINED CMAKE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+endif()
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Protobuf REQUIRED)

@@ -7,6 +7,4 @@ foreach(src ${bench_srcs})
   target_link_libraries(${name} PRIVATE aspace_cli_jobs aspace_report aspace_replay aspace_stream aspace_acquisition aspace_model aspace_analysis
                         aspace_proto benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE ASPACE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
-  # Line tables are enough to profile a benchmark; full debug info costs a quarter of its compile (gcc).
-  target_compile_options(${name} PRIVATE $<$<AND:$<CONFIG:RelWithDebInfo>,$<CXX_COMPILER_ID:GNU>>:-g1>)
 endforeach()

@@ -16,3 +16,5 @@ foreach(asset "../third_party/chartjs/chart.umd.min.js;chartJsSource" "web/repor
     COMMENT "Embedding ${file} into the report writer")
   target_sources(aspace_report PRIVATE ${out})
 endforeach()
+# Built on its own, outside the unity batch: its file-local vec() is also ReportWriter.cpp's.
+set_source_files_properties(src/ClinicalReport.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

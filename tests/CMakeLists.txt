@@ -23,8 +23,6 @@ foreach(mod base acquisition analysis stream replay monitor cli hardening)
     # file keeps its code in `namespace ASPACE_TEST_FILE` (tests/wrap_test_files.py puts it there).
     set_target_properties(test_${mod} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8
                                                  UNITY_BUILD_UNIQUE_ID ASPACE_TEST_FILE)
-    # Line tables are enough to debug a test; full debug info is a quarter of its compile time (gcc).
-    target_compile_options(test_${mod} PRIVATE $<$<AND:$<CONFIG:RelWithDebInfo>,$<CXX_COMPILER_ID:GNU>>:-g1>)
     # A test that calls GTEST_SKIP shows in CTest as skipped, not passed.
     gtest_discover_tests(test_${mod} DISCOVERY_TIMEOUT 120
                          PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
