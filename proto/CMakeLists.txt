@@ -3,6 +3,8 @@ file(GLOB protos CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/aspace/*.proto)
 add_library(aspace_proto STATIC ${protos})
 target_link_libraries(aspace_proto PUBLIC protobuf::libprotobuf)
 target_include_directories(aspace_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+# protoc gives every generated file the same file-local tables (schemas, file_default_instances).
+set_target_properties(aspace_proto PROPERTIES UNITY_BUILD OFF)
 protobuf_generate(TARGET aspace_proto LANGUAGE cpp IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
                   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
 # Python bindings for the example subscribers and for tests written in Python, in python/aspace/.
