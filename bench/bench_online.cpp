@@ -123,8 +123,36 @@ struct StageReport {
 
 struct OnlineProcess {
   pid_t pid = -1;
-  int report_fd = -1;  // read end: one StageReport after SIGTERM
+  int report_fd = -1;  // read end: one report (StageReport, BusProxyCounters) after SIGTERM
 };
+
+/// Forks a child that sends one report back over a pipe: in the parent {child pid, read end}; in the
+/// child {0, write end}, the child killed when this process dies.
+OnlineProcess forkReporter() {
+  int fds[2];
+  if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
+  const pid_t pid = ::fork();
+  if (pid != 0) {
+    ::close(fds[1]);
+    return {pid, fds[0]};
+  }
+  ::close(fds[0]);
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  return {0, fds[1]};
+}
+
+/// Stops a forked child: its report, or zeros if it could not give one.
+template <class Report>
+Report stopReporter(OnlineProcess& p) {
+  Report report{};
+  ::kill(p.pid, SIGTERM);
+  if (::read(p.report_fd, &report, sizeof report) != static_cast<ssize_t>(sizeof report)) report = Report{};
+  ::close(p.report_fd);
+  ::kill(p.pid, SIGKILL);  // the report is in; do not wait for lingering sockets
+  int status = 0;
+  ::waitpid(p.pid, &status, 0);
+  return report;
+}
 
 void pinTo(int cpu) {
   cpu_set_t set;
@@ -163,15 +191,8 @@ struct StageSettings {
 /// Called before this process creates its ZeroMQ context.
 OnlineProcess startOnline(int in_port, int out_port, const StageSettings& settings, int pin_cpu, stream::Shard shard = {}) {
   auto m = model();  // load before fork
-  int fds[2];
-  if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
-  const pid_t pid = ::fork();
-  if (pid != 0) {
-    ::close(fds[1]);
-    return {pid, fds[0]};
-  }
-  ::close(fds[0]);
-  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  const OnlineProcess child = forkReporter();
+  if (child.pid != 0) return child;
   if (pin_cpu >= 0) pinTo(pin_cpu);
   if (settings.realtime > 0) {  // the stage only: sender and receiver stay ordinary
     try {
@@ -198,35 +219,19 @@ OnlineProcess startOnline(int in_port, int out_port, const StageSettings& settin
     stream::OnlineStage stage(context, m, o);
     stage.run();
     report = {stage.counters(), stage.wireCounters(), stage.publisherCounters()};
-    (void)!::write(fds[1], &report, sizeof report);
+    (void)!::write(child.report_fd, &report, sizeof report);
   }
   ::_exit(0);
 }
 
 /// Stops the stage; its report (zeros if it could not give one).
-StageReport stopOnline(OnlineProcess& p) {
-  StageReport report{};
-  ::kill(p.pid, SIGTERM);
-  if (::read(p.report_fd, &report, sizeof report) != static_cast<ssize_t>(sizeof report)) report = StageReport{};
-  ::close(p.report_fd);
-  ::kill(p.pid, SIGKILL);  // the report is in; do not wait for lingering sockets
-  int status = 0;
-  ::waitpid(p.pid, &status, 0);
-  return report;
-}
+StageReport stopOnline(OnlineProcess& p) { return stopReporter<StageReport>(p); }
 
 /// Forks a process running `aspace proxy`'s BusProxy (everything from in_port, forwarded on
 /// out_port, no state endpoints); one BusProxyCounters on the pipe after SIGTERM.
 OnlineProcess startProxy(int in_port, int out_port) {
-  int fds[2];
-  if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
-  const pid_t pid = ::fork();
-  if (pid != 0) {
-    ::close(fds[1]);
-    return {pid, fds[0]};
-  }
-  ::close(fds[0]);
-  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  const OnlineProcess child = forkReporter();
+  if (child.pid != 0) return child;
   stream::ShutdownSignal::install();
   {
     zmq::context_t context(1);
@@ -239,21 +244,12 @@ OnlineProcess startProxy(int in_port, int out_port) {
     stream::BusProxy proxy(context, o);
     while (!stream::ShutdownSignal::requested()) proxy.poll(100);
     const stream::BusProxyCounters c = proxy.counters();
-    (void)!::write(fds[1], &c, sizeof c);
+    (void)!::write(child.report_fd, &c, sizeof c);
   }
   ::_exit(0);
 }
 
-stream::BusProxyCounters stopProxy(OnlineProcess& p) {
-  stream::BusProxyCounters c{};
-  ::kill(p.pid, SIGTERM);
-  if (::read(p.report_fd, &c, sizeof c) != static_cast<ssize_t>(sizeof c)) c = stream::BusProxyCounters{};
-  ::close(p.report_fd);
-  ::kill(p.pid, SIGKILL);
-  int status = 0;
-  ::waitpid(p.pid, &status, 0);
-  return c;
-}
+stream::BusProxyCounters stopProxy(OnlineProcess& p) { return stopReporter<stream::BusProxyCounters>(p); }
 
 /// utime + stime of every thread of process `pid`, µs (/proc/<pid>/stat, clock-tick resolution).
 double processCpuUs(pid_t pid) {
