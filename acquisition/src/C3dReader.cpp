@@ -84,7 +84,11 @@ std::int64_t decodePoints(const PointLayout& in, analysis::MarkerSequence& out) 
         // camera mask + residual word and are read as invalid.
         valid = std::isfinite(fw) && fw > -32768.5f && fw < 65535.5f && std::isfinite(fx) && std::isfinite(fy) &&
                 std::isfinite(fz);
-        word4 = valid ? static_cast<std::int16_t>(static_cast<std::uint16_t>(std::lround(fw) & 0xFFFF)) : -1;
+        // Rounded half away from zero as std::lround does, inline (lroundf is a libm call per sample):
+        // in double, fw ± 0.5 is exact, so truncating it rounds every float of the range as lround.
+        const double w = static_cast<double>(fw);
+        const long rounded = valid ? static_cast<long>(w < 0 ? w - 0.5 : w + 0.5) : 0;
+        word4 = valid ? static_cast<std::int16_t>(static_cast<std::uint16_t>(rounded & 0xFFFF)) : -1;
         valid = word4 >= 0;
       } else {
         x = D::int16(p);
