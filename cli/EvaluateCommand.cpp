@@ -183,6 +183,11 @@ std::function<int()> configureEvaluate(CLI::App& sub) {
   sub.add_option("--phase-offset", o->calibration.phase_offset, "Cycles added to the model's phase (calibrated default)");
   sub.add_option("--strike-delay-s", o->calibration.strike_delay_s, "Foot strike event: heel peak + this (s)");
   sub.add_option("--foot-off-delay-s", o->calibration.foot_off_delay_s, "Foot off event: heel trough + this (s)");
+  sub.add_option("--session-bias-gain", o->calibration.session_bias_gain,
+                 "Online per-session lag removal: phase moved by -gain x the mean heel-peak residual; 0 = off");
+  sub.add_option("--session-bias-prior", o->calibration.session_bias_prior,
+                 "Session bias: prior weight (in heel peaks) shrinking the mean residual toward 0")
+      ->check(CLI::NonNegativeNumber);
   sub.add_option("--frequency-bins", o->calibration.frequency_bins, "Tracker stride-frequency rows")->check(CLI::Range(1, 200));
   sub.add_option("--phase-bins", o->calibration.phase_bins, "Reference samples per cycle")->check(CLI::Range(8, 2000));
   sub.add_option("--suite", o->suite.splits, "Accuracy benchmark over the held-out protocol (data/splits.json): Markdown on stdout");

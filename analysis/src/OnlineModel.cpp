@@ -49,6 +49,12 @@ std::shared_ptr<const OnlineModel> OnlineModel::fromActionModel(const ActionMode
   out->heel_trough_sd = calibration.heel_trough_sd;
   out->strike_delay_s = calibration.strike_delay_s;
   out->foot_off_delay_s = calibration.foot_off_delay_s;
+  if (!std::isfinite(calibration.session_bias_gain) || !(calibration.session_bias_prior >= 0))
+    throw std::invalid_argument("tracker calibration: session bias gain " + std::to_string(calibration.session_bias_gain) +
+                                ", prior " + std::to_string(calibration.session_bias_prior) +
+                                ": expected a finite gain and a prior >= 0");
+  out->session_bias_gain = calibration.session_bias_gain;
+  out->session_bias_prior = calibration.session_bias_prior;
   out->reference_postures = PhaseReferenceBuilder::referencePostures(model, out->reference);
   out->reference_posture_rows = std::make_shared<const StrideDeviation::Reference>(out->reference_postures);
   // Group posture entries "<limb>.<angle>" by limb ("u" belongs to none).

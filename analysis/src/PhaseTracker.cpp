@@ -68,6 +68,7 @@ void PhaseTracker::reset() {
   phase_marginal_.setConstant(1.0 / phase_bins_);
   estimate_ = PhaseEstimate{};
   started_ = false;
+  output_offset_ = 0;
   last_time_ = 0;
   monotone_progress_ = 0;
   last_completion_time_ = -1;
@@ -202,7 +203,7 @@ void PhaseTracker::summarise(double alpha, double gamma, const float* colsum, co
     mass += phase_marginal_[i];
     offset += j * phase_marginal_[i];
   }
-  estimate_.phase = wrap01((static_cast<double>(mode) + (mass > 0 ? offset / mass : 0.0)) / n);
+  estimate_.phase = wrap01((static_cast<double>(mode) + (mass > 0 ? offset / mass : 0.0)) / n + output_offset_);
   estimate_.arc = tables_->reference().arcAtPhase(estimate_.phase);
 }
 
@@ -258,10 +259,12 @@ const PhaseEstimate& PhaseTracker::update(const double* y, double time_s,
     const double dt = time_s - last_time_;
     if (!(dt > 0)) return estimate_;
     if (dt > tables_->config().max_coast_s) {
-      // Too long to bridge: start again from a flat belief, keeping the stride count.
+      // Too long to bridge: start again from a flat belief, keeping the stride count (and the offset).
       const std::int64_t strides = estimate_.stride_index;
+      const double offset = output_offset_;
       reset();
       estimate_.stride_index = strides;
+      output_offset_ = offset;
       if (was_tracking) {
         PhaseTrackerEvent e;
         e.kind = PhaseTrackerEvent::Kind::TrackingLost;
@@ -282,7 +285,7 @@ const PhaseEstimate& PhaseTracker::update(const double* y, double time_s,
   estimate_.time_s = time_s;
   if (y != nullptr) {
     // Distance at the estimated phase, interpolated between bins.
-    const double x = estimate_.phase * phase_bins_;
+    const double x = wrap01(estimate_.phase - output_offset_) * phase_bins_;
     const int i0 = static_cast<int>(std::floor(x)) % phase_bins_;
     const int i1 = (i0 + 1) % phase_bins_;
     const double a = x - std::floor(x);

@@ -1,11 +1,16 @@
 #include "aspace/analysis/SessionTracker.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace aspace::analysis {
 
 namespace {
+// Session bias: residuals beyond this (cycles) are not a lag; the correction stays within the other.
+constexpr double kMaxBiasResidual = 0.10;
+constexpr double kMaxSessionBias = 0.05;
+
 std::string joinJoints(const std::vector<Joint>& joints) {
   std::string s;
   for (Joint j : joints) s += (s.empty() ? "" : ", ") + std::string(jointName(index(j)));
@@ -71,12 +76,27 @@ void SessionTracker::reset() {
   tracker_.reset();
   for (auto& d : heel_peaks_) d.reset();
   for (auto& d : heel_troughs_) d.reset();
+  bias_sum_ = 0;
+  bias_count_ = 0;
   has_pending_.fill(false);
   foot_event_count_ = 0;
   deviation_.finish(rms_);
   if (extractor_) extractor_->reset();
   posture_valid_ = false;
   summary_ready_ = false;
+}
+
+void SessionTracker::addBiasResidual(double peak_phase, double peak_time) {
+  // The tracked phase just before this peak is fused, carried back to the peak's time, on the
+  // belief's own clock (without the offset already applied: no feedback through the estimate).
+  const PhaseEstimate& before = tracker_.estimate();
+  if (before.status != TrackingStatus::Locked) return;
+  const double tracked = before.phase - tracker_.phaseOffset() + before.stride_hz * (peak_time - before.time_s);
+  double r = tracked - peak_phase;
+  r -= std::floor(r + 0.5);  // (−0.5, 0.5]
+  if (std::abs(r) > kMaxBiasResidual) return;  // a false peak or a wrong lock, not a lag
+  bias_sum_ += r;
+  ++bias_count_;
 }
 
 void SessionTracker::queueFootEvent(FootEvent::Kind kind, bool right, double time_s) {
@@ -138,6 +158,7 @@ const PhaseEstimate& SessionTracker::process(const double* xyz, double time_s) {
     if (heel_peaks_[side].update(forward, time_s)) {
       const double t = heel_peaks_[side].peakTime();
       queueFootEvent(FootEvent::Kind::Strike, side == 0, t + model_->strike_delay_s);
+      if (model_->session_bias_gain != 0 && peak_phase[side]->known()) addBiasResidual(peak_phase[side]->phase, t);
       if (model_->heel_peak_sd > 0 && peak_phase[side]->known())
         observations_[observed++] = {peak_phase[side]->phase, t, model_->heel_peak_sd};
     }
@@ -154,6 +175,12 @@ const PhaseEstimate& SessionTracker::process(const double* xyz, double time_s) {
       has_pending_[k] = false;
     }
   heel_observations_ += static_cast<std::uint64_t>(observed);
+  if (model_->session_bias_gain != 0 && bias_count_ > 0) {
+    // The mean residual shrunk toward 0 by the prior; bounded so that a session of false peaks
+    // cannot move the phase by more than a few frames.
+    const double bias = bias_sum_ / (bias_count_ + model_->session_bias_prior);
+    tracker_.setPhaseOffset(std::clamp(-model_->session_bias_gain * bias, -kMaxSessionBias, kMaxSessionBias));
+  }
   const PhaseEstimate& e = tracker_.update(posture_valid_ ? y_.data() : nullptr, time_s,
                                            std::span<const PhaseObservation>(observations_.data(), observed));
   for (const PhaseTrackerEvent& ev : tracker_.events()) {

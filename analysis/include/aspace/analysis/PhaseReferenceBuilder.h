@@ -32,6 +32,13 @@ struct TrackerCalibration {
   /// at the heel trough + foot_off_delay_s; calibrated on the tuning walkers' annotated events.
   double strike_delay_s = 0.027;
   double foot_off_delay_s = 0.040;
+  /// Session bias (online per-walker lag removal, SessionTracker::sessionBias): each heel peak seen
+  /// while locked gives the tracked phase there minus the phase the model puts the peak at; their
+  /// mean, shrunk toward 0 by `session_bias_prior` zero residuals, moves the published phase by
+  /// −session_bias_gain × it (gain 1: the tracked phase follows the session's own heel peaks).
+  /// Gain 0 turns it off. Chosen on the tuning walkers (docs/accuracy.md, "Session bias").
+  double session_bias_gain = 0;
+  double session_bias_prior = 4;
   /// The tracker configuration these values give at `frame_rate_hz`.
   PhaseTrackerConfig trackerConfig(double frame_rate_hz = 30.0) const;
 };

@@ -87,6 +87,11 @@ class PhaseTracker {
   const std::shared_ptr<const PhaseTrackerTables>& tables() const { return tables_; }
   /// Marginal belief over phase bins (for displays and tests).
   const Eigen::VectorXd& phaseMarginal() const { return phase_marginal_; }
+  /// Cycles added to the belief's phase in the estimate and its events from the next update on (a
+  /// per-session correction, SessionTracker's session bias); the belief itself is not moved. 0 at
+  /// construction and after reset(); kept when a long gap restarts the belief.
+  void setPhaseOffset(double cycles) { output_offset_ = cycles; }
+  double phaseOffset() const { return output_offset_; }
 
  private:
   // Prediction over `steps` frames, the posture's likelihood and the observations, then summarise.
@@ -111,6 +116,7 @@ class PhaseTracker {
   Eigen::VectorXd phase_marginal_;
   PhaseEstimate estimate_;
   bool started_ = false;
+  double output_offset_ = 0;  // cycles added to the belief's phase in estimate_
   double last_time_ = 0;
   double monotone_progress_ = 0;  // unwrapped phase that never decreases (cycles)
   double last_completion_time_ = -1;

@@ -73,6 +73,10 @@ class SessionTracker {
 
   /// Heel peaks and troughs fused into the tracker since construction (0 when the model has none).
   std::uint64_t heelObservations() const { return heel_observations_; }
+  /// The session bias in use: cycles added to the tracker's phase (0 when off or before the first
+  /// heel peak while locked; OnlineModel::session_bias_gain), and the heel peaks it rests on.
+  double sessionBias() const { return tracker_.phaseOffset(); }
+  int sessionBiasPeaks() const { return bias_count_; }
   const OnlineModel& model() const { return *model_; }
   const std::string& markerSetName() const { return marker_set_; }
   int markerCount() const { return marker_count_; }
@@ -100,12 +104,17 @@ class SessionTracker {
   std::optional<PostureExtractor> extractor_;
   PhaseTracker tracker_;
   void queueFootEvent(FootEvent::Kind kind, bool right, double time_s);
+  void addBiasResidual(double peak_phase, double peak_time);
 
   // Heel peaks and troughs (right, left) observed causally: phase observations and foot events.
   std::array<OnlineStrikeDetector, 2> heel_peaks_{}, heel_troughs_{};
   bool heel_landmark_[2] = {false, false};  // heel (true) or ankle for each side
   std::array<PhaseObservation, 4> observations_{};
   std::uint64_t heel_observations_ = 0;
+  // Session bias: sum and count of the residuals (tracked phase at a heel peak minus the model's
+  // phase of that peak, cycles) seen while locked.
+  double bias_sum_ = 0;
+  int bias_count_ = 0;
   // Foot events of the last frame, and those found before their time (a delay puts them after the
   // frame that found them): one pending per foot and kind.
   std::array<FootEvent, 8> foot_events_{};
