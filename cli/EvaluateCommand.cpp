@@ -188,8 +188,6 @@ std::function<int()> configureEvaluate(CLI::App& sub) {
   sub.add_option("--session-bias-prior", o->calibration.session_bias_prior,
                  "Session bias: prior weight (in heel peaks) shrinking the mean residual toward 0")
       ->check(CLI::NonNegativeNumber);
-  sub.add_option("--heel-adapt-gain", o->calibration.heel_adapt_gain,
-                 "Heel observations follow the session's posture phase: gain on the shrunk mean residual; 0 = off");
   sub.add_option("--frequency-bins", o->calibration.frequency_bins, "Tracker stride-frequency rows")->check(CLI::Range(1, 200));
   sub.add_option("--phase-bins", o->calibration.phase_bins, "Reference samples per cycle")->check(CLI::Range(8, 2000));
   sub.add_option("--suite", o->suite.splits, "Accuracy benchmark over the held-out protocol (data/splits.json): Markdown on stdout");

@@ -55,7 +55,6 @@ std::shared_ptr<const OnlineModel> OnlineModel::fromActionModel(const ActionMode
                                 ": expected a finite gain and a prior >= 0");
   out->session_bias_gain = calibration.session_bias_gain;
   out->session_bias_prior = calibration.session_bias_prior;
-  out->heel_adapt_gain = calibration.heel_adapt_gain;
   out->reference_postures = PhaseReferenceBuilder::referencePostures(model, out->reference);
   out->reference_posture_rows = std::make_shared<const StrideDeviation::Reference>(out->reference_postures);
   // Group posture entries "<limb>.<angle>" by limb ("u" belongs to none).

@@ -78,8 +78,6 @@ void SessionTracker::reset() {
   for (auto& d : heel_troughs_) d.reset();
   bias_sum_ = 0;
   bias_count_ = 0;
-  adapt_sum_.fill(0);
-  adapt_count_.fill(0);
   has_pending_.fill(false);
   foot_event_count_ = 0;
   deviation_.finish(rms_);
@@ -99,26 +97,6 @@ void SessionTracker::addBiasResidual(double peak_phase, double peak_time) {
   if (std::abs(r) > kMaxBiasResidual) return;  // a false peak or a wrong lock, not a lag
   bias_sum_ += r;
   ++bias_count_;
-}
-
-double SessionTracker::adaptedPhase(int kind, double model_phase, double time_s) {
-  if (model_->heel_adapt_gain == 0) return model_phase;
-  const auto k = static_cast<std::size_t>(kind);
-  // The phase from the residuals before this one (this one's own would make it agree with itself).
-  const double shift = std::clamp(model_->heel_adapt_gain * adapt_sum_[k] / (adapt_count_[k] + model_->session_bias_prior),
-                                  -kMaxSessionBias, kMaxSessionBias);
-  const PhaseEstimate& before = tracker_.estimate();
-  if (before.status == TrackingStatus::Locked) {
-    const double tracked = before.phase - tracker_.phaseOffset() + before.stride_hz * (time_s - before.time_s);
-    double r = tracked - model_phase;
-    r -= std::floor(r + 0.5);
-    if (std::abs(r) <= kMaxBiasResidual) {
-      adapt_sum_[k] += r;
-      ++adapt_count_[k];
-    }
-  }
-  const double p = model_phase + (adapt_count_[k] + model_->session_bias_prior > 0 ? shift : 0.0);
-  return p - std::floor(p);
 }
 
 void SessionTracker::queueFootEvent(FootEvent::Kind kind, bool right, double time_s) {
@@ -182,13 +160,13 @@ const PhaseEstimate& SessionTracker::process(const double* xyz, double time_s) {
       queueFootEvent(FootEvent::Kind::Strike, side == 0, t + model_->strike_delay_s);
       if (model_->session_bias_gain != 0 && peak_phase[side]->known()) addBiasResidual(peak_phase[side]->phase, t);
       if (model_->heel_peak_sd > 0 && peak_phase[side]->known())
-        observations_[observed++] = {adaptedPhase(side, peak_phase[side]->phase, t), t, model_->heel_peak_sd};
+        observations_[observed++] = {peak_phase[side]->phase, t, model_->heel_peak_sd};
     }
     if (heel_troughs_[side].update(-forward, time_s)) {
       const double t = heel_troughs_[side].peakTime();
       queueFootEvent(FootEvent::Kind::FootOff, side == 0, t + model_->foot_off_delay_s);
       if (model_->heel_trough_sd > 0 && trough_phase[side]->known())
-        observations_[observed++] = {adaptedPhase(2 + side, trough_phase[side]->phase, t), t, model_->heel_trough_sd};
+        observations_[observed++] = {trough_phase[side]->phase, t, model_->heel_trough_sd};
     }
   }
   for (int k = 0; k < 4; ++k)  // found this frame, due by now

@@ -40,7 +40,6 @@ struct OnlineModel {
   double strike_delay_s = 0, foot_off_delay_s = 0;
   /// Session bias (TrackerCalibration::session_bias_gain / _prior); gain 0 = off.
   double session_bias_gain = 0, session_bias_prior = 0;
-  double heel_adapt_gain = 0;
   /// A full-body model's lower-body twin (ActionModel::variants, model file 1.5), for sessions
   /// whose labels give no arms or head; null when the model carries none.
   std::shared_ptr<const OnlineModel> lower_body;

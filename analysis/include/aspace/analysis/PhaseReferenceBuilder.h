@@ -39,10 +39,6 @@ struct TrackerCalibration {
   /// Gain 0 turns it off. Chosen on the tuning walkers (docs/accuracy.md, "Session bias").
   double session_bias_gain = 0;
   double session_bias_prior = 4;
-  /// Heel adaptation (the other way round): each heel peak's and trough's observed phase moves, per
-  /// session, by heel_adapt_gain × the same shrunk mean residual of its kind (so the heel follows
-  /// the posture's phase of the session rather than the training walkers'); 0 = off.
-  double heel_adapt_gain = 0;
   /// The tracker configuration these values give at `frame_rate_hz`.
   PhaseTrackerConfig trackerConfig(double frame_rate_hz = 30.0) const;
 };

@@ -115,10 +115,6 @@ class SessionTracker {
   // phase of that peak, cycles) seen while locked.
   double bias_sum_ = 0;
   int bias_count_ = 0;
-  // Heel adaptation: the same residuals per observation (right/left peak, right/left trough).
-  std::array<double, 4> adapt_sum_{};
-  std::array<int, 4> adapt_count_{};
-  double adaptedPhase(int kind, double model_phase, double time_s);
   // Foot events of the last frame, and those found before their time (a delay puts them after the
   // frame that found them): one pending per foot and kind.
   std::array<FootEvent, 8> foot_events_{};
