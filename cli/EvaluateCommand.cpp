@@ -182,6 +182,9 @@ std::function<int()> configureEvaluate(CLI::App& sub) {
       ->check(CLI::NonNegativeNumber);
   sub.add_option("--phase-offset", o->calibration.phase_offset, "Cycles added to the model's phase (calibrated default)");
   sub.add_option("--strike-delay-s", o->calibration.strike_delay_s, "Foot strike event: heel peak + this (s)");
+  sub.add_option("--strike-delay-cycles", o->calibration.strike_delay_cycles,
+                 "Foot strike event: heel peak + this many cycles of the current stride instead (0: use --strike-delay-s)")
+      ->check(CLI::NonNegativeNumber);
   sub.add_option("--foot-off-delay-s", o->calibration.foot_off_delay_s, "Foot off event: heel trough + this (s)");
   sub.add_option("--session-bias-gain", o->calibration.session_bias_gain,
                  "Online per-session lag removal: phase moved by -gain x the mean heel-peak residual; 0 = off");

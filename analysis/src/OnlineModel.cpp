@@ -49,6 +49,10 @@ std::shared_ptr<const OnlineModel> OnlineModel::fromActionModel(const ActionMode
   out->heel_trough_sd = calibration.heel_trough_sd;
   out->strike_delay_s = calibration.strike_delay_s;
   out->foot_off_delay_s = calibration.foot_off_delay_s;
+  if (!(calibration.strike_delay_cycles >= 0) || !(calibration.strike_delay_cycles < 0.5))
+    throw std::invalid_argument("tracker calibration: strike delay " + std::to_string(calibration.strike_delay_cycles) +
+                                " cycles, expected 0 (use the delay in seconds) up to 0.5");
+  out->strike_delay_cycles = calibration.strike_delay_cycles;
   if (!std::isfinite(calibration.session_bias_gain) || !(calibration.session_bias_prior >= 0))
     throw std::invalid_argument("tracker calibration: session bias gain " + std::to_string(calibration.session_bias_gain) +
                                 ", prior " + std::to_string(calibration.session_bias_prior) +

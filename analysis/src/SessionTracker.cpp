@@ -157,7 +157,9 @@ const PhaseEstimate& SessionTracker::process(const double* xyz, double time_s) {
                                           : NAN;
     if (heel_peaks_[side].update(forward, time_s)) {
       const double t = heel_peaks_[side].peakTime();
-      queueFootEvent(FootEvent::Kind::Strike, side == 0, t + model_->strike_delay_s);
+      const double hz = tracker_.estimate().stride_hz;
+      const double delay = model_->strike_delay_cycles > 0 && hz > 0 ? model_->strike_delay_cycles / hz : model_->strike_delay_s;
+      queueFootEvent(FootEvent::Kind::Strike, side == 0, t + delay);
       if (model_->session_bias_gain != 0 && peak_phase[side]->known()) addBiasResidual(peak_phase[side]->phase, t);
       if (model_->heel_peak_sd > 0 && peak_phase[side]->known())
         observations_[observed++] = {peak_phase[side]->phase, t, model_->heel_peak_sd};

@@ -38,6 +38,8 @@ struct OnlineModel {
   double heel_trough_sd = 0;
   /// Foot events: strike = heel peak + strike_delay_s, foot off = heel trough + foot_off_delay_s.
   double strike_delay_s = 0, foot_off_delay_s = 0;
+  /// When > 0: strike = heel peak + strike_delay_cycles / (the tracker's stride frequency).
+  double strike_delay_cycles = 0;
   /// Session bias (TrackerCalibration::session_bias_gain / _prior); gain 0 = off.
   double session_bias_gain = 0, session_bias_prior = 0;
   /// A full-body model's lower-body twin (ActionModel::variants, model file 1.5), for sessions

@@ -32,6 +32,10 @@ struct TrackerCalibration {
   /// at the heel trough + foot_off_delay_s; calibrated on the tuning walkers' annotated events.
   double strike_delay_s = 0.027;
   double foot_off_delay_s = 0.040;
+  /// When > 0, the strike's delay after the heel peak scales with the stride (cadence) instead: this
+  /// many cycles at the tracker's current stride frequency, in place of strike_delay_s. Calibrated
+  /// like strike_delay_s, on the tuning walkers' annotated strikes (docs/accuracy.md, "Foot events").
+  double strike_delay_cycles = 0.029;
   /// Session bias (online per-walker lag removal, SessionTracker::sessionBias): each heel peak seen
   /// while locked gives the tracked phase there minus the phase the model puts the peak at; their
   /// mean, shrunk toward 0 by `session_bias_prior` zero residuals, moves the published phase by
