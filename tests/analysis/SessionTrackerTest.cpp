@@ -92,6 +92,105 @@ TEST(SessionTracker, TracksAWalkerLeftOutOfTrainingAndMatchesEvaluate) {
   EXPECT_LT(tracker.estimate().stride_hz, 1.1);
 }
 
+// One pass of `file` through a tracker of the subject 07 model under `calibration`: every frame's
+// estimate and the foot events, for comparing calibrations frame by frame.
+struct CalibratedRun {
+  std::vector<PhaseEstimate> estimates;
+  std::vector<FootEvent> strikes;
+  std::vector<int> strike_frames;  // frame that reported each strike
+  double session_bias = 0;
+  int session_bias_peaks = 0;
+};
+CalibratedRun runCalibrated(const std::string& file, const TrackerCalibration& calibration) {
+  const auto m = OnlineModel::fromActionModel(model::ModelFile::load(test::subject07Model()), calibration);
+  const auto rec = acquisition::readRecording(file);
+  const acquisition::FileFrameSource src(rec, 30.0);
+  SessionTracker tracker(m, src.resampled().labels, rec.declared_up_axis, 30.0);
+  CalibratedRun run;
+  for (int k = 0; k < src.framesPerPass(); ++k) {
+    const auto xyz = framesOf(src, k);
+    run.estimates.push_back(tracker.process(xyz.data(), k / 30.0));
+    for (const FootEvent& f : tracker.footEvents())
+      if (f.kind == FootEvent::Kind::Strike) {
+        run.strikes.push_back(f);
+        run.strike_frames.push_back(k);
+      }
+  }
+  run.session_bias = tracker.sessionBias();
+  run.session_bias_peaks = tracker.sessionBiasPeaks();
+  return run;
+}
+
+TEST(SessionTracker, SessionBiasMovesThePublishedPhaseByTheShrunkHeelResidualOnly) {
+  if (test::subject07Model().empty()) GTEST_SKIP() << "no subject 07 model";
+  const std::string file = test::kCmu + "35_02.amc";
+  const CalibratedRun off = runCalibrated(file, {});
+  EXPECT_EQ(off.session_bias, 0.0);  // off by default (docs/accuracy.md, "Session bias")
+  EXPECT_EQ(off.session_bias_peaks, 0);
+  TrackerCalibration on;
+  on.session_bias_gain = 1;
+  on.session_bias_prior = 4;
+  const CalibratedRun plus = runCalibrated(file, on);
+  on.session_bias_gain = -1;
+  const CalibratedRun minus = runCalibrated(file, on);
+  // Three strides, both feet: a residual from (nearly) every heel peak seen while locked.
+  EXPECT_GE(plus.session_bias_peaks, 4);
+  EXPECT_EQ(plus.session_bias_peaks, minus.session_bias_peaks);
+  EXPECT_GT(std::abs(plus.session_bias), 1e-4);
+  EXPECT_LE(std::abs(plus.session_bias), 0.05);
+  EXPECT_NEAR(plus.session_bias, -minus.session_bias, 1e-12);
+  // The belief never sees the offset: every frame's phase is the default run's plus the offset in
+  // use (which only changes at heel peaks), and the frequency is the same.
+  ASSERT_EQ(plus.estimates.size(), off.estimates.size());
+  int shifted = 0;
+  double last_offset = 0;
+  for (std::size_t k = 0; k < off.estimates.size(); ++k) {
+    double d = plus.estimates[k].phase - off.estimates[k].phase;
+    d -= std::floor(d + 0.5);
+    EXPECT_NEAR(plus.estimates[k].stride_hz, off.estimates[k].stride_hz, 1e-12) << k;
+    EXPECT_LE(std::abs(d), 0.05 + 1e-9) << k;
+    if (std::abs(d) > 1e-9) ++shifted;
+    last_offset = d;
+  }
+  EXPECT_GT(shifted, 30);
+  EXPECT_NEAR(last_offset, plus.session_bias, 1e-9);
+}
+
+TEST(SessionTracker, StrikeDelayScalesWithTheTrackedStride) {
+  if (test::subject07Model().empty()) GTEST_SKIP() << "no subject 07 model";
+  const std::string file = test::kCmu + "35_02.amc";
+  TrackerCalibration at_peak;
+  at_peak.strike_delay_s = 0;
+  at_peak.strike_delay_cycles = 0;
+  const CalibratedRun peaks = runCalibrated(file, at_peak);  // strikes at the heel peaks themselves
+  const TrackerCalibration defaults;
+  EXPECT_EQ(defaults.strike_delay_cycles, 0.029);
+  const CalibratedRun scaled = runCalibrated(file, defaults);
+  ASSERT_GE(peaks.strikes.size(), 5u);
+  ASSERT_EQ(scaled.strikes.size(), peaks.strikes.size());
+  for (std::size_t i = 0; i < peaks.strikes.size(); ++i) {
+    // Found (and, with no delay, reported) at frame k, with the stride frequency of frame k - 1.
+    const int k = peaks.strike_frames[i];
+    ASSERT_GT(k, 0);
+    const double hz = peaks.estimates[static_cast<std::size_t>(k - 1)].stride_hz;
+    EXPECT_EQ(scaled.strikes[i].right, peaks.strikes[i].right);
+    EXPECT_NEAR(scaled.strikes[i].time_s - peaks.strikes[i].time_s, 0.029 / hz, 1e-9) << i;
+    // 35_02 walks at 0.8–1 strides/s: 29–36 ms after the peak, more than the constant 27 ms.
+    EXPECT_GT(0.029 / hz, 0.027) << i;
+    EXPECT_GE(scaled.strike_frames[i], k);
+  }
+  // The delays do not touch the phase.
+  for (std::size_t k = 0; k < peaks.estimates.size(); ++k) EXPECT_EQ(scaled.estimates[k].phase, peaks.estimates[k].phase);
+  // A calibration out of range is an error naming the value, not a silently odd delay.
+  const auto action = model::ModelFile::load(test::subject07Model());
+  TrackerCalibration bad;
+  bad.strike_delay_cycles = -0.01;
+  EXPECT_THROW(OnlineModel::fromActionModel(action, bad), std::invalid_argument);
+  bad.strike_delay_cycles = 0.029;
+  bad.session_bias_prior = -1;
+  EXPECT_THROW(OnlineModel::fromActionModel(action, bad), std::invalid_argument);
+}
+
 TEST(SessionTracker, AllocatesNothingPerFrameAndCoastsWhenFramesAreMissing) {
   const auto m = model07();
   ASSERT_TRUE(m);
