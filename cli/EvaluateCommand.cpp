@@ -181,7 +181,7 @@ std::function<int()> configureEvaluate(CLI::App& sub) {
                  "SD (cycles) of heel-trough phase observations (near foot off); 0 = off")
       ->check(CLI::NonNegativeNumber);
   sub.add_option("--phase-offset", o->calibration.phase_offset, "Cycles added to the model's phase (calibrated default)");
-  sub.add_option("--strike-delay-s", o->calibration.strike_delay_s, "Foot strike event: heel peak + this (s)");
+  sub.add_option("--strike-delay-s", o->calibration.strike_delay_s, "Foot strike event: heel peak + this (s), when --strike-delay-cycles is 0");
   sub.add_option("--strike-delay-cycles", o->calibration.strike_delay_cycles,
                  "Foot strike event: heel peak + this many cycles of the current stride instead (0: use --strike-delay-s)")
       ->check(CLI::NonNegativeNumber);
