@@ -22,3 +22,9 @@ install(TARGETS aspace RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # (validators and virtual formatters): compiled as unity batches of 8 instead of one unit each, the
 # command's objects took 96 s of CPU instead of 331 s (same machine and load, ccache off).
 set_target_properties(aspace PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+# Under the sanitizers (CI's second pass) the command's own files, option parsing and wiring that run
+# once per start, are compiled without optimisation and still instrumented; the libraries keep -O1.
+# clang spent 31.1 s of CPU on the first batch at -O1, 16.9 s at -O0.
+if(ASPACE_SANITIZE)
+  target_compile_options(aspace PRIVATE -O0)
+endif()

@@ -18,6 +18,12 @@ foreach(mod base acquisition analysis stream replay monitor cli hardening)
       ASPACE_PROTO_PYTHON_DIR="${CMAKE_BINARY_DIR}/proto/python"
       ASPACE_BUILD_DIR="${CMAKE_BINARY_DIR}")
     add_dependencies(test_${mod} aspace)
+    # The test code itself is compiled without optimisation (the libraries it drives keep the build's
+    # flags): gtest's macros and matchers, JSON and the fixtures cost half their CPU in the optimiser,
+    # for code that runs once. CPU per batch: test_cli's with gcc -O2 29.0 s, -O0 15.4 s; test_stream's
+    # first with clang and the sanitizers -O1 36.5 s, -O0 15.2 s (still instrumented). All test
+    # executables: 366 s of CPU at -O2, 231 s at -O0 (gcc, ccache off); the suite ran as before.
+    target_compile_options(test_${mod} PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O0>)
     # Unity batches: each file's gtest, Eigen, protobuf and JSON headers cost ~10 s of CPU; eight files
     # share them. CMake defines ASPACE_TEST_FILE to a different name before each file, and every test
     # file keeps its code in `namespace ASPACE_TEST_FILE` (tests/wrap_test_files.py puts it there).
