@@ -46,13 +46,18 @@ check_linker_flag(CXX -fuse-ld=lld ASPACE_HAVE_LLD)
 if(ASPACE_HAVE_LLD)
   add_link_options(-fuse-ld=lld)
 endif()
-# Unity batches for the libraries too (each file's Eigen, protobuf and JSON headers parsed once per
-# batch). A file whose file-local helpers clash with another's in a batch is listed in its module's
-# CMakeLists.txt with SKIP_UNITY_BUILD_INCLUSION. -DCMAKE_UNITY_BUILD=OFF builds file by file.
+# Unity builds: each module's files compile as one unit (each file's Eigen, protobuf and JSON headers
+# parsed once per module). A file whose file-local helpers clash with another's is listed in its
+# module's CMakeLists.txt with SKIP_UNITY_BUILD_INCLUSION. Whole modules cost the least CPU from cold
+# (gcc, ccache off: the libraries with the command 461 s of CPU in batches of 8, 337 s with whole
+# libraries; the command's own files 108 s -> 53 s as one unit). An edit recompiles its whole module
+# (analysis: 44 s): for an edit-compile loop configure with -DASPACE_UNITY_BATCH_SIZE=8, or
+# -DCMAKE_UNITY_BUILD=OFF for file by file.
 if(NOT DEFINED CMAKE_UNITY_BUILD)
   set(CMAKE_UNITY_BUILD ON)
 endif()
-set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+set(ASPACE_UNITY_BATCH_SIZE 0 CACHE STRING "Files per unity batch in every target (0: the whole target)")
+set(CMAKE_UNITY_BUILD_BATCH_SIZE ${ASPACE_UNITY_BATCH_SIZE})
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Protobuf REQUIRED)

@@ -19,9 +19,9 @@ target_compile_definitions(aspace PRIVATE ASPACE_SOURCE_DATA_DIR="${CMAKE_SOURCE
                            ASPACE_INSTALLED_DATA_DIR="${installed_data_dir}")
 install(TARGETS aspace RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The command files all include CLI11, whose header emits ~100 kB of code per translation unit
-# (validators and virtual formatters): compiled as unity batches of 8 instead of one unit each, the
-# command's objects took 96 s of CPU instead of 331 s (same machine and load, ccache off).
-set_target_properties(aspace PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+# (validators and virtual formatters): compiled as one unity unit (ASPACE_UNITY_BATCH_SIZE) instead of
+# one unit each, the command's objects take 53 s of CPU (batches of 8: 108 s; file by file: 331 s).
+set_target_properties(aspace PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${ASPACE_UNITY_BATCH_SIZE})
 # Under the sanitizers (CI's second pass) the command's own files, option parsing and wiring that run
 # once per start, are compiled without optimisation and still instrumented; the libraries keep -O1.
 # clang spent 31.1 s of CPU on the first batch at -O1, 16.9 s at -O0.

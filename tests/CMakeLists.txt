@@ -24,10 +24,11 @@ foreach(mod base acquisition analysis stream replay monitor cli hardening)
     # first with clang and the sanitizers -O1 36.5 s, -O0 15.2 s (still instrumented). All test
     # executables: 366 s of CPU at -O2, 231 s at -O0 (gcc, ccache off); the suite ran as before.
     target_compile_options(test_${mod} PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O0>)
-    # Unity batches: each file's gtest, Eigen, protobuf and JSON headers cost ~10 s of CPU; eight files
-    # share them. CMake defines ASPACE_TEST_FILE to a different name before each file, and every test
-    # file keeps its code in `namespace ASPACE_TEST_FILE` (tests/wrap_test_files.py puts it there).
-    set_target_properties(test_${mod} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8
+    # Unity build: each file's gtest, Eigen, protobuf and JSON headers cost ~8 s of CPU; the module's
+    # files share them (all test executables at -O0: 204 s of CPU in batches of 8, 135 s whole). CMake
+    # defines ASPACE_TEST_FILE to a different name before each file, and every test file keeps its code
+    # in `namespace ASPACE_TEST_FILE` (tests/wrap_test_files.py puts it there).
+    set_target_properties(test_${mod} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${ASPACE_UNITY_BATCH_SIZE}
                                                  UNITY_BUILD_UNIQUE_ID ASPACE_TEST_FILE)
     # A test that calls GTEST_SKIP shows in CTest as skipped, not passed.
     gtest_discover_tests(test_${mod} DISCOVERY_TIMEOUT 120
